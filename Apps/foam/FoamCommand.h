@@ -1,0 +1,42 @@
+/**
+ * @file FoamCommand.h
+ * @brief Shared plumbing of the foam subcommands: options from the command line and a config file.
+ */
+#ifndef FoamCommand_h
+#define FoamCommand_h
+
+#include <boost/program_options.hpp>
+
+#include <string>
+
+namespace foam
+{
+namespace app
+{
+namespace po = boost::program_options;
+
+/** A failure the user must see: printed as one line "foam CMD: error: ...", exit code 2. */
+struct UsageError
+{
+  std::string message;
+};
+
+/**
+ * Parses argv (after the subcommand name) into vm, with --help and --config FILE added to the
+ * options. Returns false when --help was printed.
+ */
+bool ParseOptions(const std::string& command, const std::string& synopsis,
+  po::options_description& options, int argc, char** argv, po::variables_map& vm);
+
+/** True when the option was given by the user (command line or config file). */
+inline bool Given(const po::variables_map& vm, const char* name)
+{
+  return vm.count(name) && !vm[name].defaulted();
+}
+
+int GenerateCommand(int argc, char** argv);
+
+} // namespace app
+} // namespace foam
+
+#endif

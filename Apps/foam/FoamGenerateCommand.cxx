@@ -1,0 +1,194 @@
+// foam generate: an initial network, written as .vtp.
+#include "FoamCommand.h"
+
+#include "FoamGenerators.h"
+#include "FoamNetworkFile.h"
+#include "FoamValidate.h"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+namespace foam
+{
+namespace app
+{
+
+int GenerateCommand(int argc, char** argv)
+{
+  po::options_description opts("Options");
+  opts.add_options()
+    ("output,o", po::value<std::string>()->value_name("FILE.vtp"), "the network to write (required)")
+    ("kind", po::value<std::string>()->default_value("voronoi")->value_name("KIND"),
+     "voronoi | honeycomb | double | triple | flower")
+    ("boundary", po::value<std::string>()->default_value("free")->value_name("B"),
+     "free (a cluster in the atmosphere, the ghost bubble) | periodic (a torus)")
+    ("cells,n", po::value<long long>()->default_value(1000)->value_name("N"),
+     "number of cells (voronoi, honeycomb); flower: sides + 1")
+    ("seed,s", po::value<long long>()->default_value(1)->value_name("S"),
+     "random seed (same seed, same bytes)")
+    ("lloyd", po::value<int>()->default_value(0)->value_name("K"),
+     "Lloyd iterations (voronoi): more ordered foams")
+    ("polydispersity", po::value<double>()->default_value(0.0)->value_name("CV"),
+     "coefficient of variation of log-normal factors on the target areas")
+    ("ratio", po::value<double>()->default_value(1.0)->value_name("R"),
+     "double bubble: area of the second cell over the first")
+    ("sides", po::value<int>()->value_name("N"), "flower: sides of the central cell (default 5)")
+    ("ghost-pressure", po::value<double>()->default_value(1.0)->value_name("P"),
+     "pressure of the atmosphere (and initial pressure of the cells)")
+    ("gamma", po::value<double>()->default_value(0.00025)->value_name("G"),
+     "film tension for the Laplace pressures of the exact clusters (p_i - p_j = 2 gamma k)")
+    ("from", po::value<std::string>()->value_name("FILE.vtp"),
+     "rebuild the network from a .vtp file (ours, or plain polygons from any program)")
+    ("rescale", "with --from: scale lengths so that the mean cell area is 1")
+    ("quiet,q", "print nothing on success");
+  po::variables_map vm;
+  if (!ParseOptions("generate", "-o FILE.vtp [OPTIONS]", opts, argc, argv, vm))
+  {
+    return 0;
+  }
+  if (!vm.count("output"))
+  {
+    throw UsageError{ "the option '--output' (-o FILE.vtp) is required" };
+  }
+  const std::string output = vm["output"].as<std::string>();
+  if (output.size() < 5 || output.substr(output.size() - 4) != ".vtp")
+  {
+    throw UsageError{ "the output file must end in .vtp (got '" + output + "')" };
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Mesh mesh;
+  std::string error;
+  std::string what;
+  if (vm.count("from"))
+  {
+    for (const char* o : { "kind", "boundary", "cells", "seed", "lloyd", "ratio", "sides" })
+    {
+      if (Given(vm, o))
+      {
+        throw UsageError{ std::string("--from cannot be combined with --") + o };
+      }
+    }
+    const std::string from = vm["from"].as<std::string>();
+    if (!ReadNetworkFile(from, mesh, &error))
+    {
+      throw UsageError{ error };
+    }
+    if (vm.count("rescale"))
+    {
+      ScaleToUnitMeanArea(mesh);
+    }
+    const double cv = vm["polydispersity"].as<double>();
+    if (!std::isfinite(cv) || cv < 0.0 || cv > 10.0)
+    {
+      throw UsageError{ "--polydispersity must be between 0 and 10" };
+    }
+    ApplyPolydispersity(mesh, cv, 1);
+    what = "from " + from;
+  }
+  else
+  {
+    if (vm.count("rescale"))
+    {
+      throw UsageError{ "--rescale only applies with --from (generated networks have mean area 1)" };
+    }
+    GeneratorOptions g;
+    if (!ParseNetworkKind(vm["kind"].as<std::string>(), g.kind))
+    {
+      throw UsageError{ "unknown --kind '" + vm["kind"].as<std::string>() +
+        "' (voronoi, honeycomb, double, triple or flower)" };
+    }
+    const std::string b = vm["boundary"].as<std::string>();
+    if (b == "free")
+    {
+      g.boundary = Boundary::Free;
+    }
+    else if (b == "periodic")
+    {
+      g.boundary = Boundary::Periodic;
+    }
+    else
+    {
+      throw UsageError{ "unknown --boundary '" + b + "' (free or periodic)" };
+    }
+    g.cells = vm["cells"].as<long long>();
+    const long long seed = vm["seed"].as<long long>();
+    if (seed < 0)
+    {
+      throw UsageError{ "--seed must not be negative" };
+    }
+    g.seed = static_cast<std::uint64_t>(seed);
+    g.lloyd = vm["lloyd"].as<int>();
+    g.polydispersity = vm["polydispersity"].as<double>();
+    g.areaRatio = vm["ratio"].as<double>();
+    g.ghostPressure = vm["ghost-pressure"].as<double>();
+    g.gamma = vm["gamma"].as<double>();
+    const bool exact = g.kind == NetworkKind::Double || g.kind == NetworkKind::Triple ||
+      g.kind == NetworkKind::Flower;
+    if (Given(vm, "ratio") && g.kind != NetworkKind::Double)
+    {
+      throw UsageError{ "--ratio applies to --kind double only" };
+    }
+    if (Given(vm, "sides") && g.kind != NetworkKind::Flower)
+    {
+      throw UsageError{ "--sides applies to --kind flower only" };
+    }
+    if (g.kind == NetworkKind::Flower)
+    {
+      if (vm.count("sides"))
+      {
+        g.sides = vm["sides"].as<int>();
+        if (Given(vm, "cells") && g.cells != g.sides + 1LL)
+        {
+          throw UsageError{ "a flower of " + std::to_string(g.sides) + " sides has " +
+            std::to_string(g.sides + 1) + " cells, not " + std::to_string(g.cells) };
+        }
+      }
+      else if (Given(vm, "cells"))
+      {
+        if (g.cells < 4 || g.cells > 1001)
+        {
+          throw UsageError{ "a flower has between 4 and 1001 cells (got " +
+            std::to_string(g.cells) + ")" };
+        }
+        g.sides = static_cast<int>(g.cells - 1);
+      }
+    }
+    else if (exact && Given(vm, "cells"))
+    {
+      const long long want = g.kind == NetworkKind::Double ? 2 : 3;
+      if (g.cells != want)
+      {
+        throw UsageError{ std::string("the ") + NetworkKindName(g.kind) + " bubble has " +
+          std::to_string(want) + " cells, not " + std::to_string(g.cells) };
+      }
+    }
+    if (!GenerateNetwork(g, mesh, &error))
+    {
+      throw UsageError{ error };
+    }
+    what = std::string(BoundaryName(g.boundary)) + " " + NetworkKindName(g.kind) +
+      (g.kind == NetworkKind::Voronoi ? ", seed " + std::to_string(g.seed) : std::string());
+  }
+  const ValidationReport report = Validate(mesh);
+  if (!report.Ok())
+  {
+    throw UsageError{ "the network is invalid: " + report.Summary() };
+  }
+  if (!WriteNetworkFile(mesh, output, &error))
+  {
+    throw UsageError{ error };
+  }
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!vm.count("quiet"))
+  {
+    std::cout << "wrote " << output << ": " << mesh.NumberOfCells() << " cells, "
+              << mesh.NumberOfFilms() << " films, " << mesh.NumberOfJunctions() << " junctions ("
+              << what << ") in " << seconds << " s\n";
+  }
+  return 0;
+}
+
+} // namespace app
+} // namespace foam

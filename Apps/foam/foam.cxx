@@ -1,0 +1,102 @@
+// foam: generate, and later simulate and analyse, two-dimensional dry foams.
+#include "FoamCommand.h"
+
+#include <cstring>
+#include <fstream>
+#include <iostream>
+
+namespace foam
+{
+namespace app
+{
+
+bool ParseOptions(const std::string& command, const std::string& synopsis,
+  po::options_description& options, int argc, char** argv, po::variables_map& vm)
+{
+  po::options_description common("General options");
+  common.add_options()("help,h", "show this help and exit")(
+    "config", po::value<std::string>()->value_name("FILE"),
+    "read options from FILE (lines 'name = value'; the command line wins)");
+  po::options_description all;
+  all.add(options).add(common);
+  try
+  {
+    po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
+    if (vm.count("help"))
+    {
+      std::cout << "Usage: foam " << command << " " << synopsis << "\n\n" << all << "\n";
+      return false;
+    }
+    if (vm.count("config"))
+    {
+      const std::string file = vm["config"].as<std::string>();
+      std::ifstream in(file);
+      if (!in)
+      {
+        throw UsageError{ "cannot read config file " + file };
+      }
+      po::store(po::parse_config_file(in, options, false), vm);
+    }
+    po::notify(vm);
+  }
+  catch (const po::error& e)
+  {
+    throw UsageError{ e.what() };
+  }
+  return true;
+}
+
+} // namespace app
+} // namespace foam
+
+namespace
+{
+void Usage(std::ostream& out)
+{
+  out << "Usage: foam COMMAND [OPTIONS]\n\n"
+         "Simulates and analyses two-dimensional dry foam (quasi-static vertex model).\n\n"
+         "Commands:\n"
+         "  generate   make an initial foam network (random Voronoi, honeycomb, exact clusters)\n"
+         "             or rebuild one from a polygon network (.vtp)\n\n"
+         "Run 'foam COMMAND --help' for the options of a command.\n";
+}
+}
+
+int main(int argc, char** argv)
+{
+  if (argc < 2)
+  {
+    Usage(std::cerr);
+    return 2;
+  }
+  const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h" || cmd == "help")
+  {
+    Usage(std::cout);
+    return 0;
+  }
+  try
+  {
+    if (cmd == "generate")
+    {
+      return foam::app::GenerateCommand(argc - 1, argv + 1);
+    }
+  }
+  catch (const foam::app::UsageError& e)
+  {
+    std::cerr << "foam " << cmd << ": error: " << e.message << "\n";
+    return 2;
+  }
+  catch (const std::bad_alloc&)
+  {
+    std::cerr << "foam " << cmd << ": error: out of memory\n";
+    return 1;
+  }
+  catch (const std::exception& e)
+  {
+    std::cerr << "foam " << cmd << ": error: " << e.what() << "\n";
+    return 1;
+  }
+  std::cerr << "foam: error: unknown command '" << cmd << "' (try 'foam --help')\n";
+  return 2;
+}

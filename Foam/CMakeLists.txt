@@ -1,0 +1,33 @@
+# Foam::Core: the VTK-free core (mesh, geometry, generators).
+add_library(FoamCore
+  Core/FoamGeometry.cxx
+  Core/FoamGenerators.cxx
+  Core/FoamMesh.cxx
+  Core/FoamValidate.cxx
+  Core/FoamVoronoi.cxx)
+add_library(FoamVTK::Core ALIAS FoamCore)
+set_target_properties(FoamCore PROPERTIES EXPORT_NAME Core OUTPUT_NAME foamvtk_core)
+target_include_directories(FoamCore PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK>)
+target_link_libraries(FoamCore PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL $<BUILD_INTERFACE:foamvtk_warnings>)
+
+# Foam::VTK: the thin VTK layer (vtkPolyData conversion, .vtp files).
+add_library(FoamVTKLayer
+  VTK/FoamPolyData.cxx
+  VTK/FoamNetworkFile.cxx)
+add_library(FoamVTK::VTK ALIAS FoamVTKLayer)
+set_target_properties(FoamVTKLayer PROPERTIES EXPORT_NAME VTK OUTPUT_NAME foamvtk_vtk)
+target_include_directories(FoamVTKLayer PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/VTK>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK>)
+target_link_libraries(FoamVTKLayer
+  PUBLIC FoamCore VTK::CommonCore VTK::CommonDataModel
+  PRIVATE VTK::FiltersCore VTK::IOXML $<BUILD_INTERFACE:foamvtk_warnings>)
+
+install(TARGETS FoamCore FoamVTKLayer EXPORT FoamVTKTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(GLOB _foam_headers Core/*.h VTK/*.h)
+install(FILES ${_foam_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK)

@@ -1,0 +1,196 @@
+#include "FoamGeometry.h"
+
+#include <cmath>
+
+namespace foam
+{
+
+namespace
+{
+/** 2x - sin(2x), by its series for small |x| (no cancellation), directly otherwise. */
+double TwoXMinusSin2X(double x)
+{
+  if (std::abs(x) > 0.25)
+  {
+    return 2.0 * x - std::sin(2.0 * x);
+  }
+  // sum_{k>=1} (-1)^(k+1) (2x)^(2k+1) / (2k+1)!
+  const double y = 2.0 * x;
+  const double y2 = y * y;
+  double term = y * y2 / 6.0;
+  double sum = term;
+  for (int k = 2; k < 12; ++k)
+  {
+    term *= -y2 / ((2.0 * k) * (2.0 * k + 1.0));
+    sum += term;
+    if (std::abs(term) < 1e-18 * std::abs(sum))
+    {
+      break;
+    }
+  }
+  return sum;
+}
+}
+
+double SegmentArea(double theta, double chordLength)
+{
+  if (theta == 0.0 || chordLength == 0.0)
+  {
+    return 0.0;
+  }
+  const double s = std::sin(theta);
+  return chordLength * chordLength * TwoXMinusSin2X(theta) / (8.0 * s * s);
+}
+
+double BulgeForSegmentArea(double area, double chordLength)
+{
+  if (area == 0.0 || !(chordLength > 0.0))
+  {
+    return 0.0;
+  }
+  const double target = std::abs(area);
+  // g(theta) = SegmentArea(theta, L) is increasing on (0, pi), from 0 to infinity.
+  double lo = 0.0;
+  double hi = Pi;
+  double theta = std::min(6.0 * target / (chordLength * chordLength), Pi / 2); // small-angle guess
+  for (int it = 0; it < 200; ++it)
+  {
+    const double g = SegmentArea(theta, chordLength) - target;
+    if (g == 0.0)
+    {
+      break;
+    }
+    if (g < 0.0)
+    {
+      lo = theta;
+    }
+    else
+    {
+      hi = theta;
+    }
+    // Newton step with dg/dtheta = L^2 (sin t - t cos t) / (2 sin^3 t) ... safeguarded by bisection.
+    const double s = std::sin(theta);
+    const double d = chordLength * chordLength * (s - theta * std::cos(theta)) / (2.0 * s * s * s);
+    double next = theta - g / d;
+    if (!(next > lo && next < hi) || !std::isfinite(next))
+    {
+      next = 0.5 * (lo + hi);
+    }
+    if (std::abs(next - theta) <= 1e-16 * theta)
+    {
+      theta = next;
+      break;
+    }
+    theta = next;
+  }
+  return area > 0.0 ? theta : -theta;
+}
+
+double ArcLength(double theta, double chordLength)
+{
+  if (theta == 0.0)
+  {
+    return chordLength;
+  }
+  return chordLength * theta / std::sin(theta);
+}
+
+Vec2 ArcPoint(Vec2 a, Vec2 b, double theta, double t)
+{
+  const Vec2 c = b - a;
+  if (theta == 0.0)
+  {
+    return a + t * c;
+  }
+  // Start tangent: the chord turned clockwise by theta; the arc then turns counter-clockwise by
+  // phi = 2 theta t about a centre on its left (for theta > 0; both signs flip for theta < 0).
+  const double L = std::hypot(c.x, c.y);
+  const Vec2 u = (1.0 / L) * c;
+  const double ct = std::cos(theta), st = std::sin(theta);
+  const Vec2 et{ u.x * ct + u.y * st, -u.x * st + u.y * ct }; // rotate by -theta
+  const Vec2 er{ -et.y, et.x };                               // et rotated by +90 degrees
+  const double phi = 2.0 * theta * t;
+  const double half = std::sin(0.5 * phi);
+  // r sin(phi) and r (1 - cos phi) with r = L / (2 sin theta), written without cancellation.
+  const double along = L * std::sin(phi) / (2.0 * st);
+  const double side = L * half * half / st;
+  return a + along * et + side * er;
+}
+
+double PolygonArea(const std::vector<Vec2>& p)
+{
+  double s = 0.0;
+  const std::size_t n = p.size();
+  if (n < 3)
+  {
+    return 0.0;
+  }
+  // Relative to the first point, for precision far from the origin.
+  for (std::size_t i = 1; i + 1 < n; ++i)
+  {
+    s += Cross(p[i] - p[0], p[i + 1] - p[0]);
+  }
+  return 0.5 * s;
+}
+
+std::vector<Vec2> FacePolygon(const Mesh& m, Index f)
+{
+  std::vector<Vec2> out;
+  const Index start = m.cells[f].halfEdge;
+  Vec2 p = m.junctions[m.Origin(start)].pos;
+  Index h = start;
+  do
+  {
+    out.push_back(p);
+    p = p + m.Chord(h);
+    h = m.Next(h);
+  } while (h != start);
+  return out;
+}
+
+double CellArea(const Mesh& m, Index f)
+{
+  double area = PolygonArea(FacePolygon(m, f));
+  const Index start = m.cells[f].halfEdge;
+  Index h = start;
+  do
+  {
+    const double theta = m.Bulge(h);
+    if (theta != 0.0)
+    {
+      const Vec2 c = m.Chord(h);
+      area += SegmentArea(theta, std::hypot(c.x, c.y));
+    }
+    h = m.Next(h);
+  } while (h != start);
+  return area;
+}
+
+double CellPerimeter(const Mesh& m, Index f)
+{
+  double len = 0.0;
+  const Index start = m.cells[f].halfEdge;
+  Index h = start;
+  do
+  {
+    const Vec2 c = m.Chord(h);
+    len += ArcLength(m.Bulge(h), std::hypot(c.x, c.y));
+    h = m.Next(h);
+  } while (h != start);
+  return len;
+}
+
+double TotalCellArea(const Mesh& m)
+{
+  double sum = 0.0;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      sum += CellArea(m, f);
+    }
+  }
+  return sum;
+}
+
+} // namespace foam

@@ -1,0 +1,55 @@
+/**
+ * @file FoamGeometry.h
+ * @brief Circular-arc film geometry: segments, arc points and lengths, cell areas.
+ *
+ * A film is an arc over a chord of length L with bulge theta in (-pi, pi) (see FoamMesh.h): the
+ * arc turns by 2*theta, its radius is L / (2 sin|theta|), and the circular segment between chord
+ * and arc has the signed area L^2 (2 theta - sin 2 theta) / (8 sin^2 theta), positive when the arc
+ * lies to the right of the chord. Every formula here is evaluated without cancellation as theta
+ * goes to zero and passes smoothly through the semicircle (theta = pi/2).
+ */
+#ifndef FoamGeometry_h
+#define FoamGeometry_h
+
+#include "FoamMesh.h"
+
+#include <vector>
+
+namespace foam
+{
+
+constexpr double Pi = 3.14159265358979323846;
+
+/** Signed area between the chord (length L) and the arc of bulge theta. */
+double SegmentArea(double theta, double chordLength);
+
+/** The bulge theta in (-pi, pi) whose segment over a chord of length L has signed area S. */
+double BulgeForSegmentArea(double area, double chordLength);
+
+/** Arc length of a film of bulge theta over a chord of length L (L when theta = 0). */
+double ArcLength(double theta, double chordLength);
+
+/** Point at arc-length fraction t in [0,1] on the arc from a to b with bulge theta. */
+Vec2 ArcPoint(Vec2 a, Vec2 b, double theta, double t);
+
+/** Signed (shoelace) area of a closed polygon. */
+double PolygonArea(const std::vector<Vec2>& points);
+
+/**
+ * Unwrapped positions of the junctions of face f, in cycle order from its stored half-edge: the
+ * first at its stored position, each next one reached through the chord of the film between.
+ */
+std::vector<Vec2> FacePolygon(const Mesh& mesh, Index f);
+
+/** Area of a real face: its polygon plus the signed segments of its films. */
+double CellArea(const Mesh& mesh, Index f);
+
+/** Perimeter of a face: the sum of the arc lengths of its films. */
+double CellPerimeter(const Mesh& mesh, Index f);
+
+/** Sum of the areas of the real cells. */
+double TotalCellArea(const Mesh& mesh);
+
+} // namespace foam
+
+#endif

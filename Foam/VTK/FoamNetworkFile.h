@@ -1,0 +1,39 @@
+/**
+ * @file FoamNetworkFile.h
+ * @brief Reading and writing foam networks as .vtp files (vtkXMLPolyDataWriter/Reader).
+ *
+ * Writing is atomic: the file is written under a temporary name in the same folder and renamed
+ * when complete, so a file that exists is always complete and valid. Reading checks the file and
+ * the network it holds and refuses bad files with a one-line message naming the problem.
+ */
+#ifndef FoamNetworkFile_h
+#define FoamNetworkFile_h
+
+#include "FoamMesh.h"
+#include "FoamPolyData.h"
+
+#include <vtkSmartPointer.h>
+
+#include <string>
+
+class vtkPolyData;
+
+namespace foam
+{
+
+/** Writes any poly data atomically (binary, appended, zlib-compressed). */
+bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* error);
+
+/** Reads a .vtp file; nullptr with a one-line reason on failure. */
+vtkSmartPointer<vtkPolyData> ReadPolyDataFile(const std::string& path, std::string* error);
+
+/** Writes a network (MeshToPolyData) atomically. */
+bool WriteNetworkFile(const Mesh& mesh, const std::string& path, std::string* error,
+  const PolyDataOptions& options = {});
+
+/** Reads a network: exact from our own files, rebuilt from the polygons of plain ones. */
+bool ReadNetworkFile(const std::string& path, Mesh& out, std::string* error);
+
+} // namespace foam
+
+#endif

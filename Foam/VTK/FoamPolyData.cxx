@@ -1,0 +1,843 @@
+#include "FoamPolyData.h"
+
+#include "FoamGeometry.h"
+#include "FoamText.h"
+#include "FoamValidate.h"
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCleanPolyData.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdList.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace foam
+{
+
+namespace
+{
+bool Fail(std::string* error, const std::string& msg)
+{
+  if (error)
+  {
+    *error = msg;
+  }
+  return false;
+}
+
+std::uint64_t ImageKey(std::uint64_t element, int ix, int iy)
+{
+  return (element << 16) | (static_cast<std::uint64_t>(ix + 128) & 0xff) << 8 |
+    (static_cast<std::uint64_t>(iy + 128) & 0xff);
+}
+
+template <typename A>
+vtkSmartPointer<A> NewArray(const char* name, int components, vtkIdType tuples)
+{
+  auto a = vtkSmartPointer<A>::New();
+  a->SetName(name);
+  a->SetNumberOfComponents(components);
+  a->SetNumberOfTuples(tuples);
+  return a;
+}
+} // namespace
+
+vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions& options)
+{
+  const bool periodic = m.IsPeriodic();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  std::vector<unsigned char> junctionFlag;
+  auto addPoint = [&](Vec2 p, bool junction) {
+    junctionFlag.push_back(junction ? 1 : 0);
+    return points->InsertNextPoint(p.x, p.y, 0.0);
+  };
+  std::unordered_map<std::uint64_t, vtkIdType> junctionPoint; // periodic: (junction, image)
+  std::unordered_map<std::uint64_t, vtkIdType> samplePoint;   // (film, image of its start)
+  if (!periodic)
+  {
+    for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+    {
+      addPoint(m.junctions[v].pos, true);
+    }
+  }
+  const double maxAngle = options.MaxSampleAngle > 0.0 ? options.MaxSampleAngle : Pi / 36.0;
+  auto segments = [&](double theta) {
+    if (theta == 0.0)
+    {
+      return 1;
+    }
+    return std::max(1, static_cast<int>(std::ceil(std::abs(2.0 * theta) / maxAngle - 1e-12)));
+  };
+
+  const Index nc = m.NumberOfCells();
+  vtkNew<vtkCellArray> polys;
+  auto bubbleId = NewArray<vtkTypeInt64Array>("BubbleId", 1, nc);
+  auto sides = NewArray<vtkIntArray>("Sides", 1, nc);
+  auto area = NewArray<vtkDoubleArray>("Area", 1, nc);
+  auto target = NewArray<vtkDoubleArray>("TargetArea", 1, nc);
+  auto pressure = NewArray<vtkDoubleArray>("Pressure", 1, nc);
+
+  std::vector<Index> cycle;
+  std::vector<Vec2> pos;
+  std::vector<std::array<int, 2>> image;
+  std::vector<vtkIdType> ids;
+  vtkIdType cellOut = 0;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (m.IsGhost(f))
+    {
+      continue;
+    }
+    // The cycle from its smallest half-edge, so the output does not depend on stored starts.
+    cycle.clear();
+    const Index start = m.CanonicalHalfEdge(f);
+    Index h = start;
+    do
+    {
+      cycle.push_back(h);
+      h = m.Next(h);
+    } while (h != start);
+    const std::size_t n = cycle.size();
+    pos.resize(n + 1);
+    image.assign(n + 1, { 0, 0 });
+    pos[0] = m.junctions[m.Origin(cycle[0])].pos;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      pos[k + 1] = pos[k] + m.Chord(cycle[k]);
+    }
+    if (periodic)
+    {
+      Vec2 mean{ 0.0, 0.0 };
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        mean = mean + pos[k];
+      }
+      mean = (1.0 / n) * mean;
+      const Vec2 shift{ std::floor(mean.x / m.lx) * m.lx, std::floor(mean.y / m.ly) * m.ly };
+      for (std::size_t k = 0; k <= n; ++k)
+      {
+        pos[k] = pos[k] - shift;
+        const Index v = k < n ? m.Origin(cycle[k]) : m.Origin(cycle[0]);
+        const Vec2 d = pos[k] - m.junctions[v].pos;
+        image[k] = { static_cast<int>(std::lround(d.x / m.lx)),
+          static_cast<int>(std::lround(d.y / m.ly)) };
+      }
+    }
+    ids.clear();
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const Index he = cycle[k];
+      const Index v = m.Origin(he);
+      if (periodic)
+      {
+        const std::uint64_t key = ImageKey(static_cast<std::uint64_t>(v), image[k][0], image[k][1]);
+        auto it = junctionPoint.find(key);
+        if (it == junctionPoint.end())
+        {
+          it = junctionPoint.emplace(key, addPoint(pos[k], true)).first;
+        }
+        ids.push_back(it->second);
+      }
+      else
+      {
+        ids.push_back(v);
+      }
+      const double theta = m.Bulge(he);
+      const int segs = segments(theta);
+      if (segs > 1)
+      {
+        const Index e = Mesh::FilmOf(he);
+        const bool forward = (he & 1) == 0;
+        // Samples are laid along the film's own direction (half-edge 2e), from its start.
+        const std::size_t s = forward ? k : k + 1;
+        const std::uint64_t key = ImageKey(static_cast<std::uint64_t>(e), image[s][0], image[s][1]);
+        auto it = samplePoint.find(key);
+        if (it == samplePoint.end())
+        {
+          const Vec2 a = forward ? pos[k] : pos[k + 1];
+          const Vec2 b = a + m.Chord(2 * e);
+          vtkIdType first = -1;
+          for (int i = 1; i < segs; ++i)
+          {
+            const vtkIdType id = addPoint(ArcPoint(a, b, m.bulges[e], double(i) / segs), false);
+            if (i == 1)
+            {
+              first = id;
+            }
+          }
+          it = samplePoint.emplace(key, first).first;
+        }
+        for (int i = 1; i < segs; ++i)
+        {
+          ids.push_back(forward ? it->second + (i - 1) : it->second + (segs - 1 - i));
+        }
+      }
+    }
+    polys->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+    const Cell& c = m.cells[f];
+    bubbleId->SetValue(cellOut, c.id);
+    sides->SetValue(cellOut, static_cast<int>(n));
+    area->SetValue(cellOut, CellArea(m, f));
+    target->SetValue(cellOut, c.targetArea);
+    pressure->SetValue(cellOut, c.pressure);
+    ++cellOut;
+  }
+
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->SetPoints(points);
+  pd->SetPolys(polys);
+  auto junction = NewArray<vtkUnsignedCharArray>("Junction", 1, points->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
+  {
+    junction->SetValue(i, junctionFlag[i]);
+  }
+  pd->GetPointData()->AddArray(junction);
+  pd->GetCellData()->AddArray(bubbleId);
+  pd->GetCellData()->AddArray(sides);
+  pd->GetCellData()->AddArray(area);
+  pd->GetCellData()->AddArray(target);
+  pd->GetCellData()->AddArray(pressure);
+
+  // The exact network.
+  vtkFieldData* fd = pd->GetFieldData();
+  auto version = NewArray<vtkIntArray>("FoamFormatVersion", 1, 1);
+  version->SetValue(0, PolyDataFormatVersion);
+  auto boundary = NewArray<vtkIntArray>("FoamBoundary", 1, 1);
+  boundary->SetValue(0, periodic ? 1 : 0);
+  auto period = NewArray<vtkDoubleArray>("FoamPeriod", 2, 1);
+  period->SetTypedTuple(0, std::array<double, 2>{ m.lx, m.ly }.data());
+  auto ghostPressure = NewArray<vtkDoubleArray>("FoamGhostPressure", 1, 1);
+  ghostPressure->SetValue(0, m.ghost == None ? 0.0 : m.cells[m.ghost].pressure);
+  auto nextId = NewArray<vtkTypeInt64Array>("FoamNextBubbleId", 1, 1);
+  nextId->SetValue(0, m.nextId);
+  const Index nv = m.NumberOfJunctions();
+  const Index ne = m.NumberOfFilms();
+  auto jpos = NewArray<vtkDoubleArray>("FoamJunctionPosition", 2, nv);
+  for (Index v = 0; v < nv; ++v)
+  {
+    jpos->SetTypedTuple(v, std::array<double, 2>{ m.junctions[v].pos.x, m.junctions[v].pos.y }.data());
+  }
+  auto fj = NewArray<vtkIntArray>("FoamFilmJunctions", 2, ne);
+  auto fc = NewArray<vtkIntArray>("FoamFilmCells", 2, ne);
+  auto fo = NewArray<vtkIntArray>("FoamFilmOffset", 2, ne);
+  auto fb = NewArray<vtkDoubleArray>("FoamFilmBulge", 1, ne);
+  for (Index e = 0; e < ne; ++e)
+  {
+    const HalfEdge& a = m.halfEdges[2 * e];
+    const HalfEdge& b = m.halfEdges[2 * e + 1];
+    fj->SetTypedTuple(e, std::array<int, 2>{ a.origin, b.origin }.data());
+    fc->SetTypedTuple(e, std::array<int, 2>{ a.face, b.face }.data());
+    fo->SetTypedTuple(e, std::array<int, 2>{ a.ox, a.oy }.data());
+    fb->SetValue(e, m.bulges[e]);
+  }
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{ version, boundary, period,
+         ghostPressure, nextId, jpos, fj, fc, fo, fb })
+  {
+    fd->AddArray(a);
+  }
+  return pd;
+}
+
+bool HasFoamNetwork(vtkPolyData* data)
+{
+  return data && data->GetFieldData() && data->GetFieldData()->GetAbstractArray("FoamFormatVersion");
+}
+
+namespace
+{
+/** A field or attribute array of the given type, components and tuples, or an error. */
+template <typename A>
+A* GetArray(vtkFieldData* fd, const char* name, int components, vtkIdType tuples,
+  std::string* error)
+{
+  vtkAbstractArray* raw = fd ? fd->GetAbstractArray(name) : nullptr;
+  if (!raw)
+  {
+    Fail(error, Cat("the file has no array ", name));
+    return nullptr;
+  }
+  A* a = A::SafeDownCast(raw);
+  if (!a)
+  {
+    Fail(error, Cat("array ", name, " has the wrong type (", raw->GetClassName(), ")"));
+    return nullptr;
+  }
+  if (a->GetNumberOfComponents() != components)
+  {
+    Fail(error, Cat("array ", name, " has ", a->GetNumberOfComponents(),
+      " components (expected ", components, ")"));
+    return nullptr;
+  }
+  if (tuples >= 0 && a->GetNumberOfTuples() != tuples)
+  {
+    Fail(error, Cat("array ", name, " has ", a->GetNumberOfTuples(), " values (expected ", tuples,
+      ")"));
+    return nullptr;
+  }
+  return a;
+}
+
+/** Any numeric array read as doubles, with finiteness checked. */
+vtkDataArray* GetNumbers(vtkFieldData* fd, const char* name, int components, vtkIdType tuples,
+  std::string* error)
+{
+  vtkDataArray* a = GetArray<vtkDataArray>(fd, name, components, tuples, error);
+  if (!a)
+  {
+    return nullptr;
+  }
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < components; ++c)
+    {
+      if (!std::isfinite(a->GetComponent(i, c)))
+      {
+        Fail(error, Cat("array ", name, " has a non-finite value at index ", i));
+        return nullptr;
+      }
+    }
+  }
+  return a;
+}
+
+bool IntegerValued(vtkDataArray* a, const char* name, std::string* error)
+{
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+  {
+    for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+    {
+      const double v = a->GetComponent(i, c);
+      if (v != std::floor(v) || std::abs(v) > 2e9)
+      {
+        return Fail(error, Cat("array ", name, " has a non-integer value at index ", i));
+      }
+    }
+  }
+  return true;
+}
+
+bool ExactPolyDataToMesh(vtkPolyData* pd, Mesh& out, std::string* error)
+{
+  vtkFieldData* fd = pd->GetFieldData();
+  vtkDataArray* version = GetNumbers(fd, "FoamFormatVersion", 1, 1, error);
+  if (!version)
+  {
+    return false;
+  }
+  if (version->GetComponent(0, 0) != PolyDataFormatVersion)
+  {
+    return Fail(error, Cat("unsupported FoamFormatVersion ", version->GetComponent(0, 0),
+      " (this program reads version ", PolyDataFormatVersion, ")"));
+  }
+  vtkDataArray* boundary = GetNumbers(fd, "FoamBoundary", 1, 1, error);
+  vtkDataArray* period = boundary ? GetNumbers(fd, "FoamPeriod", 2, 1, error) : nullptr;
+  vtkDataArray* ghostP = period ? GetNumbers(fd, "FoamGhostPressure", 1, 1, error) : nullptr;
+  vtkDataArray* nextId = ghostP ? GetNumbers(fd, "FoamNextBubbleId", 1, 1, error) : nullptr;
+  vtkDataArray* jpos = nextId ? GetNumbers(fd, "FoamJunctionPosition", 2, -1, error) : nullptr;
+  vtkDataArray* fj = jpos ? GetNumbers(fd, "FoamFilmJunctions", 2, -1, error) : nullptr;
+  if (!fj)
+  {
+    return false;
+  }
+  const vtkIdType ne = fj->GetNumberOfTuples();
+  vtkDataArray* fc = GetNumbers(fd, "FoamFilmCells", 2, ne, error);
+  vtkDataArray* fo = fc ? GetNumbers(fd, "FoamFilmOffset", 2, ne, error) : nullptr;
+  vtkDataArray* fb = fo ? GetNumbers(fd, "FoamFilmBulge", 1, ne, error) : nullptr;
+  if (!fb)
+  {
+    return false;
+  }
+  const int b = static_cast<int>(boundary->GetComponent(0, 0));
+  if (boundary->GetComponent(0, 0) != 0.0 && boundary->GetComponent(0, 0) != 1.0)
+  {
+    return Fail(error, Cat("FoamBoundary must be 0 (free) or 1 (periodic), not ",
+      boundary->GetComponent(0, 0)));
+  }
+  if (!IntegerValued(fj, "FoamFilmJunctions", error) || !IntegerValued(fc, "FoamFilmCells", error) ||
+    !IntegerValued(fo, "FoamFilmOffset", error) || !IntegerValued(nextId, "FoamNextBubbleId", error))
+  {
+    return false;
+  }
+  const vtkIdType nc = pd->GetNumberOfPolys();
+  if (pd->GetNumberOfCells() != nc)
+  {
+    return Fail(error, Cat("the file has ", pd->GetNumberOfCells() - nc,
+      " cells that are not polygons"));
+  }
+  vtkCellData* cd = pd->GetCellData();
+  vtkDataArray* ids = GetNumbers(cd, "BubbleId", 1, nc, error);
+  vtkDataArray* pressure = ids ? GetNumbers(cd, "Pressure", 1, nc, error) : nullptr;
+  vtkDataArray* target = pressure ? GetNumbers(cd, "TargetArea", 1, nc, error) : nullptr;
+  if (!target || !IntegerValued(ids, "BubbleId", error))
+  {
+    return false;
+  }
+  vtkDataArray* junctionFlag = GetNumbers(pd->GetPointData(), "Junction", 1,
+    pd->GetNumberOfPoints(), error);
+  if (!junctionFlag)
+  {
+    return false;
+  }
+
+  Mesh m;
+  m.boundary = b == 1 ? Boundary::Periodic : Boundary::Free;
+  m.lx = period->GetComponent(0, 0);
+  m.ly = period->GetComponent(0, 1);
+  m.nextId = static_cast<std::int64_t>(nextId->GetComponent(0, 0));
+  const vtkIdType nv = jpos->GetNumberOfTuples();
+  const vtkIdType nfaces = nc + (m.boundary == Boundary::Free ? 1 : 0);
+  if (2 * ne != 3 * nv)
+  {
+    return Fail(error, Cat("the file has ", nv, " junctions and ", ne,
+      " films: not a trivalent network (2E = 3V fails)"));
+  }
+  m.junctions.resize(nv);
+  for (vtkIdType v = 0; v < nv; ++v)
+  {
+    m.junctions[v].pos = { jpos->GetComponent(v, 0), jpos->GetComponent(v, 1) };
+  }
+  m.halfEdges.resize(2 * ne);
+  m.bulges.resize(ne);
+  for (vtkIdType e = 0; e < ne; ++e)
+  {
+    for (int s = 0; s < 2; ++s)
+    {
+      const double o = fj->GetComponent(e, s);
+      const double f = fc->GetComponent(e, s);
+      if (o < 0 || o >= nv)
+      {
+        return Fail(error, Cat("film ", e, " refers to junction ", o, ", which does not exist"));
+      }
+      if (f < 0 || f >= nfaces)
+      {
+        return Fail(error, Cat("film ", e, " refers to cell ", f, ", which does not exist"));
+      }
+      HalfEdge& h = m.halfEdges[2 * e + s];
+      h.origin = static_cast<Index>(o);
+      h.face = static_cast<Index>(f);
+      const int sign = s == 0 ? 1 : -1;
+      h.ox = sign * static_cast<int>(fo->GetComponent(e, 0));
+      h.oy = sign * static_cast<int>(fo->GetComponent(e, 1));
+    }
+    m.bulges[e] = fb->GetComponent(e, 0);
+  }
+  m.cells.resize(nfaces);
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    m.cells[c].id = static_cast<std::int64_t>(ids->GetComponent(c, 0));
+    m.cells[c].pressure = pressure->GetComponent(c, 0);
+    m.cells[c].targetArea = target->GetComponent(c, 0);
+  }
+  if (m.boundary == Boundary::Free)
+  {
+    m.ghost = static_cast<Index>(nc);
+    m.cells[nc].pressure = ghostP->GetComponent(0, 0);
+    m.cells[nc].targetArea = 0.0;
+    m.cells[nc].id = -1;
+  }
+  // Links: next(h) is the half-edge of the same cell that leaves the end of h.
+  std::vector<std::array<Index, 3>> outgoing(nv, { None, None, None });
+  std::vector<int> degree(nv, 0);
+  for (Index h = 0; h < 2 * ne; ++h)
+  {
+    const Index v = m.halfEdges[h].origin;
+    if (degree[v] >= 3)
+    {
+      return Fail(error, Cat("junction ", v, " joins more than 3 films: not trivalent"));
+    }
+    outgoing[v][degree[v]++] = h;
+  }
+  for (Index v = 0; v < nv; ++v)
+  {
+    if (degree[v] != 3)
+    {
+      return Fail(error, Cat("junction ", v, " joins ", degree[v], " films: not trivalent"));
+    }
+  }
+  for (Index h = 0; h < 2 * ne; ++h)
+  {
+    const Index end = m.halfEdges[Mesh::Twin(h)].origin;
+    Index next = None;
+    for (Index c : outgoing[end])
+    {
+      if (m.halfEdges[c].face == m.halfEdges[h].face)
+      {
+        if (next != None)
+        {
+          return Fail(error, Cat("cell ", m.halfEdges[h].face, " passes junction ", end,
+            " twice: it touches itself"));
+        }
+        next = c;
+      }
+    }
+    if (next == None)
+    {
+      return Fail(error, Cat("film ", h / 2, ": its cell ", m.halfEdges[h].face,
+        " does not continue at junction ", end));
+    }
+    m.halfEdges[h].next = next;
+    m.halfEdges[next].prev = h;
+  }
+  for (Index h = 0; h < 2 * ne; ++h)
+  {
+    Cell& c = m.cells[m.halfEdges[h].face];
+    if (c.halfEdge == None)
+    {
+      c.halfEdge = h;
+    }
+    if (m.junctions[m.halfEdges[h].origin].halfEdge == None)
+    {
+      m.junctions[m.halfEdges[h].origin].halfEdge = h;
+    }
+  }
+  for (vtkIdType f = 0; f < nfaces; ++f)
+  {
+    if (m.cells[f].halfEdge == None)
+    {
+      return Fail(error, Cat("cell ", f, " has no films"));
+    }
+  }
+  const ValidationReport report = Validate(m);
+  if (!report.Ok())
+  {
+    return Fail(error, "the network in the file is invalid: " + report.Summary());
+  }
+  // The polygons must show this network: as many junction points as sides, at its junctions.
+  vtkCellArray* polys = pd->GetPolys();
+  vtkNew<vtkIdList> pts;
+  const double scale = std::max({ 1.0, m.lx, m.ly });
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    polys->GetCellAtId(c, pts);
+    std::vector<Vec2> corners;
+    for (vtkIdType k = 0; k < pts->GetNumberOfIds(); ++k)
+    {
+      const vtkIdType p = pts->GetId(k);
+      if (p < 0 || p >= pd->GetNumberOfPoints())
+      {
+        return Fail(error, Cat("polygon ", c, " refers to point ", p, ", which does not exist"));
+      }
+      if (junctionFlag->GetComponent(p, 0) != 0.0)
+      {
+        double x[3];
+        pd->GetPoint(p, x);
+        corners.push_back({ x[0], x[1] });
+      }
+    }
+    const std::vector<Vec2> expected = FacePolygon(m, static_cast<Index>(c));
+    if (corners.size() != expected.size())
+    {
+      return Fail(error, Cat("polygon ", c, " has ", corners.size(),
+        " junction points but the stored network gives its cell ", expected.size(),
+        " sides (the file was edited?)"));
+    }
+    // Same cyclic sequence up to a rotation and a lattice shift.
+    bool matched = false;
+    for (std::size_t r = 0; r < corners.size() && !matched; ++r)
+    {
+      const Vec2 shift = corners[r] - expected[0];
+      if (m.IsPeriodic())
+      {
+        const double sx = std::round(shift.x / m.lx) * m.lx, sy = std::round(shift.y / m.ly) * m.ly;
+        if (std::abs(shift.x - sx) > 1e-9 * scale || std::abs(shift.y - sy) > 1e-9 * scale)
+        {
+          continue;
+        }
+      }
+      else if (std::abs(shift.x) > 1e-9 * scale || std::abs(shift.y) > 1e-9 * scale)
+      {
+        continue;
+      }
+      matched = true;
+      for (std::size_t k = 0; k < corners.size() && matched; ++k)
+      {
+        const Vec2 d = corners[(r + k) % corners.size()] - expected[k] - shift;
+        matched = std::abs(d.x) <= 1e-9 * scale && std::abs(d.y) <= 1e-9 * scale;
+      }
+    }
+    if (!matched)
+    {
+      return Fail(error, Cat("polygon ", c,
+        " does not match the network stored in the file's field data (the file was edited?)"));
+    }
+  }
+  out = std::move(m);
+  return true;
+}
+} // namespace
+
+bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, std::string* error)
+{
+  if (!input || input->GetNumberOfPolys() == 0)
+  {
+    return Fail(error, "the input has no polygons");
+  }
+  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    input->GetPoint(i, x);
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+    {
+      return Fail(error, Cat("point ", i, " has a non-finite coordinate"));
+    }
+  }
+  double bounds[6];
+  input->GetBounds(bounds);
+  if (bounds[5] - bounds[4] > 1e-9 * std::max(bounds[1] - bounds[0], bounds[3] - bounds[2]))
+  {
+    return Fail(error, "the polygons are not in the z = 0 plane (a 2D network is expected)");
+  }
+  // Merge coincident points (tessellations often repeat the shared corners per tile).
+  const double diag = std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2]);
+  vtkNew<vtkPolyData> polysOnly;
+  polysOnly->SetPoints(input->GetPoints());
+  polysOnly->SetPolys(input->GetPolys());
+  if (vtkDataArray* j = input->GetPointData()->GetArray("Junction"))
+  {
+    if (j->GetNumberOfTuples() != input->GetNumberOfPoints() || j->GetNumberOfComponents() != 1)
+    {
+      return Fail(error, "point array Junction does not have one value per point");
+    }
+    polysOnly->GetPointData()->AddArray(j);
+  }
+  vtkNew<vtkCleanPolyData> clean;
+  clean->SetInputData(polysOnly);
+  clean->PointMergingOn();
+  clean->ToleranceIsAbsoluteOn();
+  clean->SetAbsoluteTolerance(1e-12 * diag);
+  clean->ConvertPolysToLinesOff();
+  clean->ConvertLinesToPointsOff();
+  clean->ConvertStripsToPolysOff();
+  clean->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+  clean->Update();
+  vtkPolyData* pd = clean->GetOutput();
+  const vtkIdType np = pd->GetNumberOfPoints();
+  const vtkIdType nc = pd->GetNumberOfPolys();
+  if (nc != input->GetNumberOfPolys())
+  {
+    return Fail(error, Cat(input->GetNumberOfPolys() - nc,
+      " polygon(s) are degenerate (fewer than three distinct points)"));
+  }
+  auto where = [&](vtkIdType p) {
+    double x[3];
+    pd->GetPoint(p, x);
+    return Cat("point ", p, " at (", x[0], ", ", x[1], ")");
+  };
+  // Polygons, counter-clockwise.
+  std::vector<std::vector<vtkIdType>> poly(nc);
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    pd->GetPolys()->GetCellAtId(c, ids);
+    auto& p = poly[c];
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      const vtkIdType id = ids->GetId(k);
+      if (p.empty() || p.back() != id)
+      {
+        p.push_back(id);
+      }
+    }
+    while (p.size() > 1 && p.front() == p.back())
+    {
+      p.pop_back();
+    }
+    if (p.size() < 3)
+    {
+      return Fail(error, Cat("polygon ", c, " has fewer than three distinct points"));
+    }
+    std::unordered_set<vtkIdType> distinct(p.begin(), p.end());
+    if (distinct.size() != p.size())
+    {
+      return Fail(error, Cat("polygon ", c, " passes through ", where(p[0]),
+        " or another point twice (it touches itself)"));
+    }
+    std::vector<Vec2> xy;
+    for (vtkIdType id : p)
+    {
+      double x[3];
+      pd->GetPoint(id, x);
+      xy.push_back({ x[0], x[1] });
+    }
+    const double a = PolygonArea(xy);
+    if (!(std::abs(a) > 0.0))
+    {
+      return Fail(error, Cat("polygon ", c, " has zero area"));
+    }
+    if (a < 0.0)
+    {
+      std::reverse(p.begin(), p.end());
+    }
+  }
+  // Directed edges: each used once; each undirected edge by at most two polygons.
+  std::unordered_map<std::uint64_t, vtkIdType> directed;
+  const auto key = [&](vtkIdType a, vtkIdType b) {
+    return static_cast<std::uint64_t>(a) * static_cast<std::uint64_t>(np) +
+      static_cast<std::uint64_t>(b);
+  };
+  std::vector<std::vector<vtkIdType>> neighbours(np);
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    const auto& p = poly[c];
+    for (std::size_t k = 0; k < p.size(); ++k)
+    {
+      const vtkIdType a = p[k], b = p[(k + 1) % p.size()];
+      auto ins = directed.emplace(key(a, b), c);
+      if (!ins.second)
+      {
+        return Fail(error, Cat("polygons ", ins.first->second, " and ", c,
+          " overlap along the edge from ", where(a), " to point ", b));
+      }
+      if (directed.find(key(b, a)) == directed.end())
+      {
+        neighbours[a].push_back(b);
+        neighbours[b].push_back(a);
+      }
+    }
+  }
+  // Junctions: three films; two-valent points are merged away.
+  vtkDataArray* flag = pd->GetPointData()->GetArray("Junction");
+  std::vector<Index> junctionIndex(np, None);
+  MeshBuilder builder(Boundary::Free);
+  for (vtkIdType p = 0; p < np; ++p)
+  {
+    const std::size_t deg = neighbours[p].size();
+    if (deg == 0)
+    {
+      continue; // not used by any polygon
+    }
+    const bool marked = flag ? flag->GetComponent(p, 0) != 0.0 : deg == 3;
+    if (deg > 3 || deg < 2)
+    {
+      return Fail(error, Cat(where(p), " joins ", deg,
+        " edges: not a trivalent network (every junction joins exactly three films)"));
+    }
+    if (marked != (deg == 3))
+    {
+      return Fail(error, Cat(where(p), " joins ", deg, " edges but is ",
+        marked ? "" : "not ", "marked as a junction"));
+    }
+    if (deg == 3)
+    {
+      double x[3];
+      pd->GetPoint(p, x);
+      junctionIndex[p] = builder.AddJunction({ x[0], x[1] });
+    }
+  }
+  // Films: the runs of edges between junctions along each polygon.
+  std::unordered_map<std::uint64_t, Index> expectTwin; // first edge of the reverse run -> film
+  std::vector<Index> cycle;
+  std::vector<Vec2> run;
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    const auto& p = poly[c];
+    const std::size_t n = p.size();
+    std::size_t first = n;
+    std::size_t count = 0;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      if (junctionIndex[p[k]] != None)
+      {
+        first = first == n ? k : first;
+        ++count;
+      }
+    }
+    if (count < 2)
+    {
+      return Fail(error, Cat("polygon ", c, " has ", count,
+        " junction(s): a cell must meet its neighbours at two or more junctions"));
+    }
+    cycle.clear();
+    std::size_t k = first;
+    do
+    {
+      std::size_t m = (k + 1) % n;
+      run.clear();
+      double x[3];
+      pd->GetPoint(p[k], x);
+      run.push_back({ x[0], x[1] });
+      while (junctionIndex[p[m]] == None)
+      {
+        pd->GetPoint(p[m], x);
+        run.push_back({ x[0], x[1] });
+        m = (m + 1) % n;
+      }
+      pd->GetPoint(p[m], x);
+      run.push_back({ x[0], x[1] });
+      const vtkIdType before = p[(m + n - 1) % n];
+      auto it = expectTwin.find(key(p[k], p[(k + 1) % n]));
+      if (it != expectTwin.end())
+      {
+        cycle.push_back(2 * it->second + 1);
+        expectTwin.erase(it);
+      }
+      else
+      {
+        const Vec2 chord = run.back() - run.front();
+        const double L = std::hypot(chord.x, chord.y);
+        double bulge = 0.0;
+        if (run.size() > 2)
+        {
+          const double s = PolygonArea(run);
+          if (std::abs(s) > 1e-12 * L * L)
+          {
+            bulge = BulgeForSegmentArea(s, L);
+          }
+        }
+        const Index film = builder.AddFilm(junctionIndex[p[k]], junctionIndex[p[m]], 0, 0, bulge);
+        cycle.push_back(2 * film);
+        expectTwin.emplace(key(p[m], before), film);
+      }
+      k = m;
+    } while (k != first);
+    builder.AddCell(cycle, 1.0, ghostPressure, static_cast<std::int64_t>(c));
+  }
+  builder.SetGhostPressure(ghostPressure);
+  Mesh m;
+  std::string why;
+  if (!builder.Build(m, &why))
+  {
+    return Fail(error, "not a cellular network: " + why);
+  }
+  for (Index f = 0; f < m.NumberOfCells(); ++f)
+  {
+    const double a = CellArea(m, f);
+    if (!(a > 0.0))
+    {
+      return Fail(error, Cat("polygon ", f, " gives a cell of non-positive area ", a));
+    }
+    m.cells[f].targetArea = a;
+  }
+  out = std::move(m);
+  return true;
+}
+
+bool PolyDataToMesh(vtkPolyData* data, Mesh& out, std::string* error)
+{
+  if (!data)
+  {
+    return Fail(error, "no input");
+  }
+  if (HasFoamNetwork(data))
+  {
+    return ExactPolyDataToMesh(data, out, error);
+  }
+  return PlainPolyDataToMesh(data, 1.0, out, error);
+}
+
+} // namespace foam

@@ -1,0 +1,64 @@
+/**
+ * @file FoamPolyData.h
+ * @brief A foam network as a vtkPolyData, and back.
+ *
+ * Output (what ParaView shows): one polygon per real cell, counter-clockwise, with double
+ * precision points shared between neighbouring cells; curved films are sampled by points along
+ * their arcs (adaptively, at most MaxSampleAngle of turning between two points), shared by the two
+ * cells they separate. Periodic cells that cross the rectangle's edge are drawn unwrapped, whole,
+ * each placed so that the mean of its junctions lies inside the rectangle.
+ *  - cell data: BubbleId, Sides, Area, TargetArea, Pressure
+ *  - point data: Junction (1 at a junction, 0 at a point that samples a curved film)
+ *  - field data, the exact network (so that reading back gives an identical network):
+ *    FoamFormatVersion, FoamBoundary (0 free, 1 periodic), FoamPeriod, FoamGhostPressure,
+ *    FoamNextBubbleId, FoamJunctionPosition (V x 2), FoamFilmJunctions (E x 2: start and end
+ *    junction of each film), FoamFilmCells (E x 2: cell on the left of the film and of its
+ *    reverse; the ghost is cell number NumberOfCells), FoamFilmOffset (E x 2: lattice offset of
+ *    the film's end), FoamFilmBulge (E: the bulge theta of FoamMesh.h).
+ *
+ * Input: a vtkPolyData with these field arrays is rebuilt exactly, after checking every array.
+ * A plain polygon network without them (a Voronoi tessellation from another program, a segmented
+ * photograph) is rebuilt from its shared edges: coincident points are merged, points where two
+ * films meet are merged away (each run of edges between two junctions becoming one film, a
+ * circular arc that keeps the area between the run and its chord), the outside becomes the ghost,
+ * and anything that is not a trivalent cellular network is refused, saying where.
+ */
+#ifndef FoamPolyData_h
+#define FoamPolyData_h
+
+#include "FoamMesh.h"
+
+#include <vtkSmartPointer.h>
+
+#include <string>
+
+class vtkPolyData;
+
+namespace foam
+{
+
+constexpr int PolyDataFormatVersion = 1;
+
+struct PolyDataOptions
+{
+  double MaxSampleAngle = 3.14159265358979323846 / 36.0; ///< turning between samples (5 degrees)
+};
+
+/** The network as a polygon mesh with its arrays (see the file comment). */
+vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& mesh, const PolyDataOptions& options = {});
+
+/** True when the poly data carries the exact network (the Foam* field arrays). */
+bool HasFoamNetwork(vtkPolyData* data);
+
+/**
+ * Rebuilds a network: exactly from the Foam* field arrays if present, otherwise from the plain
+ * polygons. Returns false with a one-line reason naming the problem.
+ */
+bool PolyDataToMesh(vtkPolyData* data, Mesh& out, std::string* error);
+
+/** Rebuilds a network from plain polygons only (ignores any Foam* field arrays). */
+bool PlainPolyDataToMesh(vtkPolyData* data, double ghostPressure, Mesh& out, std::string* error);
+
+} // namespace foam
+
+#endif

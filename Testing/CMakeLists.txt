@@ -1,0 +1,38 @@
+include(GoogleTest)
+
+set(FOAMVTK_DATA_DIR ${PROJECT_SOURCE_DIR}/Data)
+
+add_executable(FoamCoreTests
+  Cxx/TestFoamMesh.cxx
+  Cxx/TestFoamGeometry.cxx
+  Cxx/TestFoamGenerators.cxx)
+target_link_libraries(FoamCoreTests PRIVATE FoamVTK::Core GTest::gtest_main foamvtk_warnings)
+gtest_discover_tests(FoamCoreTests DISCOVERY_TIMEOUT 60)
+
+add_executable(FoamVTKTests
+  Cxx/TestFoamPolyData.cxx)
+target_link_libraries(FoamVTKTests PRIVATE FoamVTK::VTK FoamVTK::Core GTest::gtest_main
+  VTK::IOXML VTK::FiltersCore foamvtk_warnings)
+target_compile_definitions(FoamVTKTests PRIVATE
+  FOAMVTK_DATA_DIR="${FOAMVTK_DATA_DIR}")
+vtk_module_autoinit(TARGETS FoamVTKTests MODULES VTK::IOXML VTK::CommonDataModel)
+gtest_discover_tests(FoamVTKTests DISCOVERY_TIMEOUT 60)
+
+if(FOAMVTK_BUILD_APPS)
+  add_executable(FoamAppTests Cxx/TestFoamApp.cxx)
+  target_link_libraries(FoamAppTests PRIVATE FoamVTK::VTK FoamVTK::Core GTest::gtest_main
+    foamvtk_warnings)
+  target_compile_definitions(FoamAppTests PRIVATE
+    FOAM_EXECUTABLE="$<TARGET_FILE:foam>" FOAMVTK_DATA_DIR="${FOAMVTK_DATA_DIR}")
+  add_dependencies(FoamAppTests foam)
+  gtest_discover_tests(FoamAppTests DISCOVERY_TIMEOUT 60)
+endif()
+
+# Another project can find_package(FoamVTK) from an installed tree.
+add_test(NAME FoamVTK.InstallAndFindPackage
+  COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/Consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/Consumer/RunConsumer.cmake)
+set_tests_properties(FoamVTK.InstallAndFindPackage PROPERTIES TIMEOUT 600)
