@@ -373,34 +373,50 @@ namespace
 {
 bool RandomFreeVoronoi(const GeneratorOptions& o, Mesh& out, std::string* error)
 {
+  // Poisson sites of unit density in a periodic square (Lloyd-relaxed there when asked, so that
+  // the cluster's surroundings are as ordered as its inside); the n sites nearest the centre are
+  // the cells, the sites in a ring of width W around them shape the boundary cells.
   const std::size_t n = static_cast<std::size_t>(o.cells);
+  const double W = 3.0;
   const double R = std::sqrt(static_cast<double>(n) / Pi);
-  const double W = 3.0; // width of the ring of outside sites, in mean spacings
-  const std::size_t m =
-    static_cast<std::size_t>(std::lround(Pi * ((R + W) * (R + W) - R * R)));
+  const double S = 2.0 * (R + W + 2.0);
+  const std::size_t total = static_cast<std::size_t>(std::ceil(S * S));
   Random rng(o.seed);
   std::string why;
   for (int attempt = 0; attempt < MaxAttempts; ++attempt)
   {
-    std::vector<Vec2> sites(n + m);
-    for (std::size_t i = 0; i < n; ++i)
+    std::vector<Vec2> sites(total);
+    for (auto& s : sites)
     {
-      const double r = R * std::sqrt(rng.Uniform());
-      const double t = 2.0 * Pi * rng.Uniform();
-      sites[i] = { r * std::cos(t), r * std::sin(t) };
-    }
-    for (std::size_t i = n; i < n + m; ++i)
-    {
-      const double r = std::sqrt(R * R + rng.Uniform() * ((R + W) * (R + W) - R * R));
-      const double t = 2.0 * Pi * rng.Uniform();
-      sites[i] = { r * std::cos(t), r * std::sin(t) };
+      s.x = S * rng.Uniform();
+      s.y = S * rng.Uniform();
     }
     bool ok = true;
     for (int k = 0; k < o.lloyd && ok; ++k)
     {
-      ok = FreeLloydStep(sites, n, &why);
+      ok = PeriodicLloydStep(sites, S, &why);
     }
-    if (ok && FreeVoronoiCluster(sites, n, o.ghostPressure, out, &why))
+    if (!ok)
+    {
+      continue;
+    }
+    std::vector<std::pair<double, std::size_t>> byDistance(total);
+    for (std::size_t i = 0; i < total; ++i)
+    {
+      byDistance[i] = { std::hypot(sites[i].x - S / 2, sites[i].y - S / 2), i };
+    }
+    std::sort(byDistance.begin(), byDistance.end());
+    const double rn = byDistance[n - 1].first;
+    std::vector<Vec2> chosen;
+    for (const auto& [d, i] : byDistance)
+    {
+      if (chosen.size() >= n && d > rn + W)
+      {
+        break;
+      }
+      chosen.push_back(sites[i] - Vec2{ S / 2, S / 2 });
+    }
+    if (FreeVoronoiCluster(chosen, n, o.ghostPressure, out, &why))
     {
       return true;
     }
@@ -423,26 +439,19 @@ bool RandomPeriodicVoronoi(const GeneratorOptions& o, Mesh& out, std::string* er
       s.x = L * rng.Uniform();
       s.y = L * rng.Uniform();
     }
-    PeriodicStatus st = PeriodicStatus::Ok;
-    for (int k = 0; k < o.lloyd && st == PeriodicStatus::Ok; ++k)
+    bool ok = true;
+    for (int k = 0; k < o.lloyd && ok; ++k)
     {
-      st = PeriodicLloydStep(sites, L, &why);
+      ok = PeriodicLloydStep(sites, L, &why);
     }
-    if (st == PeriodicStatus::Ok)
-    {
-      st = PeriodicVoronoi(sites, L, out, &why);
-    }
-    if (st == PeriodicStatus::Ok)
+    // Small networks can come out invalid (a cell bordering itself): draw again.
+    if (ok && PeriodicVoronoi(sites, L, out, &why))
     {
       return true;
     }
-    if (st == PeriodicStatus::Invalid && n > 64)
-    {
-      break; // not a matter of too few sites
-    }
   }
   return Fail(error, Cat("could not draw a valid periodic Voronoi network of ", n, " cells in ",
-    MaxAttempts, " attempts (", why, "); small periodic networks need more cells"));
+    MaxAttempts, " attempts (last: ", why, ")"));
 }
 
 bool FreeHoneycombPatch(const GeneratorOptions& o, Mesh& out, std::string* error)

@@ -117,6 +117,16 @@ Vec2 ArcPoint(Vec2 a, Vec2 b, double theta, double t)
   return a + along * et + side * er;
 }
 
+Vec2 StartTangent(const Mesh& m, Index h)
+{
+  const Vec2 c = m.Chord(h);
+  const double L = std::hypot(c.x, c.y);
+  const Vec2 u = (1.0 / L) * c;
+  const double theta = m.Bulge(h);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  return { u.x * ct + u.y * st, -u.x * st + u.y * ct };
+}
+
 double PolygonArea(const std::vector<Vec2>& p)
 {
   double s = 0.0;

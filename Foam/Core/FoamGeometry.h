@@ -32,6 +32,9 @@ double ArcLength(double theta, double chordLength);
 /** Point at arc-length fraction t in [0,1] on the arc from a to b with bulge theta. */
 Vec2 ArcPoint(Vec2 a, Vec2 b, double theta, double t);
 
+/** Unit tangent of the arc of half-edge h where it leaves its origin (the chord turned by -theta). */
+Vec2 StartTangent(const Mesh& mesh, Index h);
+
 /** Signed (shoelace) area of a closed polygon. */
 double PolygonArea(const std::vector<Vec2>& points);
 

@@ -327,69 +327,115 @@ bool FreeVoronoiCluster(const std::vector<Vec2>& sites, std::size_t numInside,
   return BuildFromCycles(Boundary::Free, 0.0, 0.0, junctions, cycles, ghostPressure, out, error);
 }
 
-bool FreeLloydStep(std::vector<Vec2>& sites, std::size_t numInside, std::string* error)
-{
-  if (!FiniteSites(sites, error))
-  {
-    return false;
-  }
-  DT dt;
-  BuildFree(sites, dt);
-  std::vector<DT::Vertex_handle> vh;
-  if (!SiteHandles(dt, sites.size(), vh, error))
-  {
-    return false;
-  }
-  std::vector<Vec2> next(sites.begin(), sites.begin() + static_cast<std::ptrdiff_t>(numInside));
-  std::vector<Vec2> poly;
-  for (std::size_t i = 0; i < numInside; ++i)
-  {
-    poly.clear();
-    const DT::Vertex_handle v = vh[i];
-    DT::Face_handle f0 = v->face();
-    DT::Face_handle f = f0;
-    do
-    {
-      if (dt.is_infinite(f))
-      {
-        return Fail(error, Cat("site ", i, " of the cluster lies on the convex hull of the sites"));
-      }
-      poly.push_back(FreeCircumcentre(f, sites) - sites[i]);
-      f = f->neighbor(Ccw(f->index(v)));
-    } while (f != f0);
-    double a = 0.0, cx = 0.0, cy = 0.0;
-    for (std::size_t k = 0; k < poly.size(); ++k)
-    {
-      const Vec2 p = poly[k], q = poly[(k + 1) % poly.size()];
-      const double c = Cross(p, q);
-      a += c;
-      cx += (p.x + q.x) * c;
-      cy += (p.y + q.y) * c;
-    }
-    next[i] = sites[i] + Vec2{ cx / (3.0 * a), cy / (3.0 * a) };
-  }
-  std::copy(next.begin(), next.end(), sites.begin());
-  return true;
-}
-
 namespace
 {
-/** A periodic triangulation in the 1-sheeted covering, or a status why not. */
-PeriodicStatus BuildPeriodic(const std::vector<Vec2>& sites, double L, PDT& pdt,
-  std::vector<PDT::Vertex_handle>& vh, std::string* error)
+/** One face around a site, in the frame where that site sits at offset (0,0). */
+struct RingFace
 {
-  if (!FiniteSites(sites, error))
+  std::array<Index, 3> site; ///< counter-clockwise
+  std::array<int, 3> ox, oy; ///< lattice offsets of the three sites
+  int self;                  ///< which of the three is the centre site
+};
+
+int Clamp2(int o)
+{
+  return std::max(-2, std::min(2, o));
+}
+
+/** 128-bit identity of a periodic face: its sites sorted, offsets relative to the first. */
+struct FaceId
+{
+  std::uint64_t hi, lo;
+  bool operator==(const FaceId& o) const { return hi == o.hi && lo == o.lo; }
+  bool operator<(const FaceId& o) const { return hi < o.hi || (hi == o.hi && lo < o.lo); }
+};
+struct FaceIdHash
+{
+  std::size_t operator()(const FaceId& k) const
   {
-    return PeriodicStatus::Invalid;
+    return std::hash<std::uint64_t>()(k.hi * 0x9e3779b97f4a7c15ull ^ k.lo);
   }
-  for (std::size_t i = 0; i < sites.size(); ++i)
+};
+
+/** The face sorted by (site, offset), with the offsets made relative to the first vertex. */
+struct SortedFace
+{
+  std::array<int, 3> order; ///< indices into RingFace, sorted
+  FaceId id;
+};
+
+SortedFace Sort(const RingFace& f)
+{
+  SortedFace out;
+  out.order = { 0, 1, 2 };
+  std::sort(out.order.begin(), out.order.end(), [&](int a, int b) {
+    return std::tie(f.site[a], f.ox[a], f.oy[a]) < std::tie(f.site[b], f.ox[b], f.oy[b]);
+  });
+  const int a = out.order[0], b = out.order[1], c = out.order[2];
+  auto code = [](int o) { return static_cast<std::uint64_t>(Clamp2(o) + 2); };
+  out.id.hi = static_cast<std::uint64_t>(f.site[a]) << 32 | static_cast<std::uint64_t>(f.site[b]);
+  out.id.lo = static_cast<std::uint64_t>(f.site[c]) << 32 | code(f.ox[b] - f.ox[a]) << 9 |
+    code(f.oy[b] - f.oy[a]) << 6 | code(f.ox[c] - f.ox[a]) << 3 | code(f.oy[c] - f.oy[a]);
+  return out;
+}
+
+/** Key of the film between site i (offset 0) and site j at offset (ox, oy). */
+std::uint64_t FilmKey(Index i, Index j, int ox, int oy)
+{
+  if (j < i || (j == i && std::make_pair(ox, oy) < std::make_pair(-ox, -oy)))
   {
-    if (sites[i].x < 0.0 || sites[i].x >= L || sites[i].y < 0.0 || sites[i].y >= L)
-    {
-      Fail(error, Cat("site ", i, " lies outside the periodic square"));
-      return PeriodicStatus::Invalid;
-    }
+    std::swap(i, j);
+    ox = -ox;
+    oy = -oy;
   }
+  return static_cast<std::uint64_t>(i) << 38 | static_cast<std::uint64_t>(j) << 12 |
+    static_cast<std::uint64_t>(Clamp2(ox) + 2) << 3 | static_cast<std::uint64_t>(Clamp2(oy) + 2);
+}
+
+/** Circumcentre of a ring face wrapped into [0,L)^2, and its unwrapped image in the ring's frame. */
+struct Corner
+{
+  Vec2 canonical;
+  Vec2 inFrame;
+};
+
+double Wrap(double x, double L)
+{
+  double w = x - std::floor(x / L) * L;
+  if (w >= L)
+  {
+    w -= L;
+  }
+  if (w < 0.0)
+  {
+    w += L;
+  }
+  return w >= L ? 0.0 : w;
+}
+
+Corner RingCorner(const RingFace& f, const SortedFace& sf, const std::vector<Vec2>& sites, double L)
+{
+  const int a = sf.order[0];
+  auto at = [&](int k) {
+    const Vec2 p = sites[f.site[k]];
+    return Vec2{ p.x + (f.ox[k] - f.ox[a]) * L, p.y + (f.oy[k] - f.oy[a]) * L };
+  };
+  // From the sorted sites, relative to the first: the same bits from every ring it appears in.
+  const Vec2 cc = Circumcentre(at(sf.order[0]), at(sf.order[1]), at(sf.order[2]));
+  Corner out;
+  out.canonical = { Wrap(cc.x, L), Wrap(cc.y, L) };
+  const double ix = std::round((cc.x - out.canonical.x) / L) + f.ox[a];
+  const double iy = std::round((cc.y - out.canonical.y) / L) + f.oy[a];
+  out.inFrame = { out.canonical.x + ix * L, out.canonical.y + iy * L };
+  return out;
+}
+
+template <typename Visit>
+bool RingsFromPeriodicTriangulation(
+  const std::vector<Vec2>& sites, double L, bool& simplicial, Visit visit, std::string* error)
+{
+  simplicial = false;
+  PDT pdt(Gt::Iso_rectangle_2(0.0, 0.0, L, L));
   std::vector<std::pair<Point, Index>> pts;
   pts.reserve(sites.size());
   for (std::size_t i = 0; i < sites.size(); ++i)
@@ -399,201 +445,210 @@ PeriodicStatus BuildPeriodic(const std::vector<Vec2>& sites, double L, PDT& pdt,
   pdt.insert(pts.begin(), pts.end(), true);
   if (!pdt.is_1_cover())
   {
-    Fail(error, "the periodic Delaunay triangulation is not a simplicial complex on the torus");
-    return PeriodicStatus::NotSimplicial;
+    return true; // the caller falls back to the replicated triangulation
   }
+  simplicial = true;
+  std::vector<PDT::Vertex_handle> vh;
   if (!SiteHandles(pdt, sites.size(), vh, error))
   {
-    return PeriodicStatus::Invalid;
+    return false;
   }
-  return PeriodicStatus::Ok;
-}
-
-struct PeriodicCorner
-{
-  Vec2 canonical; ///< circumcentre wrapped into [0,L)^2
-  int wx, wy;     ///< its lattice image in the frame of the face's smallest site
-};
-
-/** Circumcentre of face f, from its sites in sorted order, and the image data to unwrap it. */
-PeriodicCorner PeriodicCircumcentre(
-  const PDT& pdt, const PDT::Face_handle& f, const std::vector<Vec2>& sites, double L,
-  std::array<int, 3>& order, std::array<PDT::Offset, 3>& off)
-{
-  for (int k = 0; k < 3; ++k)
-  {
-    off[k] = pdt.periodic_point(f, k).second;
-    order[k] = k;
-  }
-  std::sort(order.begin(), order.end(),
-    [&](int a, int b) { return f->vertex(a)->info() < f->vertex(b)->info(); });
-  const int a = order[0], b = order[1], c = order[2];
-  auto at = [&](int k) {
-    const Vec2 p = sites[f->vertex(k)->info()];
-    return Vec2{ p.x + (off[k].x() - off[a].x()) * L, p.y + (off[k].y() - off[a].y()) * L };
-  };
-  const Vec2 cc = Circumcentre(at(a), at(b), at(c));
-  PeriodicCorner out;
-  out.wx = static_cast<int>(std::floor(cc.x / L));
-  out.wy = static_cast<int>(std::floor(cc.y / L));
-  out.canonical = { cc.x - out.wx * L, cc.y - out.wy * L };
-  // Rounding can leave a coordinate at exactly L or just below 0.
-  if (out.canonical.x >= L)
-  {
-    out.canonical.x -= L;
-    ++out.wx;
-  }
-  if (out.canonical.x < 0.0)
-  {
-    out.canonical.x += L;
-    --out.wx;
-  }
-  if (out.canonical.y >= L)
-  {
-    out.canonical.y -= L;
-    ++out.wy;
-  }
-  if (out.canonical.y < 0.0)
-  {
-    out.canonical.y += L;
-    --out.wy;
-  }
-  if (out.canonical.x >= L)
-  {
-    out.canonical.x = 0.0;
-  }
-  if (out.canonical.y >= L)
-  {
-    out.canonical.y = 0.0;
-  }
-  return out;
-}
-
-/** Position of the circumcentre of f in the frame where the site at index iv of f is canonical. */
-Vec2 CornerInFrame(const PeriodicCorner& c, const std::array<int, 3>& order,
-  const std::array<PDT::Offset, 3>& off, int iv, double L)
-{
-  const int a = order[0];
-  const int ix = c.wx + off[a].x() - off[iv].x();
-  const int iy = c.wy + off[a].y() - off[iv].y();
-  return { c.canonical.x + ix * L, c.canonical.y + iy * L };
-}
-} // namespace
-
-PeriodicStatus PeriodicVoronoi(
-  const std::vector<Vec2>& sites, double L, Mesh& out, std::string* error)
-{
-  if (sites.size() < 3)
-  {
-    Fail(error, "a periodic network needs at least 3 cells");
-    return PeriodicStatus::Invalid;
-  }
-  PDT pdt(Gt::Iso_rectangle_2(0.0, 0.0, L, L));
-  std::vector<PDT::Vertex_handle> vh;
-  const PeriodicStatus st = BuildPeriodic(sites, L, pdt, vh, error);
-  if (st != PeriodicStatus::Ok)
-  {
-    return st;
-  }
-  for (auto f = pdt.faces_begin(); f != pdt.faces_end(); ++f)
-  {
-    f->info() = None;
-  }
-  std::vector<Vec2> junctions;
-  std::vector<PeriodicCorner> corners;
-  std::vector<std::vector<CycleEntry>> cycles(sites.size());
-  std::vector<PDT::Face_handle> ring;
-  std::array<int, 3> order;
-  std::array<PDT::Offset, 3> off;
+  std::vector<RingFace> ring;
   for (std::size_t i = 0; i < sites.size(); ++i)
   {
     const PDT::Vertex_handle v = vh[i];
     ring.clear();
     PDT::Face_handle f0 = v->face();
     PDT::Face_handle f = f0;
-    std::size_t start = 0;
-    do
-    {
-      if (!ring.empty() && FaceKey(f) < FaceKey(ring[start]))
-      {
-        start = ring.size();
-      }
-      ring.push_back(f);
-      f = f->neighbor(Ccw(f->index(v)));
-    } while (f != f0);
-    std::rotate(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(start), ring.end());
-    auto& cyc = cycles[i];
-    for (const PDT::Face_handle& face : ring)
-    {
-      const int iv = face->index(v);
-      const PeriodicCorner c = PeriodicCircumcentre(pdt, face, sites, L, order, off);
-      if (face->info() == None)
-      {
-        face->info() = static_cast<Index>(junctions.size());
-        junctions.push_back(c.canonical);
-      }
-      const Index other = face->vertex(Cw(iv))->info();
-      cyc.push_back({ face->info(), CornerInFrame(c, order, off, iv, L),
-        PairKey(static_cast<Index>(i), other, sites.size()), 0.0 });
-    }
-  }
-  if (!BuildFromCycles(Boundary::Periodic, L, L, junctions, cycles, 1.0, out, error))
-  {
-    return PeriodicStatus::Invalid;
-  }
-  return PeriodicStatus::Ok;
-}
-
-PeriodicStatus PeriodicLloydStep(std::vector<Vec2>& sites, double L, std::string* error)
-{
-  PDT pdt(Gt::Iso_rectangle_2(0.0, 0.0, L, L));
-  std::vector<PDT::Vertex_handle> vh;
-  const PeriodicStatus st = BuildPeriodic(sites, L, pdt, vh, error);
-  if (st != PeriodicStatus::Ok)
-  {
-    return st;
-  }
-  std::vector<Vec2> next(sites.size());
-  std::array<int, 3> order;
-  std::array<PDT::Offset, 3> off;
-  std::vector<Vec2> poly;
-  for (std::size_t i = 0; i < sites.size(); ++i)
-  {
-    poly.clear();
-    const PDT::Vertex_handle v = vh[i];
-    PDT::Face_handle f0 = v->face();
-    PDT::Face_handle f = f0;
     do
     {
       const int iv = f->index(v);
-      const PeriodicCorner c = PeriodicCircumcentre(pdt, f, sites, L, order, off);
-      poly.push_back(CornerInFrame(c, order, off, iv, L) - sites[i]);
+      const PDT::Offset ov = pdt.periodic_point(f, iv).second;
+      RingFace r;
+      for (int k = 0; k < 3; ++k)
+      {
+        const PDT::Offset o = pdt.periodic_point(f, k).second;
+        r.site[k] = f->vertex(k)->info();
+        r.ox[k] = o.x() - ov.x();
+        r.oy[k] = o.y() - ov.y();
+      }
+      r.self = iv;
+      ring.push_back(r);
       f = f->neighbor(Ccw(iv));
     } while (f != f0);
-    double a = 0.0, cx = 0.0, cy = 0.0;
-    for (std::size_t k = 0; k < poly.size(); ++k)
+    visit(static_cast<Index>(i), ring);
+  }
+  return true;
+}
+
+/** Fallback for small site sets: a plane Delaunay triangulation of 5 x 5 copies of the sites. */
+template <typename Visit>
+bool RingsFromReplicatedTriangulation(
+  const std::vector<Vec2>& sites, double L, Visit visit, std::string* error)
+{
+  const Index n = static_cast<Index>(sites.size());
+  std::vector<std::pair<Point, Index>> pts;
+  pts.reserve(25 * sites.size());
+  for (int cy = -2; cy <= 2; ++cy)
+  {
+    for (int cx = -2; cx <= 2; ++cx)
     {
-      const Vec2 p = poly[k], q = poly[(k + 1) % poly.size()];
+      const Index copy = (cy + 2) * 5 + (cx + 2);
+      for (Index i = 0; i < n; ++i)
+      {
+        pts.emplace_back(Point(sites[i].x + cx * L, sites[i].y + cy * L), copy * n + i);
+      }
+    }
+  }
+  DT dt;
+  dt.insert(pts.begin(), pts.end());
+  if (dt.number_of_vertices() != pts.size())
+  {
+    return Fail(error, "two sites coincide");
+  }
+  std::vector<DT::Vertex_handle> centre(sites.size());
+  for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+  {
+    if (v->info() / n == 12)
+    {
+      centre[v->info() % n] = v;
+    }
+  }
+  std::vector<RingFace> ring;
+  for (Index i = 0; i < n; ++i)
+  {
+    const DT::Vertex_handle v = centre[i];
+    ring.clear();
+    DT::Face_handle f0 = v->face();
+    DT::Face_handle f = f0;
+    do
+    {
+      if (dt.is_infinite(f))
+      {
+        return Fail(error, "the replicated triangulation is too small");
+      }
+      const int iv = f->index(v);
+      RingFace r;
+      for (int k = 0; k < 3; ++k)
+      {
+        const Index info = f->vertex(k)->info();
+        r.site[k] = info % n;
+        r.ox[k] = (info / n) % 5 - 2;
+        r.oy[k] = (info / n) / 5 - 2;
+      }
+      r.self = iv;
+      ring.push_back(r);
+      f = f->neighbor(Ccw(iv));
+    } while (f != f0);
+    visit(i, ring);
+  }
+  return true;
+}
+
+bool CheckPeriodicSites(const std::vector<Vec2>& sites, double L, std::string* error)
+{
+  if (!FiniteSites(sites, error))
+  {
+    return false;
+  }
+  for (std::size_t i = 0; i < sites.size(); ++i)
+  {
+    if (sites[i].x < 0.0 || sites[i].x >= L || sites[i].y < 0.0 || sites[i].y >= L)
+    {
+      return Fail(error, Cat("site ", i, " lies outside the periodic square"));
+    }
+  }
+  return true;
+}
+
+template <typename Visit>
+bool PeriodicRings(const std::vector<Vec2>& sites, double L, Visit visit, std::string* error)
+{
+  if (!CheckPeriodicSites(sites, L, error))
+  {
+    return false;
+  }
+  bool simplicial = false;
+  if (!RingsFromPeriodicTriangulation(sites, L, simplicial, visit, error))
+  {
+    return false;
+  }
+  return simplicial || RingsFromReplicatedTriangulation(sites, L, visit, error);
+}
+} // namespace
+
+bool PeriodicVoronoi(const std::vector<Vec2>& sites, double L, Mesh& out, std::string* error)
+{
+  if (sites.size() < 3)
+  {
+    return Fail(error, "a periodic network needs at least 3 cells");
+  }
+  std::vector<Vec2> junctions;
+  std::unordered_map<FaceId, Index, FaceIdHash> junctionOf;
+  junctionOf.reserve(2 * sites.size());
+  std::vector<std::vector<CycleEntry>> cycles(sites.size());
+  std::vector<SortedFace> sorted;
+  auto visit = [&](Index i, const std::vector<RingFace>& ring) {
+    sorted.clear();
+    std::size_t start = 0;
+    for (const RingFace& f : ring)
+    {
+      sorted.push_back(Sort(f));
+      if (sorted.back().id < sorted[start].id)
+      {
+        start = sorted.size() - 1;
+      }
+    }
+    auto& cyc = cycles[i];
+    cyc.clear();
+    for (std::size_t k = 0; k < ring.size(); ++k)
+    {
+      const std::size_t r = (start + k) % ring.size();
+      const RingFace& f = ring[r];
+      const Corner c = RingCorner(f, sorted[r], sites, L);
+      auto ins = junctionOf.emplace(sorted[r].id, static_cast<Index>(junctions.size()));
+      if (ins.second)
+      {
+        junctions.push_back(c.canonical);
+      }
+      const int across = Cw(f.self);
+      cyc.push_back({ ins.first->second, c.inFrame,
+        FilmKey(i, f.site[across], f.ox[across], f.oy[across]), 0.0 });
+    }
+  };
+  if (!PeriodicRings(sites, L, visit, error))
+  {
+    return false;
+  }
+  return BuildFromCycles(Boundary::Periodic, L, L, junctions, cycles, 1.0, out, error);
+}
+
+bool PeriodicLloydStep(std::vector<Vec2>& sites, double L, std::string* error)
+{
+  std::vector<Vec2> next(sites.size());
+  auto visit = [&](Index i, const std::vector<RingFace>& ring) {
+    double a = 0.0, cx = 0.0, cy = 0.0;
+    const std::size_t n = ring.size();
+    Vec2 prev = RingCorner(ring[n - 1], Sort(ring[n - 1]), sites, L).inFrame - sites[i];
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const Vec2 p = prev;
+      const Vec2 q = RingCorner(ring[k], Sort(ring[k]), sites, L).inFrame - sites[i];
       const double c = Cross(p, q);
       a += c;
       cx += (p.x + q.x) * c;
       cy += (p.y + q.y) * c;
+      prev = q;
     }
-    Vec2 s = sites[i] + Vec2{ cx / (3.0 * a), cy / (3.0 * a) };
-    s.x -= std::floor(s.x / L) * L;
-    s.y -= std::floor(s.y / L) * L;
-    if (s.x >= L)
-    {
-      s.x = 0.0;
-    }
-    if (s.y >= L)
-    {
-      s.y = 0.0;
-    }
-    next[i] = s;
+    const Vec2 s = sites[i] + Vec2{ cx / (3.0 * a), cy / (3.0 * a) };
+    next[i] = { Wrap(s.x, L), Wrap(s.y, L) };
+  };
+  if (!PeriodicRings(sites, L, visit, error))
+  {
+    return false;
   }
   sites = std::move(next);
-  return PeriodicStatus::Ok;
+  return true;
 }
 
 } // namespace foam

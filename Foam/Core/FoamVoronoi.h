@@ -28,26 +28,16 @@ namespace foam
 bool FreeVoronoiCluster(const std::vector<Vec2>& sites, std::size_t numInside,
   double ghostPressure, Mesh& out, std::string* error);
 
-/** One Lloyd step of a free cluster: each inside site moves to the centroid of its Voronoi cell. */
-bool FreeLloydStep(std::vector<Vec2>& sites, std::size_t numInside, std::string* error);
-
-enum class PeriodicStatus
-{
-  Ok,
-  NotSimplicial, ///< too few sites: the periodic Delaunay triangulation is not a 1-sheeted cover
-  Invalid        ///< other failure (message in error)
-};
-
 /**
  * A periodic Voronoi network of the sites in the square [0,L)^2, by CGAL's periodic 2D Delaunay
- * triangulation. Needs a triangulation in the 1-sheeted covering (a simplicial complex on the
- * torus), which small or clustered site sets may not give.
+ * triangulation. When that is not a simplicial complex on the torus (few or clustered sites, where
+ * CGAL keeps a 9-sheeted covering), a plane triangulation of 5 x 5 copies of the sites is used
+ * instead. Fails when the network is not valid (e.g. a cell bordering itself).
  */
-PeriodicStatus PeriodicVoronoi(
-  const std::vector<Vec2>& sites, double L, Mesh& out, std::string* error);
+bool PeriodicVoronoi(const std::vector<Vec2>& sites, double L, Mesh& out, std::string* error);
 
-/** One Lloyd step of a periodic network (sites wrap into [0,L)^2). */
-PeriodicStatus PeriodicLloydStep(std::vector<Vec2>& sites, double L, std::string* error);
+/** One Lloyd step of a periodic network: each site moves to its cell's centroid (wrapped). */
+bool PeriodicLloydStep(std::vector<Vec2>& sites, double L, std::string* error);
 
 /** One entry of a cell's boundary cycle for BuildFromCycles. */
 struct CycleEntry

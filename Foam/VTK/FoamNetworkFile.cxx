@@ -2,7 +2,9 @@
 
 #include "FoamText.h"
 
-#include <vtkCommand.h>
+#include <vtkLogger.h>
+#include <vtkOutputWindow.h>
+#include <vtkSmartPointer.h>
 #include <vtkNew.h>
 #include <vtkObject.h>
 #include <vtkPolyData.h>
@@ -30,54 +32,74 @@ bool Fail(std::string* error, const std::string& msg)
   return false;
 }
 
-/** Collects VTK error and warning messages instead of printing them. */
-class MessageCollector : public vtkCommand
+/** Keeps the first line of a VTK message: its text without the "ERROR: In file, line" part. */
+std::string CleanMessage(std::string s)
+{
+  const auto colon = s.rfind("): ");
+  if (colon != std::string::npos)
+  {
+    s = s.substr(colon + 3);
+  }
+  for (char& c : s)
+  {
+    if (c == '\n' || c == '\r')
+    {
+      c = ' ';
+    }
+  }
+  while (!s.empty() && s.back() == ' ')
+  {
+    s.pop_back();
+  }
+  return s;
+}
+
+/** An output window that keeps VTK's messages instead of printing them. */
+class CapturingOutputWindow : public vtkOutputWindow
 {
 public:
-  static MessageCollector* New() { return new MessageCollector; }
-  void Execute(vtkObject*, unsigned long event, void* data) override
+  static CapturingOutputWindow* New() { return new CapturingOutputWindow; }
+  void DisplayText(const char* text) override
   {
-    if (event == vtkCommand::ErrorEvent && this->First.empty() && data)
+    if (this->GetCurrentMessageType() == vtkOutputWindow::MESSAGE_TYPE_ERROR)
     {
-      std::string s = static_cast<const char*>(data);
-      // VTK messages span lines ("ERROR: In file, line N\nclass (ptr): text"); keep the text.
-      const auto colon = s.rfind("): ");
-      if (colon != std::string::npos)
+      ++this->Errors;
+      if (this->First.empty() && text)
       {
-        s = s.substr(colon + 3);
+        this->First = CleanMessage(text);
       }
-      while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
-      {
-        s.pop_back();
-      }
-      for (char& c : s)
-      {
-        if (c == '\n')
-        {
-          c = ' ';
-        }
-      }
-      this->First = s;
-    }
-    if (event == vtkCommand::ErrorEvent)
-    {
-      this->Errors++;
     }
   }
   std::string First;
   int Errors = 0;
 };
 
-/** Turns VTK's global message display off for the lifetime of the object. */
-struct QuietVTK
+/** Routes VTK's messages into a CapturingOutputWindow for the lifetime of the object. */
+class CaptureVTK
 {
-  QuietVTK()
-    : Was(vtkObject::GetGlobalWarningDisplay())
+public:
+  CaptureVTK()
+    : Previous(vtkOutputWindow::GetInstance())
+    , Verbosity(vtkLogger::GetCurrentVerbosityCutoff())
   {
-    vtkObject::GlobalWarningDisplayOff();
+    this->Window = vtkSmartPointer<CapturingOutputWindow>::New();
+    vtkOutputWindow::SetInstance(this->Window);
+    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF); // VTK also logs errors itself
   }
-  ~QuietVTK() { vtkObject::SetGlobalWarningDisplay(this->Was); }
-  int Was;
+  ~CaptureVTK()
+  {
+    vtkOutputWindow::SetInstance(this->Previous);
+    vtkLogger::SetStderrVerbosity(this->Verbosity);
+  }
+  CaptureVTK(const CaptureVTK&) = delete;
+  CaptureVTK& operator=(const CaptureVTK&) = delete;
+  int Errors() const { return this->Window->Errors; }
+  const std::string& First() const { return this->Window->First; }
+
+private:
+  vtkSmartPointer<vtkOutputWindow> Previous;
+  vtkLogger::Verbosity Verbosity;
+  vtkSmartPointer<CapturingOutputWindow> Window;
 };
 
 std::string TemporaryName(const std::string& path)
@@ -93,11 +115,16 @@ bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* 
   {
     return Fail(error, "no output file name");
   }
+  const auto slash = path.rfind('/');
+  const std::string folder = slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1));
+  if (::access(folder.c_str(), W_OK) != 0)
+  {
+    return Fail(error, Cat("cannot write ", path, ": the folder ", folder,
+      " does not exist or is not writable"));
+  }
   const std::string tmp = TemporaryName(path);
-  QuietVTK quiet;
-  vtkNew<MessageCollector> messages;
+  CaptureVTK messages;
   vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->AddObserver(vtkCommand::ErrorEvent, messages);
   writer->SetInputData(data);
   writer->SetFileName(tmp.c_str());
   writer->SetDataModeToAppended();
@@ -105,11 +132,11 @@ bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* 
   writer->SetCompressorTypeToZLib();
   writer->SetHeaderTypeToUInt64();
   const int ok = writer->Write();
-  if (!ok || messages->Errors > 0)
+  if (!ok || messages.Errors() > 0)
   {
     std::remove(tmp.c_str());
     return Fail(error, Cat("cannot write ", path, ": ",
-      messages->First.empty() ? "the writer failed" : messages->First));
+      messages.First().empty() ? "the writer failed" : messages.First()));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
   {
@@ -140,10 +167,8 @@ vtkSmartPointer<vtkPolyData> ReadPolyDataFile(const std::string& path, std::stri
       return nullptr;
     }
   }
-  QuietVTK quiet;
-  vtkNew<MessageCollector> messages;
+  CaptureVTK messages;
   vtkNew<vtkXMLPolyDataReader> reader;
-  reader->AddObserver(vtkCommand::ErrorEvent, messages);
   if (!reader->CanReadFile(path.c_str()))
   {
     Fail(error, Cat("cannot read ", path, ": not a VTK XML PolyData (.vtp) file"));
@@ -151,9 +176,9 @@ vtkSmartPointer<vtkPolyData> ReadPolyDataFile(const std::string& path, std::stri
   }
   reader->SetFileName(path.c_str());
   reader->Update();
-  if (messages->Errors > 0)
+  if (messages.Errors() > 0)
   {
-    Fail(error, Cat("cannot read ", path, ": ", messages->First));
+    Fail(error, Cat("cannot read ", path, ": ", messages.First()));
     return nullptr;
   }
   auto out = vtkSmartPointer<vtkPolyData>::New();

@@ -76,14 +76,24 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
     }
   }
   const double maxAngle = options.MaxSampleAngle > 0.0 ? options.MaxSampleAngle : Pi / 36.0;
-  auto segments = [&](double theta) {
+  const double maxDeviation =
+    options.MaxSampleDeviation > 0.0 ? options.MaxSampleDeviation : 1e-4;
+  auto segments = [&](double theta, double chord) {
     if (theta == 0.0)
     {
       return 1;
     }
-    return std::max(1, static_cast<int>(std::ceil(std::abs(2.0 * theta) / maxAngle - 1e-12)));
+    // n pieces: each turns by 2|theta|/n and strays r (1 - cos(|theta|/n)) from its chord.
+    const double t = std::abs(theta);
+    const double r = chord / (2.0 * std::sin(t));
+    double n = std::ceil(2.0 * t / maxAngle - 1e-12);
+    const double c = 1.0 - maxDeviation / r; // cos of the largest half-angle allowed
+    if (c > -1.0)
+    {
+      n = std::max(n, std::ceil(t / std::acos(std::max(-1.0, std::min(1.0, c))) - 1e-12));
+    }
+    return static_cast<int>(std::min(std::max(n, 1.0), 100000.0));
   };
-
   const Index nc = m.NumberOfCells();
   vtkNew<vtkCellArray> polys;
   auto bubbleId = NewArray<vtkTypeInt64Array>("BubbleId", 1, nc);
@@ -158,7 +168,9 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
         ids.push_back(v);
       }
       const double theta = m.Bulge(he);
-      const int segs = segments(theta);
+      // From the film's own half-edge, so that both cells count the same samples.
+      const Vec2 chordVector = m.Chord(2 * Mesh::FilmOf(he));
+      const int segs = segments(theta, std::hypot(chordVector.x, chordVector.y));
       if (segs > 1)
       {
         const Index e = Mesh::FilmOf(he);

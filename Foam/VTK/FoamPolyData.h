@@ -5,7 +5,9 @@
  * Output (what ParaView shows): one polygon per real cell, counter-clockwise, with double
  * precision points shared between neighbouring cells; curved films are sampled by points along
  * their arcs (adaptively, at most MaxSampleAngle of turning between two points), shared by the two
- * cells they separate. Periodic cells that cross the rectangle's edge are drawn unwrapped, whole,
+ * cells they separate, and close enough that no sample chord strays more than MaxSampleDeviation
+ * from its arc (so the polygons' areas are within (2/3) * MaxSampleDeviation * perimeter of the
+ * exact cell areas). Periodic cells that cross the rectangle's edge are drawn unwrapped, whole,
  * each placed so that the mean of its junctions lies inside the rectangle.
  *  - cell data: BubbleId, Sides, Area, TargetArea, Pressure
  *  - point data: Junction (1 at a junction, 0 at a point that samples a curved film)
@@ -42,6 +44,7 @@ constexpr int PolyDataFormatVersion = 1;
 struct PolyDataOptions
 {
   double MaxSampleAngle = 3.14159265358979323846 / 36.0; ///< turning between samples (5 degrees)
+  double MaxSampleDeviation = 1e-4; ///< largest distance of a sample chord from its arc
 };
 
 /** The network as a polygon mesh with its arrays (see the file comment). */

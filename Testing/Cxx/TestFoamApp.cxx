@@ -1,0 +1,218 @@
+// The foam program as a user runs it: help, outputs, reproducibility, config files, and one clear
+// line on stderr with a non-zero exit and no output file for every bad option.
+#include "FoamMesh.h"
+#include "FoamNetworkFile.h"
+#include "FoamValidate.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace
+{
+struct Result
+{
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string Slurp(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Temp(const std::string& name)
+{
+  return testing::TempDir() + "foamapp-" + std::to_string(::getpid()) + "-" + name;
+}
+
+Result Foam(const std::string& args)
+{
+  const std::string o = Temp("stdout.txt"), e = Temp("stderr.txt");
+  const std::string cmd =
+    std::string("'") + FOAM_EXECUTABLE + "' " + args + " > '" + o + "' 2> '" + e + "' < /dev/null";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = Slurp(o);
+  r.err = Slurp(e);
+  std::remove(o.c_str());
+  std::remove(e.c_str());
+  return r;
+}
+
+bool Exists(const std::string& path)
+{
+  return std::ifstream(path).good();
+}
+
+int Lines(const std::string& s)
+{
+  int n = 0;
+  for (char c : s)
+  {
+    n += c == '\n';
+  }
+  return n;
+}
+} // namespace
+
+TEST(FoamApp, Help)
+{
+  Result r = Foam("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("generate"), std::string::npos);
+  r = Foam("generate --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* o : { "--cells", "--seed", "--boundary", "--kind", "--lloyd", "--config",
+         "--from", "--output" })
+  {
+    EXPECT_NE(r.out.find(o), std::string::npos) << o;
+  }
+  r = Foam("");
+  EXPECT_NE(r.code, 0);
+  r = Foam("frobnicate");
+  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+}
+
+TEST(FoamApp, GenerateWritesAValidNetwork)
+{
+  const std::string out = Temp("gen.vtp");
+  const Result r = Foam("generate --cells 300 --seed 5 --boundary periodic -o '" + out + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("300 cells"), std::string::npos) << r.out;
+  foam::Mesh m;
+  std::string err;
+  ASSERT_TRUE(foam::ReadNetworkFile(out, m, &err)) << err;
+  EXPECT_TRUE(foam::Validate(m).Ok());
+  EXPECT_EQ(m.NumberOfCells(), 300);
+  EXPECT_TRUE(m.IsPeriodic());
+  std::remove(out.c_str());
+}
+
+TEST(FoamApp, EveryKind)
+{
+  const std::string out = Temp("kind.vtp");
+  for (const char* args : { "--kind voronoi", "--kind voronoi --boundary periodic --lloyd 3",
+         "--kind honeycomb --cells 100", "--kind honeycomb --boundary periodic --cells 100",
+         "--kind double", "--kind double --ratio 2.5", "--kind triple", "--kind flower --sides 7",
+         "--kind flower --cells 5", "--kind voronoi --cells 2" })
+  {
+    const Result r = Foam(std::string("generate ") + args + " -q -o '" + out + "'");
+    EXPECT_EQ(r.code, 0) << args << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    foam::Mesh m;
+    std::string err;
+    EXPECT_TRUE(foam::ReadNetworkFile(out, m, &err)) << args << ": " << err;
+    std::remove(out.c_str());
+  }
+}
+
+TEST(FoamApp, SameSeedSameBytesAndConfigFile)
+{
+  const std::string a = Temp("a.vtp"), b = Temp("b.vtp"), c = Temp("c.vtp"), cfg = Temp("o.cfg");
+  ASSERT_EQ(Foam("generate -n 500 -s 9 --lloyd 2 -q -o '" + a + "'").code, 0);
+  ASSERT_EQ(Foam("generate -n 500 -s 9 --lloyd 2 -q -o '" + b + "'").code, 0);
+  EXPECT_EQ(Slurp(a), Slurp(b));
+  {
+    std::ofstream f(cfg);
+    f << "# a config file\ncells = 500\nseed = 9\nlloyd = 2\n";
+  }
+  ASSERT_EQ(Foam("generate --config '" + cfg + "' -q -o '" + c + "'").code, 0);
+  EXPECT_EQ(Slurp(a), Slurp(c));
+  // The command line wins over the file.
+  ASSERT_EQ(Foam("generate --config '" + cfg + "' --seed 10 -q -o '" + c + "'").code, 0);
+  EXPECT_NE(Slurp(a), Slurp(c));
+  for (const auto& p : { a, b, c, cfg })
+  {
+    std::remove(p.c_str());
+  }
+}
+
+TEST(FoamApp, FromAPlainPolygonFile)
+{
+  const std::string out = Temp("from.vtp");
+  const Result r = Foam("generate --from '" + std::string(FOAMVTK_DATA_DIR) +
+    "/Reader/plain-tiles.vtp' --rescale -o '" + out + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  foam::Mesh m;
+  std::string err;
+  ASSERT_TRUE(foam::ReadNetworkFile(out, m, &err)) << err;
+  EXPECT_EQ(m.NumberOfCells(), 7);
+  std::remove(out.c_str());
+}
+
+struct BadCase
+{
+  const char* args;
+  const char* words;
+};
+
+void PrintTo(const BadCase& c, std::ostream* os)
+{
+  *os << c.args;
+}
+
+class FoamAppBadOptions : public ::testing::TestWithParam<BadCase>
+{
+};
+
+TEST_P(FoamAppBadOptions, OneLineNonZeroNoFile)
+{
+  const std::string out = Temp("bad.vtp");
+  std::remove(out.c_str());
+  std::string args = GetParam().args;
+  const auto at = args.find("@DATA@");
+  if (at != std::string::npos)
+  {
+    args.replace(at, 6, FOAMVTK_DATA_DIR);
+  }
+  // Unless the case is about the output option itself, write to a fresh file name.
+  const auto noOutput = args.find("NOOUTPUT");
+  if (noOutput != std::string::npos)
+  {
+    args.erase(noOutput);
+  }
+  else if (args.find("-o ") == std::string::npos)
+  {
+    args += " -o '" + out + "'";
+  }
+  const Result r = Foam("generate " + args);
+  EXPECT_NE(r.code, 0) << args;
+  EXPECT_EQ(Lines(r.err), 1) << args << ": " << r.err;
+  EXPECT_NE(r.err.find(GetParam().words), std::string::npos) << args << ": " << r.err;
+  EXPECT_EQ(r.err.rfind("foam generate: error: ", 0), 0u) << r.err;
+  EXPECT_FALSE(Exists(out)) << args;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, FoamAppBadOptions,
+  ::testing::Values(BadCase{ "--cells -5", "--cells" }, BadCase{ "--cells 1", "--cells" },
+    BadCase{ "--cells many", "cells" }, BadCase{ "--cells 999999999999", "--cells" },
+    BadCase{ "--boundary torus", "--boundary" }, BadCase{ "--kind blob", "--kind" },
+    BadCase{ "--lloyd -1", "--lloyd" }, BadCase{ "--polydispersity nan", "--polydispersity" },
+    BadCase{ "--polydispersity -0.5", "--polydispersity" }, BadCase{ "--seed -3", "--seed" },
+    BadCase{ "--gamma -1 --kind double", "--gamma" }, BadCase{ "--frobnicate", "frobnicate" },
+    BadCase{ "--kind double --boundary periodic", "free boundary only" },
+    BadCase{ "--kind triple --cells 4", "3 cells" },
+    BadCase{ "--kind flower --sides 5 --cells 9", "6 cells" },
+    BadCase{ "--ratio 2", "--ratio applies to --kind double only" },
+    BadCase{ "--kind honeycomb --boundary periodic --cells 7", "impossible" },
+    BadCase{ "--cells 10 -o /tmp/x.txt", "must end in .vtp" },
+    BadCase{ "--cells 10 -o /nonexistent-dir/x.vtp", "cannot write" },
+    BadCase{ "--config /nonexistent.cfg", "cannot read config file" },
+    BadCase{ "--from /nonexistent.vtp", "no such file" },
+    BadCase{ "--from @DATA@/Reader/bad-squares.vtp", "not a trivalent network" },
+    BadCase{ "--from @DATA@/Reader/bad-truncated.vtp", "cannot read" },
+    BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --cells 5", "--from cannot be combined" },
+    BadCase{ "--cells 10 NOOUTPUT", "--output" }),
+  [](const ::testing::TestParamInfo<BadCase>& p) { return "Case" + std::to_string(p.index); });

@@ -1,0 +1,102 @@
+// Arc geometry against closed forms: segments, lengths, points, and their inverse.
+#include "FoamGeometry.h"
+#include "FoamMesh.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace foam;
+
+TEST(FoamGeometry, SegmentAreaClosedForms)
+{
+  const double L = 1.7;
+  // Semicircle: half a disk of radius L/2.
+  EXPECT_NEAR(SegmentArea(Pi / 2, L), Pi * L * L / 8.0, 1e-15);
+  // The double bubble's outer film: radius r, chord r*sqrt(3), turning 240 degrees.
+  const double r = 0.9;
+  EXPECT_NEAR(SegmentArea(2 * Pi / 3, r * std::sqrt(3.0)),
+    r * r * (2 * Pi / 3 + std::sqrt(3.0) / 4), 1e-14);
+  // Odd in theta, zero when straight, scales as L^2.
+  EXPECT_EQ(SegmentArea(0.0, L), 0.0);
+  EXPECT_DOUBLE_EQ(SegmentArea(-0.7, L), -SegmentArea(0.7, L));
+  EXPECT_NEAR(SegmentArea(0.7, 2 * L), 4 * SegmentArea(0.7, L), 1e-14);
+}
+
+TEST(FoamGeometry, SegmentAreaHasNoCancellationAtSmallBulge)
+{
+  // Leading terms: S = L^2 (theta/6 + theta^3/45 + ...) for small theta.
+  const double L = 1.0;
+  for (double t : { 1e-12, 1e-8, 1e-5, 1e-3 })
+  {
+    const double series = L * L * (t / 6.0 + t * t * t / 45.0);
+    EXPECT_NEAR(SegmentArea(t, L) / series, 1.0, std::max(1e-15, t * t * t * t)) << t;
+  }
+  // The series and the direct formula meet smoothly at the switch (|theta| = 0.25).
+  const double below = SegmentArea(0.25 - 1e-12, L), above = SegmentArea(0.25 + 1e-12, L);
+  EXPECT_NEAR(above - below, 2e-12 * (1.0 / 6.0 + 0.0625 / 15.0), 2e-15);
+}
+
+TEST(FoamGeometry, BulgeForSegmentAreaInvertsSegmentArea)
+{
+  for (double t = -3.1; t <= 3.1; t += 0.05)
+  {
+    const double L = 0.3 + std::abs(t);
+    const double s = SegmentArea(t, L);
+    EXPECT_NEAR(BulgeForSegmentArea(s, L), t, 1e-12 * std::max(1.0, std::abs(t))) << t;
+  }
+  EXPECT_NEAR(BulgeForSegmentArea(1e-14, 1.0), 6e-14, 1e-25);
+  EXPECT_EQ(BulgeForSegmentArea(0.0, 1.0), 0.0);
+}
+
+TEST(FoamGeometry, ArcLength)
+{
+  EXPECT_DOUBLE_EQ(ArcLength(0.0, 2.0), 2.0);
+  EXPECT_NEAR(ArcLength(Pi / 2, 2.0), Pi, 1e-15);     // semicircle of radius 1
+  EXPECT_NEAR(ArcLength(-Pi / 2, 2.0), Pi, 1e-15);
+  const double r = 1.3;
+  EXPECT_NEAR(ArcLength(2 * Pi / 3, r * std::sqrt(3.0)), 4 * Pi / 3 * r, 1e-14); // 240 degrees
+  EXPECT_NEAR(ArcLength(1e-9, 1.0), 1.0, 1e-16);
+}
+
+TEST(FoamGeometry, ArcPointsLieOnTheCircle)
+{
+  const Vec2 a{ 0.3, -0.2 }, b{ 1.4, 0.9 };
+  const Vec2 c = b - a;
+  const double L = std::hypot(c.x, c.y);
+  for (double theta : { 0.4, Pi / 2, 2.0, 2 * Pi / 3, -0.4, -2.5 })
+  {
+    const double r = L / (2 * std::sin(std::abs(theta)));
+    // The centre lies on the chord's bisector, on the side away from the bulge when it is a
+    // minor arc; bulge > 0 puts the arc on the right of a->b.
+    const Vec2 mid = 0.5 * (a + b);
+    const Vec2 left{ -c.y / L, c.x / L };
+    const double offset = (L / 2) / std::tan(theta); // signed distance of the centre to the left
+    const Vec2 centre = mid + offset * left;
+    EXPECT_NEAR(std::hypot(ArcPoint(a, b, theta, 0.0).x - a.x, ArcPoint(a, b, theta, 0.0).y - a.y),
+      0.0, 1e-15);
+    const Vec2 end = ArcPoint(a, b, theta, 1.0);
+    EXPECT_NEAR(end.x, b.x, 1e-14);
+    EXPECT_NEAR(end.y, b.y, 1e-14);
+    for (double t = 0.0; t <= 1.0; t += 0.125)
+    {
+      const Vec2 p = ArcPoint(a, b, theta, t);
+      EXPECT_NEAR(std::hypot(p.x - centre.x, p.y - centre.y), r, 1e-13) << theta << " " << t;
+    }
+    // The middle of the arc is on the right of the chord for theta > 0.
+    const Vec2 m = ArcPoint(a, b, theta, 0.5);
+    const double side = Cross(c, m - a);
+    EXPECT_EQ(side < 0, theta > 0) << theta;
+    // Its distance from the chord is the sagitta (L/2) tan(theta/2).
+    EXPECT_NEAR(std::abs(side) / L, (L / 2) * std::tan(std::abs(theta) / 2), 1e-13);
+  }
+}
+
+TEST(FoamGeometry, PolygonArea)
+{
+  EXPECT_DOUBLE_EQ(PolygonArea({ { 0, 0 }, { 2, 0 }, { 2, 1 }, { 0, 1 } }), 2.0);
+  EXPECT_DOUBLE_EQ(PolygonArea({ { 0, 0 }, { 0, 1 }, { 2, 1 }, { 2, 0 } }), -2.0);
+  // Far from the origin the result keeps its digits.
+  EXPECT_DOUBLE_EQ(
+    PolygonArea({ { 1e8, 1e8 }, { 1e8 + 1, 1e8 }, { 1e8 + 1, 1e8 + 1 }, { 1e8, 1e8 + 1 } }), 1.0);
+}

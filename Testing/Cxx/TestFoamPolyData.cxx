@@ -1,0 +1,507 @@
+// The .vtp round trip: the ParaView-facing polygons, exact reconstruction, identical bytes, plain
+// polygon networks from other programs, and refusal of bad files (data-driven on Data/Reader).
+#include "FoamGenerators.h"
+#include "FoamGeometry.h"
+#include "FoamNetworkFile.h"
+#include "FoamPolyData.h"
+#include "FoamRandom.h"
+#include "FoamTestUtilities.h"
+#include "FoamValidate.h"
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdList.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkVoronoi2D.h>
+
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <unistd.h>
+
+using namespace foam;
+using foamtest::Problems;
+
+namespace
+{
+std::string TempPath(const std::string& name)
+{
+  return testing::TempDir() + "foamvtk-" + std::to_string(::getpid()) + "-" + name;
+}
+
+std::string ReadBytes(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool Exists(const std::string& path)
+{
+  return std::ifstream(path).good();
+}
+
+Mesh Make(NetworkKind kind, Boundary b, long long cells, std::uint64_t seed = 1)
+{
+  GeneratorOptions o;
+  o.kind = kind;
+  o.boundary = b;
+  o.cells = cells;
+  o.seed = seed;
+  Mesh m;
+  std::string err;
+  EXPECT_TRUE(GenerateNetwork(o, m, &err)) << err;
+  return m;
+}
+
+std::vector<Mesh> AllKinds()
+{
+  return { Make(NetworkKind::Voronoi, Boundary::Free, 500, 3),
+    Make(NetworkKind::Voronoi, Boundary::Periodic, 500, 3),
+    Make(NetworkKind::Honeycomb, Boundary::Free, 50),
+    Make(NetworkKind::Honeycomb, Boundary::Periodic, 48),
+    Make(NetworkKind::Double, Boundary::Free, 2), Make(NetworkKind::Triple, Boundary::Free, 3),
+    Make(NetworkKind::Flower, Boundary::Free, 6) };
+}
+
+/** Area of polygon c of the poly data (all its points, samples included). */
+double PolyArea(vtkPolyData* pd, vtkIdType c)
+{
+  vtkNew<vtkIdList> ids;
+  pd->GetPolys()->GetCellAtId(c, ids);
+  std::vector<Vec2> p;
+  for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+  {
+    double x[3];
+    pd->GetPoint(ids->GetId(k), x);
+    p.push_back({ x[0], x[1] });
+  }
+  return PolygonArea(p);
+}
+
+/** A copy with the polygons and points only: what another program would write. */
+vtkSmartPointer<vtkPolyData> Plain(vtkPolyData* pd)
+{
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> pts;
+  pts->DeepCopy(pd->GetPoints());
+  vtkNew<vtkCellArray> polys;
+  polys->DeepCopy(pd->GetPolys());
+  out->SetPoints(pts);
+  out->SetPolys(polys);
+  return out;
+}
+} // namespace
+
+TEST(FoamPolyData, PolygonsArraysAndSharedPoints)
+{
+  const Mesh m = Make(NetworkKind::Voronoi, Boundary::Free, 400, 9);
+  vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+  ASSERT_EQ(pd->GetNumberOfPolys(), m.NumberOfCells());
+  EXPECT_EQ(pd->GetPoints()->GetDataType(), VTK_DOUBLE);
+  vtkCellData* cd = pd->GetCellData();
+  for (const char* name : { "BubbleId", "Sides", "Area", "TargetArea", "Pressure" })
+  {
+    ASSERT_NE(cd->GetArray(name), nullptr) << name;
+    EXPECT_EQ(cd->GetArray(name)->GetNumberOfTuples(), m.NumberOfCells()) << name;
+  }
+  vtkDataArray* junction = pd->GetPointData()->GetArray("Junction");
+  ASSERT_NE(junction, nullptr);
+  // Free network: one point per junction, shared by all cells around it, plus arc samples.
+  vtkIdType junctionPoints = 0;
+  for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
+  {
+    junctionPoints += junction->GetComponent(i, 0) != 0.0;
+  }
+  EXPECT_EQ(junctionPoints, m.NumberOfJunctions());
+  std::vector<int> uses(pd->GetNumberOfPoints(), 0);
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < pd->GetNumberOfPolys(); ++c)
+  {
+    pd->GetPolys()->GetCellAtId(c, ids);
+    int corners = 0;
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      uses[ids->GetId(k)]++;
+      corners += junction->GetComponent(ids->GetId(k), 0) != 0.0;
+    }
+    EXPECT_EQ(corners, cd->GetArray("Sides")->GetComponent(c, 0));
+    EXPECT_EQ(corners, m.Sides(static_cast<Index>(c)));
+    EXPECT_EQ(cd->GetArray("BubbleId")->GetComponent(c, 0), m.cells[c].id);
+    // Counter-clockwise, and the sampled polygon's area is close to the exact cell area.
+    const double exact = CellArea(m, static_cast<Index>(c));
+    EXPECT_NEAR(cd->GetArray("Area")->GetComponent(c, 0), exact, 1e-15 * exact);
+    EXPECT_GT(PolyArea(pd, c), 0.0);
+    // Samples stray at most 1e-4 from the arcs: the area is within (2/3) 1e-4 of the perimeter.
+    EXPECT_NEAR(PolyArea(pd, c), exact, 1e-4 * CellPerimeter(m, static_cast<Index>(c)));
+  }
+  for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
+  {
+    // A junction is shared by its 3 cells (2 on the boundary), an arc sample by the cells on
+    // both sides of its film (1 for the outer films, whose other side is the ghost).
+    if (junction->GetComponent(i, 0) != 0.0)
+    {
+      EXPECT_TRUE(uses[i] == 3 || uses[i] == 2) << i;
+    }
+    else
+    {
+      EXPECT_TRUE(uses[i] == 1 || uses[i] == 2) << i;
+    }
+  }
+}
+
+TEST(FoamPolyData, CurvedFilmsAreSampledOnTheirArcs)
+{
+  const Mesh m = Make(NetworkKind::Double, Boundary::Free, 2);
+  vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+  const double r = 1.0 / std::sqrt(2 * Pi / 3 + std::sqrt(3.0) / 4);
+  vtkDataArray* junction = pd->GetPointData()->GetArray("Junction");
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < 2; ++c)
+  {
+    pd->GetPolys()->GetCellAtId(c, ids);
+    const vtkIdType n = ids->GetNumberOfIds();
+    int samples = 0;
+    for (vtkIdType k = 0; k < n; ++k)
+    {
+      double p[3], q[3];
+      pd->GetPoint(ids->GetId(k), p);
+      pd->GetPoint(ids->GetId((k + 1) % n), q);
+      const bool js = junction->GetComponent(ids->GetId(k), 0) != 0.0;
+      const bool jq = junction->GetComponent(ids->GetId((k + 1) % n), 0) != 0.0;
+      if (js && jq)
+      {
+        continue; // the straight middle film
+      }
+      samples += !js;
+      // On the outer arc (centre (+-r/2, 0)), each piece turning at most 5 degrees and straying
+      // at most 1e-4 from the arc.
+      const double cx = (p[0] + q[0]) > 0 ? r / 2 : -r / 2;
+      EXPECT_NEAR(std::hypot(p[0] - cx, p[1]), r, 1e-14);
+      const double chord = std::hypot(q[0] - p[0], q[1] - p[1]);
+      const double half = std::asin(chord / (2 * r));
+      EXPECT_LE(2 * half, Pi / 36 + 1e-12);
+      EXPECT_LE(r * (1 - std::cos(half)), 1e-4 + 1e-15);
+    }
+    EXPECT_GT(samples, 47); // a 240-degree arc needs at least 48 pieces
+    EXPECT_NEAR(PolyArea(pd, c), 1.0, 1e-4 * CellPerimeter(m, static_cast<Index>(c)));
+  }
+  // The samples of each outer film are its own: two junctions and two runs of samples in all.
+  EXPECT_EQ((pd->GetNumberOfPoints() - 2) % 2, 0);
+}
+
+TEST(FoamPolyData, PeriodicCellsAreDrawnWhole)
+{
+  const Mesh m = Make(NetworkKind::Voronoi, Boundary::Periodic, 300, 4);
+  vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+  ASSERT_EQ(pd->GetNumberOfPolys(), 300);
+  vtkNew<vtkIdList> ids;
+  int crossing = 0;
+  for (vtkIdType c = 0; c < pd->GetNumberOfPolys(); ++c)
+  {
+    // Unwrapped: the polygon's own area is the cell's area (straight films: exactly).
+    EXPECT_NEAR(PolyArea(pd, c), CellArea(m, static_cast<Index>(c)), 1e-12);
+    pd->GetPolys()->GetCellAtId(c, ids);
+    double mean[2] = { 0, 0 };
+    bool outside = false;
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      double x[3];
+      pd->GetPoint(ids->GetId(k), x);
+      mean[0] += x[0] / ids->GetNumberOfIds();
+      mean[1] += x[1] / ids->GetNumberOfIds();
+      outside = outside || x[0] < 0 || x[0] >= m.lx || x[1] < 0 || x[1] >= m.ly;
+    }
+    crossing += outside;
+    EXPECT_TRUE(mean[0] >= 0 && mean[0] < m.lx && mean[1] >= 0 && mean[1] < m.ly) << c;
+  }
+  EXPECT_GT(crossing, 10); // some cells do cross the rectangle's edge, and are drawn whole
+}
+
+TEST(FoamPolyData, WriteReadWriteIsIdentical)
+{
+  int k = 0;
+  for (const Mesh& m : AllKinds())
+  {
+    ASSERT_TRUE(Validate(m).Ok());
+    const std::string a = TempPath("rt-a-" + std::to_string(k) + ".vtp");
+    const std::string b = TempPath("rt-b-" + std::to_string(k) + ".vtp");
+    ++k;
+    std::string err;
+    ASSERT_TRUE(WriteNetworkFile(m, a, &err)) << err;
+    Mesh back;
+    ASSERT_TRUE(ReadNetworkFile(a, back, &err)) << err;
+    std::string why;
+    EXPECT_TRUE(SameNetwork(m, back, &why)) << BoundaryName(m.boundary) << ": " << why;
+    ASSERT_TRUE(WriteNetworkFile(back, b, &err)) << err;
+    EXPECT_EQ(ReadBytes(a), ReadBytes(b)) << a;
+    EXPECT_GT(ReadBytes(a).size(), 100u);
+    std::remove(a.c_str());
+    std::remove(b.c_str());
+  }
+}
+
+TEST(FoamPolyData, SameSeedSameBytes)
+{
+  const std::string a = TempPath("seed-a.vtp"), b = TempPath("seed-b.vtp"), c = TempPath("seed-c.vtp");
+  std::string err;
+  ASSERT_TRUE(WriteNetworkFile(Make(NetworkKind::Voronoi, Boundary::Free, 2000, 42), a, &err));
+  ASSERT_TRUE(WriteNetworkFile(Make(NetworkKind::Voronoi, Boundary::Free, 2000, 42), b, &err));
+  ASSERT_TRUE(WriteNetworkFile(Make(NetworkKind::Voronoi, Boundary::Free, 2000, 43), c, &err));
+  EXPECT_EQ(ReadBytes(a), ReadBytes(b));
+  EXPECT_NE(ReadBytes(a), ReadBytes(c));
+  for (const auto& p : { a, b, c })
+  {
+    std::remove(p.c_str());
+  }
+}
+
+TEST(FoamPolyData, PlainPolygonsOfOurOwnOutput)
+{
+  // Without any of our arrays the network comes back from the shared edges alone.
+  for (const Mesh& m : { Make(NetworkKind::Voronoi, Boundary::Free, 300, 8),
+         Make(NetworkKind::Double, Boundary::Free, 2), Make(NetworkKind::Flower, Boundary::Free, 9) })
+  {
+    vtkSmartPointer<vtkPolyData> pd = Plain(MeshToPolyData(m));
+    ASSERT_FALSE(HasFoamNetwork(pd));
+    Mesh back;
+    std::string err;
+    ASSERT_TRUE(PolyDataToMesh(pd, back, &err)) << err;
+    ASSERT_TRUE(Validate(back).Ok()) << Problems(Validate(back));
+    EXPECT_EQ(back.NumberOfCells(), m.NumberOfCells());
+    EXPECT_EQ(back.NumberOfFilms(), m.NumberOfFilms());
+    EXPECT_EQ(back.NumberOfJunctions(), m.NumberOfJunctions());
+    for (Index f = 0; f < m.NumberOfCells(); ++f)
+    {
+      EXPECT_EQ(back.Sides(f), m.Sides(f));
+      // Sampled arcs come back as arcs that keep the sampled area.
+      EXPECT_NEAR(CellArea(back, f), PolyArea(pd, f), 1e-9);
+      EXPECT_NEAR(CellArea(back, f), CellArea(m, f), 1e-4 * CellPerimeter(m, f));
+    }
+    EXPECT_EQ(back.Sides(back.ghost), m.Sides(m.ghost));
+  }
+}
+
+TEST(FoamPolyData, PlainVoronoiTessellationFromVTK)
+{
+  // vtkVoronoi2D writes one polygon per tile with its own points, clipped by a bounding box: a
+  // tessellation by another program. Its outside becomes the ghost; corners are merged.
+  vtkNew<vtkPoints> sites;
+  Random rng(11);
+  for (int i = 0; i < 200; ++i)
+  {
+    sites->InsertNextPoint(10 * rng.Uniform(), 10 * rng.Uniform(), 0.0);
+  }
+  vtkNew<vtkPolyData> input;
+  input->SetPoints(sites);
+  vtkNew<vtkVoronoi2D> voronoi;
+  voronoi->SetInputData(input);
+  voronoi->Update();
+  vtkPolyData* tiles = voronoi->GetOutput();
+  ASSERT_EQ(tiles->GetNumberOfPolys(), 200);
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(PolyDataToMesh(tiles, m, &err)) << err;
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  EXPECT_EQ(m.NumberOfCells(), 200);
+  double total = 0.0;
+  for (Index f = 0; f < m.NumberOfCells(); ++f)
+  {
+    total += CellArea(m, f);
+  }
+  double b[6];
+  tiles->GetBounds(b);
+  EXPECT_NEAR(total, (b[1] - b[0]) * (b[3] - b[2]), 1e-9 * total); // the tiles fill the box
+}
+
+TEST(FoamPolyData, EditedFilesAreRefused)
+{
+  const Mesh m = Make(NetworkKind::Voronoi, Boundary::Free, 100, 2);
+  auto refuse = [](vtkPolyData* pd, const std::string& words) {
+    Mesh out;
+    std::string err;
+    EXPECT_FALSE(PolyDataToMesh(pd, out, &err));
+    EXPECT_NE(err.find(words), std::string::npos) << err;
+  };
+  {
+    // A missing array.
+    vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+    pd->GetFieldData()->RemoveArray("FoamFilmCells");
+    refuse(pd, "no array FoamFilmCells");
+  }
+  {
+    vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+    pd->GetCellData()->RemoveArray("BubbleId");
+    refuse(pd, "no array BubbleId");
+  }
+  {
+    // Inconsistent sizes.
+    vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+    vtkDataArray* bulge = pd->GetFieldData()->GetArray("FoamFilmBulge");
+    bulge->SetNumberOfTuples(bulge->GetNumberOfTuples() - 1);
+    refuse(pd, "FoamFilmBulge has");
+  }
+  {
+    // NaN.
+    vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+    pd->GetFieldData()->GetArray("FoamJunctionPosition")->SetComponent(5, 1, std::nan(""));
+    refuse(pd, "non-finite");
+  }
+  {
+    vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+    pd->GetCellData()->GetArray("Pressure")->SetComponent(3, 0, std::nan(""));
+    refuse(pd, "array Pressure has a non-finite value at index 3");
+  }
+  {
+    // A junction handed a fourth film.
+    vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+    vtkDataArray* fj = pd->GetFieldData()->GetArray("FoamFilmJunctions");
+    fj->SetComponent(0, 0, fj->GetComponent(1, 0) == fj->GetComponent(0, 0) ? fj->GetComponent(2, 0)
+                                                                             : fj->GetComponent(1, 0));
+    refuse(pd, "not trivalent");
+  }
+  {
+    // A film pointing at a cell that does not exist.
+    vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+    pd->GetFieldData()->GetArray("FoamFilmCells")->SetComponent(4, 1, 1e6);
+    refuse(pd, "film 4 refers to cell");
+  }
+  {
+    // Points moved after writing (e.g. a transform in ParaView): the polygons no longer show the
+    // stored network.
+    vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+    double x[3];
+    pd->GetPoint(7, x);
+    pd->GetPoints()->SetPoint(7, x[0] + 0.5, x[1], x[2]);
+    refuse(pd, "does not match the network stored");
+  }
+  {
+    // Plain polygons with a NaN point.
+    vtkSmartPointer<vtkPolyData> pd = Plain(MeshToPolyData(m));
+    pd->GetPoints()->SetPoint(3, std::nan(""), 0.0, 0.0);
+    refuse(pd, "point 3 has a non-finite coordinate");
+  }
+  {
+    vtkNew<vtkPolyData> empty;
+    refuse(empty, "no polygons");
+  }
+}
+
+TEST(FoamPolyData, WritingIsAtomic)
+{
+  const Mesh m = Make(NetworkKind::Voronoi, Boundary::Free, 50, 2);
+  std::string err;
+  const std::string bad = "/nonexistent-folder-for-foamvtk/x.vtp";
+  EXPECT_FALSE(WriteNetworkFile(m, bad, &err));
+  EXPECT_NE(err.find("cannot write"), std::string::npos) << err;
+  EXPECT_FALSE(Exists(bad));
+  // No temporary file is left next to a finished one.
+  const std::string good = TempPath("atomic.vtp");
+  ASSERT_TRUE(WriteNetworkFile(m, good, &err)) << err;
+  EXPECT_TRUE(Exists(good));
+  std::remove(good.c_str());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Data-driven: every file of Data/Reader with its expected outcome (Data/Reader/expected.tsv).
+struct ReaderCase
+{
+  std::string file;
+  std::string expected;
+};
+
+std::vector<ReaderCase> ReaderCases()
+{
+  std::vector<ReaderCase> cases;
+  std::ifstream in(std::string(FOAMVTK_DATA_DIR) + "/Reader/expected.tsv");
+  std::string line;
+  while (std::getline(in, line))
+  {
+    const auto tab = line.find('\t');
+    if (tab != std::string::npos)
+    {
+      cases.push_back({ line.substr(0, tab), line.substr(tab + 1) });
+    }
+  }
+  return cases;
+}
+
+void PrintTo(const ReaderCase& c, std::ostream* os)
+{
+  *os << c.file;
+}
+
+class ReaderData : public ::testing::TestWithParam<ReaderCase>
+{
+};
+
+TEST_P(ReaderData, ExpectedOutcome)
+{
+  const ReaderCase& c = GetParam();
+  const std::string path = std::string(FOAMVTK_DATA_DIR) + "/Reader/" + c.file;
+  Mesh m;
+  std::string err;
+  const bool ok = ReadNetworkFile(path, m, &err);
+  if (c.expected.rfind("ok", 0) == 0)
+  {
+    int cells = 0, junctions = 0;
+    std::istringstream(c.expected.substr(2)) >> cells >> junctions;
+    ASSERT_TRUE(ok) << c.file << ": " << err;
+    EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+    EXPECT_EQ(m.NumberOfCells(), cells) << c.file;
+    EXPECT_EQ(m.NumberOfJunctions(), junctions) << c.file;
+  }
+  else
+  {
+    EXPECT_FALSE(ok) << c.file;
+    EXPECT_NE(err.find(c.expected), std::string::npos) << c.file << ": got '" << err << "'";
+    EXPECT_EQ(err.find('\n'), std::string::npos) << "one line: " << err;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Files, ReaderData, ::testing::ValuesIn(ReaderCases()),
+  [](const ::testing::TestParamInfo<ReaderCase>& p) {
+    std::string n = p.param.file.substr(0, p.param.file.find('.'));
+    for (char& ch : n)
+    {
+      if (!std::isalnum(static_cast<unsigned char>(ch)))
+      {
+        ch = '_';
+      }
+    }
+    return n;
+  });
+
+TEST(FoamPolyData, PlainHexagonsComeBackAsTheirNetwork)
+{
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(ReadNetworkFile(std::string(FOAMVTK_DATA_DIR) + "/Reader/plain-hexagons.vtp", m, &err))
+    << err;
+  // The centre keeps six sides; each ring cell becomes four-sided (centre, two neighbours, and one
+  // outer film merged from three edges, as an arc keeping the hexagon's area).
+  const double hexagon = 3.0 * std::sqrt(3.0) / 2.0;
+  EXPECT_EQ(m.Sides(0), 6);
+  for (Index f = 0; f < 7; ++f)
+  {
+    EXPECT_NEAR(CellArea(m, f), hexagon, 1e-9) << f;
+    if (f > 0)
+    {
+      EXPECT_EQ(m.Sides(f), 4);
+    }
+  }
+  EXPECT_EQ(m.Sides(m.ghost), 6);
+}
