@@ -8,11 +8,22 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <sys/resource.h>
 
 namespace foam
 {
 namespace app
 {
+
+namespace
+{
+long PeakMemoryMiB()
+{
+  struct rusage u;
+  ::getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024; // kilobytes on Linux
+}
+}
 
 int GenerateCommand(int argc, char** argv)
 {
@@ -175,17 +186,19 @@ int GenerateCommand(int argc, char** argv)
   {
     throw UsageError{ "the network is invalid: " + report.Summary() };
   }
+  const auto t1 = std::chrono::steady_clock::now();
   if (!WriteNetworkFile(mesh, output, &error))
   {
     throw UsageError{ error };
   }
-  const double seconds =
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double made = std::chrono::duration<double>(t1 - t0).count();
+  const double written = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   if (!vm.count("quiet"))
   {
     std::cout << "wrote " << output << ": " << mesh.NumberOfCells() << " cells, "
               << mesh.NumberOfFilms() << " films, " << mesh.NumberOfJunctions() << " junctions ("
-              << what << ") in " << seconds << " s\n";
+              << what << "); made in " << made << " s, written in " << written
+              << " s, peak memory " << PeakMemoryMiB() << " MiB\n";
   }
   return 0;
 }

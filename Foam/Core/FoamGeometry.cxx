@@ -160,20 +160,25 @@ std::vector<Vec2> FacePolygon(const Mesh& m, Index f)
 
 double CellArea(const Mesh& m, Index f)
 {
-  double area = PolygonArea(FacePolygon(m, f));
+  // Shoelace over the unwrapped junctions, relative to the first, plus the segments.
   const Index start = m.cells[f].halfEdge;
+  Vec2 p{ 0.0, 0.0 };
+  double twice = 0.0, segments = 0.0;
   Index h = start;
   do
   {
+    const Vec2 c = m.Chord(h);
+    const Vec2 q = p + c;
+    twice += Cross(p, q);
     const double theta = m.Bulge(h);
     if (theta != 0.0)
     {
-      const Vec2 c = m.Chord(h);
-      area += SegmentArea(theta, std::hypot(c.x, c.y));
+      segments += SegmentArea(theta, std::hypot(c.x, c.y));
     }
+    p = q;
     h = m.Next(h);
   } while (h != start);
-  return area;
+  return 0.5 * twice + segments;
 }
 
 double CellPerimeter(const Mesh& m, Index f)

@@ -150,6 +150,15 @@ MeshBuilder::MeshBuilder(Boundary boundary, double lx, double ly)
   this->M.ly = ly;
 }
 
+void MeshBuilder::Reserve(std::size_t junctions, std::size_t films, std::size_t cells)
+{
+  this->M.junctions.reserve(junctions);
+  this->M.halfEdges.reserve(2 * films);
+  this->M.bulges.reserve(films);
+  this->M.cells.reserve(cells + 1);
+  this->Cycles.reserve(cells);
+}
+
 Index MeshBuilder::AddJunction(Vec2 pos)
 {
   this->M.junctions.push_back({ pos, None });

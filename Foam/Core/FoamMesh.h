@@ -159,6 +159,8 @@ class MeshBuilder
 public:
   MeshBuilder(Boundary boundary, double lx = 0.0, double ly = 0.0);
 
+  /** Reserves room (optional; saves reallocation for large networks). */
+  void Reserve(std::size_t junctions, std::size_t films, std::size_t cells);
   Index AddJunction(Vec2 pos);
   /** A film from a to b (its half-edge 2e goes a->b) with the lattice offset of b and a bulge. */
   Index AddFilm(Index a, Index b, int ox = 0, int oy = 0, double bulge = 0.0);

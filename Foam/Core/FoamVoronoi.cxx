@@ -11,6 +11,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
+#include <cstring>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -114,6 +115,10 @@ bool SiteHandles(const Tri& t, std::size_t n, std::vector<typename Tri::Vertex_h
   std::size_t count = 0;
   for (auto v = t.vertices_begin(); v != t.vertices_end(); ++v)
   {
+    if (v->info() < 0 || static_cast<std::size_t>(v->info()) >= n)
+    {
+      return Fail(error, "a vertex of the triangulation matches no site");
+    }
     out[v->info()] = v;
     ++count;
   }
@@ -130,58 +135,115 @@ bool BuildFromCycles(Boundary boundary, double lx, double ly, const std::vector<
   std::string* error)
 {
   MeshBuilder b(boundary, lx, ly);
+  b.Reserve(junctions.size(), junctions.size() * 3 / 2 + 1, cycles.size());
   for (const Vec2& p : junctions)
   {
     b.AddJunction(p);
   }
   const bool periodic = boundary == Boundary::Periodic;
+  // Slots: one per (cell, entry). Films pair the two slots of equal key (sorting, not hashing:
+  // it is faster at a million cells and needs no per-entry allocation).
+  std::vector<std::size_t> first(cycles.size() + 1, 0);
+  for (std::size_t c = 0; c < cycles.size(); ++c)
+  {
+    first[c + 1] = first[c] + cycles[c].size();
+  }
+  const std::size_t slots = first.back();
+  std::vector<std::pair<std::uint64_t, std::size_t>> keys(slots);
+  for (std::size_t c = 0; c < cycles.size(); ++c)
+  {
+    for (std::size_t k = 0; k < cycles[c].size(); ++k)
+    {
+      keys[first[c] + k] = { cycles[c][k].key, first[c] + k };
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  constexpr std::size_t Alone = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> partner(slots, Alone);
+  for (std::size_t i = 0; i < slots;)
+  {
+    std::size_t j = i + 1;
+    while (j < slots && keys[j].first == keys[i].first)
+    {
+      ++j;
+    }
+    if (j - i > 2)
+    {
+      return Fail(error, Cat("a film is claimed by ", j - i, " cells"));
+    }
+    if (j - i == 2)
+    {
+      partner[keys[i].second] = keys[i + 1].second;
+      partner[keys[i + 1].second] = keys[i].second;
+    }
+    i = j;
+  }
+  keys.clear();
+  keys.shrink_to_fit();
   auto image = [&](const CycleEntry& e, int& ix, int& iy) {
     const Vec2 d = e.pos - junctions[e.junction];
     ix = static_cast<int>(std::lround(d.x / lx));
     iy = static_cast<int>(std::lround(d.y / ly));
   };
-  std::unordered_map<std::uint64_t, Index> open;
-  open.reserve(junctions.size() * 2);
-  std::vector<std::pair<Index, Index>> ends; // film -> (a, b) for checks
-  std::vector<std::array<int, 2>> offsets;
+  auto offsetOf = [&](const CycleEntry& e0, const CycleEntry& e1, int& ox, int& oy) {
+    ox = oy = 0;
+    if (periodic)
+    {
+      int ax, ay, bx, by;
+      image(e0, ax, ay);
+      image(e1, bx, by);
+      ox = bx - ax;
+      oy = by - ay;
+    }
+  };
+  std::vector<Index> halfEdgeOf(slots, None);
+  std::vector<std::size_t> cellOf(slots);
+  for (std::size_t c = 0; c < cycles.size(); ++c)
+  {
+    for (std::size_t k = 0; k < cycles[c].size(); ++k)
+    {
+      cellOf[first[c] + k] = c;
+    }
+  }
+  auto entry = [&](std::size_t slot) -> const CycleEntry& {
+    return cycles[cellOf[slot]][slot - first[cellOf[slot]]];
+  };
+  auto after = [&](std::size_t slot) -> const CycleEntry& {
+    const std::size_t c = cellOf[slot];
+    const std::size_t k = slot - first[c];
+    return cycles[c][(k + 1) % cycles[c].size()];
+  };
   std::vector<Index> cycle;
   for (std::size_t c = 0; c < cycles.size(); ++c)
   {
-    const auto& cyc = cycles[c];
     cycle.clear();
-    for (std::size_t k = 0; k < cyc.size(); ++k)
+    for (std::size_t k = 0; k < cycles[c].size(); ++k)
     {
-      const CycleEntry& e0 = cyc[k];
-      const CycleEntry& e1 = cyc[(k + 1) % cyc.size()];
-      int ox = 0, oy = 0;
-      if (periodic)
+      const std::size_t s = first[c] + k;
+      if (halfEdgeOf[s] == None)
       {
-        int ax, ay, bx, by;
-        image(e0, ax, ay);
-        image(e1, bx, by);
-        ox = bx - ax;
-        oy = by - ay;
-      }
-      auto it = open.find(e0.key);
-      if (it != open.end())
-      {
-        const Index film = it->second;
-        if (ends[film].first != e1.junction || ends[film].second != e0.junction ||
-          offsets[film][0] != -ox || offsets[film][1] != -oy)
-        {
-          return Fail(error, Cat("cell ", c, ": film ", film, " does not run back along itself"));
-        }
-        cycle.push_back(2 * film + 1);
-        open.erase(it);
-      }
-      else
-      {
+        const CycleEntry& e0 = entry(s);
+        const CycleEntry& e1 = after(s);
+        int ox, oy;
+        offsetOf(e0, e1, ox, oy);
         const Index film = b.AddFilm(e0.junction, e1.junction, ox, oy, e0.bulge);
-        ends.emplace_back(e0.junction, e1.junction);
-        offsets.push_back({ ox, oy });
-        cycle.push_back(2 * film);
-        open.emplace(e0.key, film);
+        halfEdgeOf[s] = 2 * film;
+        const std::size_t p = partner[s];
+        if (p != Alone)
+        {
+          // The partner must run back along the same film.
+          const CycleEntry& f0 = entry(p);
+          const CycleEntry& f1 = after(p);
+          int px, py;
+          offsetOf(f0, f1, px, py);
+          if (f0.junction != e1.junction || f1.junction != e0.junction || px != -ox || py != -oy)
+          {
+            return Fail(error, Cat("cell ", c, ": film ", film, " does not run back along itself"));
+          }
+          halfEdgeOf[p] = 2 * film + 1;
+        }
       }
+      cycle.push_back(halfEdgeOf[s]);
     }
     b.AddCell(cycle, 1.0, pressure, static_cast<std::int64_t>(c));
   }
@@ -335,6 +397,7 @@ struct RingFace
   std::array<Index, 3> site; ///< counter-clockwise
   std::array<int, 3> ox, oy; ///< lattice offsets of the three sites
   int self;                  ///< which of the three is the centre site
+  std::int64_t token = -1;   ///< an index unique to the periodic face, when the source has one
 };
 
 int Clamp2(int o)
@@ -436,13 +499,43 @@ bool RingsFromPeriodicTriangulation(
 {
   simplicial = false;
   PDT pdt(Gt::Iso_rectangle_2(0.0, 0.0, L, L));
-  std::vector<std::pair<Point, Index>> pts;
+  // Inserting bare points is much faster than points with infos (CGAL's spatial sort of pairs);
+  // the site indices are then found from the coordinates' bits.
+  std::vector<Point> pts;
   pts.reserve(sites.size());
-  for (std::size_t i = 0; i < sites.size(); ++i)
+  for (const Vec2& p : sites)
   {
-    pts.emplace_back(Point(sites[i].x, sites[i].y), static_cast<Index>(i));
+    pts.emplace_back(p.x, p.y);
   }
   pdt.insert(pts.begin(), pts.end(), true);
+  {
+    auto bits = [](double x, double y) {
+      std::uint64_t a, b;
+      std::memcpy(&a, &x, sizeof a);
+      std::memcpy(&b, &y, sizeof b);
+      return a * 0x9e3779b97f4a7c15ull ^ (b + 0x7f4a7c159e3779b9ull);
+    };
+    std::unordered_multimap<std::uint64_t, Index> byBits;
+    byBits.reserve(sites.size());
+    for (std::size_t i = 0; i < sites.size(); ++i)
+    {
+      byBits.emplace(bits(sites[i].x, sites[i].y), static_cast<Index>(i));
+    }
+    for (auto v = pdt.vertices_begin(); v != pdt.vertices_end(); ++v)
+    {
+      const double x = v->point().x(), y = v->point().y();
+      v->info() = None;
+      auto range = byBits.equal_range(bits(x, y));
+      for (auto it = range.first; it != range.second; ++it)
+      {
+        if (sites[it->second].x == x && sites[it->second].y == y)
+        {
+          v->info() = it->second;
+          break;
+        }
+      }
+    }
+  }
   if (!pdt.is_1_cover())
   {
     return true; // the caller falls back to the replicated triangulation
@@ -452,6 +545,11 @@ bool RingsFromPeriodicTriangulation(
   if (!SiteHandles(pdt, sites.size(), vh, error))
   {
     return false;
+  }
+  Index faces = 0;
+  for (auto f = pdt.faces_begin(); f != pdt.faces_end(); ++f)
+  {
+    f->info() = faces++; // a token per face (not an order: junctions are numbered by the rings)
   }
   std::vector<RingFace> ring;
   for (std::size_t i = 0; i < sites.size(); ++i)
@@ -473,6 +571,7 @@ bool RingsFromPeriodicTriangulation(
         r.oy[k] = o.y() - ov.y();
       }
       r.self = iv;
+      r.token = f->info();
       ring.push_back(r);
       f = f->neighbor(Ccw(iv));
     } while (f != f0);
@@ -584,8 +683,8 @@ bool PeriodicVoronoi(const std::vector<Vec2>& sites, double L, Mesh& out, std::s
     return Fail(error, "a periodic network needs at least 3 cells");
   }
   std::vector<Vec2> junctions;
-  std::unordered_map<FaceId, Index, FaceIdHash> junctionOf;
-  junctionOf.reserve(2 * sites.size());
+  std::unordered_map<FaceId, Index, FaceIdHash> junctionOf; // faces without a token
+  std::vector<Index> junctionOfToken(2 * sites.size(), None);
   std::vector<std::vector<CycleEntry>> cycles(sites.size());
   std::vector<SortedFace> sorted;
   auto visit = [&](Index i, const std::vector<RingFace>& ring) {
@@ -606,13 +705,28 @@ bool PeriodicVoronoi(const std::vector<Vec2>& sites, double L, Mesh& out, std::s
       const std::size_t r = (start + k) % ring.size();
       const RingFace& f = ring[r];
       const Corner c = RingCorner(f, sorted[r], sites, L);
-      auto ins = junctionOf.emplace(sorted[r].id, static_cast<Index>(junctions.size()));
-      if (ins.second)
+      Index j = None;
+      if (f.token >= 0 && static_cast<std::size_t>(f.token) < junctionOfToken.size())
       {
-        junctions.push_back(c.canonical);
+        Index& slot = junctionOfToken[f.token];
+        if (slot == None)
+        {
+          slot = static_cast<Index>(junctions.size());
+          junctions.push_back(c.canonical);
+        }
+        j = slot;
+      }
+      else
+      {
+        auto ins = junctionOf.emplace(sorted[r].id, static_cast<Index>(junctions.size()));
+        if (ins.second)
+        {
+          junctions.push_back(c.canonical);
+        }
+        j = ins.first->second;
       }
       const int across = Cw(f.self);
-      cyc.push_back({ ins.first->second, c.inFrame,
+      cyc.push_back({ j, c.inFrame,
         FilmKey(i, f.site[across], f.ox[across], f.oy[across]), 0.0 });
     }
   };
