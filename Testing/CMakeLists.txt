@@ -34,5 +34,6 @@ add_test(NAME FoamVTK.InstallAndFindPackage
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/Consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
+    "-DGENERATOR=${CMAKE_GENERATOR}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/Consumer/RunConsumer.cmake)
 set_tests_properties(FoamVTK.InstallAndFindPackage PROPERTIES TIMEOUT 600)
