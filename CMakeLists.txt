@@ -31,7 +31,7 @@ endif()
 # Warnings for our own targets only.
 add_library(foamvtk_warnings INTERFACE)
 target_compile_options(foamvtk_warnings INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow>)
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wshadow>)
 
 add_subdirectory(Foam)
 add_subdirectory(Analysis)

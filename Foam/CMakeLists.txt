@@ -15,14 +15,15 @@ target_link_libraries(FoamCore PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL $<BUILD_I
 # Foam::VTK: the thin VTK layer (vtkPolyData conversion, .vtp files).
 add_library(FoamVTKLayer
   VTK/FoamPolyData.cxx
-  VTK/FoamNetworkFile.cxx)
+  VTK/FoamNetworkFile.cxx
+  VTK/vtkFoamGenerator.cxx)
 add_library(FoamVTK::VTK ALIAS FoamVTKLayer)
 set_target_properties(FoamVTKLayer PROPERTIES EXPORT_NAME VTK OUTPUT_NAME foamvtk_vtk)
 target_include_directories(FoamVTKLayer PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/VTK>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK>)
 target_link_libraries(FoamVTKLayer
-  PUBLIC FoamCore VTK::CommonCore VTK::CommonDataModel
+  PUBLIC FoamCore VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel
   PRIVATE VTK::FiltersCore VTK::IOXML $<BUILD_INTERFACE:foamvtk_warnings>)
 
 install(TARGETS FoamCore FoamVTKLayer EXPORT FoamVTKTargets
