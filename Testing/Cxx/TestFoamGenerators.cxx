@@ -137,26 +137,22 @@ TEST(FoamGenerators, SameSeedSameNetworkOtherSeedOther)
 
 TEST(FoamGenerators, SmallPeriodicNetworks)
 {
-  // Down to a handful of cells: the periodic Delaunay triangulation must be a simplicial complex
-  // on the torus, which the generator retries for (deterministically, from the seed).
-  for (long long n = 3; n <= 8; ++n)
+  // Down to three cells. CGAL keeps tiny periodic triangulations in a 9-sheeted covering; the
+  // generator then triangulates 5 x 5 copies, and draws again (from the same seed's stream) when a
+  // cell would border itself.
+  for (long long n = 3; n <= 12; ++n)
   {
-    GeneratorOptions o;
-    o.boundary = Boundary::Periodic;
-    o.cells = n;
-    Mesh m;
-    std::string err;
-    if (GenerateNetwork(o, m, &err))
+    for (std::uint64_t seed : { 1ULL, 2ULL, 3ULL })
     {
-      EXPECT_TRUE(Validate(m).Ok()) << n << ": " << Problems(Validate(m));
+      const Mesh m = Generate(NetworkKind::Voronoi, Boundary::Periodic, n, seed);
+      ASSERT_TRUE(Validate(m).Ok()) << n << ": " << Problems(Validate(m));
+      EXPECT_EQ(m.NumberOfCells(), n);
       ExpectEuler(m);
-    }
-    else
-    {
-      // When it cannot, it says so clearly.
-      EXPECT_NE(err.find("periodic Voronoi network of"), std::string::npos) << err;
+      ExpectUnitMeanAreaAndTargets(m);
     }
   }
+  // Two periodic cells cannot avoid bordering themselves: every junction would need three
+  // different cells.
   GeneratorOptions o;
   o.boundary = Boundary::Periodic;
   o.cells = 2;
