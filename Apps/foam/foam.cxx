@@ -1,5 +1,6 @@
 // foam: generate, and later simulate and analyse, two-dimensional dry foams.
 #include "FoamCommand.h"
+#include "FoamNetworkFile.h"
 
 #include <cstring>
 #include <fstream>
@@ -70,6 +71,7 @@ int main(int argc, char** argv)
     return 2;
   }
   const std::string cmd = argv[1];
+  foam::RemoveTemporaryFilesOnInterrupt();
   if (cmd == "--help" || cmd == "-h" || cmd == "help")
   {
     Usage(std::cout);

@@ -11,7 +11,10 @@
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include <algorithm>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <random>
 #include <string>
@@ -102,12 +105,48 @@ private:
   vtkSmartPointer<CapturingOutputWindow> Window;
 };
 
+// The temporary file being written, for the signal handler (async-signal-safe access only).
+char PendingTemporary[4096] = { 0 };
+volatile std::sig_atomic_t HavePending = 0;
+
+void SetPending(const std::string& path)
+{
+  HavePending = 0;
+  const std::size_t n = std::min(path.size(), sizeof(PendingTemporary) - 1);
+  std::memcpy(PendingTemporary, path.data(), n);
+  PendingTemporary[n] = 0;
+  HavePending = 1;
+}
+
+void ClearPending()
+{
+  HavePending = 0;
+}
+
+extern "C" void RemovePendingAndExit(int sig)
+{
+  if (HavePending)
+  {
+    ::unlink(PendingTemporary);
+  }
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
 std::string TemporaryName(const std::string& path)
 {
   std::random_device rd;
   return Cat(path, ".tmp-", ::getpid(), "-", rd() % 1000000);
 }
 } // namespace
+
+void RemoveTemporaryFilesOnInterrupt()
+{
+  for (int sig : { SIGINT, SIGTERM, SIGHUP })
+  {
+    std::signal(sig, RemovePendingAndExit);
+  }
+}
 
 bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* error)
 {
@@ -123,6 +162,7 @@ bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* 
       " does not exist or is not writable"));
   }
   const std::string tmp = TemporaryName(path);
+  SetPending(tmp);
   CaptureVTK messages;
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetInputData(data);
@@ -135,10 +175,13 @@ bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* 
   if (!ok || messages.Errors() > 0)
   {
     std::remove(tmp.c_str());
+    ClearPending();
     return Fail(error, Cat("cannot write ", path, ": ",
       messages.First().empty() ? "the writer failed" : messages.First()));
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+  const bool renamed = std::rename(tmp.c_str(), path.c_str()) == 0;
+  ClearPending();
+  if (!renamed)
   {
     std::remove(tmp.c_str());
     return Fail(error, Cat("cannot write ", path, ": renaming the finished file failed"));

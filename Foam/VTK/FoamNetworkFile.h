@@ -21,6 +21,13 @@ class vtkPolyData;
 namespace foam
 {
 
+/**
+ * Installs handlers for SIGINT, SIGTERM and SIGHUP that remove the temporary file of a write in
+ * progress before the program ends by the signal, so that an interrupted run leaves neither a
+ * partial file nor a stray temporary one. For programs; call once at start.
+ */
+void RemoveTemporaryFilesOnInterrupt();
+
 /** Writes any poly data atomically (binary, appended, zlib-compressed). */
 bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* error);
 

@@ -216,3 +216,31 @@ INSTANTIATE_TEST_SUITE_P(Cases, FoamAppBadOptions,
     BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --cells 5", "--from cannot be combined" },
     BadCase{ "--cells 10 NOOUTPUT", "--output" }),
   [](const ::testing::TestParamInfo<BadCase>& p) { return "Case" + std::to_string(p.index); });
+
+TEST(FoamApp, InterruptedRunLeavesNoPartialFile)
+{
+  // A large network takes seconds to make and write; stop it part way, at whatever stage it is.
+  const std::string dir = Temp("interrupt");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str()), 0);
+  const std::string out = dir + "/big.vtp";
+  for (const char* delay : { "0.5", "2.5", "4" })
+  {
+    const std::string cmd = std::string("'") + FOAM_EXECUTABLE + "' generate -q --cells 400000 -o '" +
+      out + "' & pid=$!; sleep " + delay + "; kill -TERM $pid; wait $pid; exit 0";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    // Either no file at all, or a complete one; never a temporary left behind.
+    if (Exists(out))
+    {
+      foam::Mesh m;
+      std::string err;
+      EXPECT_TRUE(foam::ReadNetworkFile(out, m, &err)) << err;
+      EXPECT_EQ(m.NumberOfCells(), 400000);
+      std::remove(out.c_str());
+    }
+    const std::string listing = Temp("listing.txt");
+    ASSERT_EQ(std::system(("ls -A '" + dir + "' > '" + listing + "'").c_str()), 0);
+    EXPECT_EQ(Slurp(listing), "") << "after " << delay << " s";
+    std::remove(listing.c_str());
+  }
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
