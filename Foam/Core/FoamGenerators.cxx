@@ -226,10 +226,7 @@ bool MakeTripleBubble(double pg, double gamma, Mesh& out, std::string* error)
   {
     return false;
   }
-  for (Index f = 0; f < 3; ++f)
-  {
-    out.cells[f].targetArea = CellArea(out, f);
-  }
+  SetTargetAreasToAreas(out);
   return true;
 }
 
@@ -282,10 +279,7 @@ bool MakeFlower(int n, double pg, Mesh& out, std::string* error)
   {
     return false;
   }
-  for (Index f = 0; f <= n; ++f)
-  {
-    out.cells[f].targetArea = CellArea(out, f);
-  }
+  SetTargetAreasToAreas(out);
   return true;
 }
 
@@ -371,6 +365,26 @@ bool MakePeriodicHoneycomb(int nx, int ny, Mesh& out, std::string* error)
 
 namespace
 {
+/** n uniform sites in the periodic square [0,S)^2, after the given Lloyd iterations. */
+bool RelaxedSites(Random& rng, std::size_t n, double S, int lloyd, std::vector<Vec2>& sites,
+  std::string* why)
+{
+  sites.resize(n);
+  for (auto& s : sites)
+  {
+    s.x = S * rng.Uniform();
+    s.y = S * rng.Uniform();
+  }
+  for (int k = 0; k < lloyd; ++k)
+  {
+    if (!PeriodicLloydStep(sites, S, why))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool RandomFreeVoronoi(const GeneratorOptions& o, Mesh& out, std::string* error)
 {
   // Poisson sites of unit density in a periodic square (Lloyd-relaxed there when asked, so that
@@ -385,18 +399,8 @@ bool RandomFreeVoronoi(const GeneratorOptions& o, Mesh& out, std::string* error)
   std::string why;
   for (int attempt = 0; attempt < MaxAttempts; ++attempt)
   {
-    std::vector<Vec2> sites(total);
-    for (auto& s : sites)
-    {
-      s.x = S * rng.Uniform();
-      s.y = S * rng.Uniform();
-    }
-    bool ok = true;
-    for (int k = 0; k < o.lloyd && ok; ++k)
-    {
-      ok = PeriodicLloydStep(sites, S, &why);
-    }
-    if (!ok)
+    std::vector<Vec2> sites;
+    if (!RelaxedSites(rng, total, S, o.lloyd, sites, &why))
     {
       continue;
     }
@@ -433,19 +437,9 @@ bool RandomPeriodicVoronoi(const GeneratorOptions& o, Mesh& out, std::string* er
   std::string why;
   for (int attempt = 0; attempt < MaxAttempts; ++attempt)
   {
-    std::vector<Vec2> sites(n);
-    for (auto& s : sites)
-    {
-      s.x = L * rng.Uniform();
-      s.y = L * rng.Uniform();
-    }
-    bool ok = true;
-    for (int k = 0; k < o.lloyd && ok; ++k)
-    {
-      ok = PeriodicLloydStep(sites, L, &why);
-    }
+    std::vector<Vec2> sites;
     // Small networks can come out invalid (a cell bordering itself): draw again.
-    if (ok && PeriodicVoronoi(sites, L, out, &why))
+    if (RelaxedSites(rng, n, L, o.lloyd, sites, &why) && PeriodicVoronoi(sites, L, out, &why))
     {
       return true;
     }

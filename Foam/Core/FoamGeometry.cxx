@@ -195,6 +195,24 @@ double CellPerimeter(const Mesh& m, Index f)
   return len;
 }
 
+Index SetTargetAreasToAreas(Mesh& m)
+{
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (m.IsGhost(f))
+    {
+      continue;
+    }
+    const double a = CellArea(m, f);
+    if (!(a > 0.0))
+    {
+      return f;
+    }
+    m.cells[f].targetArea = a;
+  }
+  return None;
+}
+
 double TotalCellArea(const Mesh& m)
 {
   double sum = 0.0;

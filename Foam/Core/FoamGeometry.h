@@ -50,6 +50,12 @@ double CellArea(const Mesh& mesh, Index f);
 /** Perimeter of a face: the sum of the arc lengths of its films. */
 double CellPerimeter(const Mesh& mesh, Index f);
 
+/**
+ * Sets every real cell's target area to its area. Returns None, or the first cell whose area is
+ * not positive (then nothing is changed after it).
+ */
+Index SetTargetAreasToAreas(Mesh& mesh);
+
 /** Sum of the areas of the real cells. */
 double TotalCellArea(const Mesh& mesh);
 

@@ -253,18 +253,10 @@ bool BuildFromCycles(Boundary boundary, double lx, double ly, const std::vector<
   {
     return false;
   }
-  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  const Index bad = SetTargetAreasToAreas(m);
+  if (bad != None)
   {
-    if (m.IsGhost(f))
-    {
-      continue;
-    }
-    const double a = CellArea(m, f);
-    if (!(a > 0.0))
-    {
-      return Fail(error, Cat("cell ", f, " has non-positive area ", a));
-    }
-    m.cells[f].targetArea = a;
+    return Fail(error, Cat("cell ", bad, " has non-positive area ", CellArea(m, bad)));
   }
   out = std::move(m);
   return true;

@@ -826,14 +826,11 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
   {
     return Fail(error, "not a cellular network: " + why);
   }
-  for (Index f = 0; f < m.NumberOfCells(); ++f)
+  const Index bad = SetTargetAreasToAreas(m);
+  if (bad != None)
   {
-    const double a = CellArea(m, f);
-    if (!(a > 0.0))
-    {
-      return Fail(error, Cat("polygon ", f, " gives a cell of non-positive area ", a));
-    }
-    m.cells[f].targetArea = a;
+    return Fail(error, Cat("polygon ", bad, " gives a cell of non-positive area ",
+      CellArea(m, bad)));
   }
   out = std::move(m);
   return true;
