@@ -4,6 +4,7 @@ set(FOAMVTK_DATA_DIR ${PROJECT_SOURCE_DIR}/Data)
 
 add_executable(FoamCoreTests
   Cxx/TestFoamMesh.cxx
+  Cxx/TestFoamEquilibrium.cxx
   Cxx/TestFoamGeometry.cxx
   Cxx/TestFoamGenerators.cxx)
 target_link_libraries(FoamCoreTests PRIVATE FoamVTK::Core GTest::gtest_main foamvtk_warnings)

@@ -1,0 +1,458 @@
+#include "FoamEquilibrium.h"
+
+#include "FoamGeometry.h"
+#include "FoamText.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace foam
+{
+
+namespace
+{
+constexpr double TwoPiOverThree = 2.0 * Pi / 3.0;
+
+/** Clockwise angle from direction a to direction b, in [0, 2 pi). */
+double ClockwiseAngle(Vec2 a, Vec2 b)
+{
+  double t = std::atan2(Cross(b, a), Dot(a, b));
+  if (t < 0.0)
+  {
+    t += 2.0 * Pi;
+  }
+  return t;
+}
+
+/** sin(theta) - k L / 2 for half-edge h, with k = (p_left - p_right) / (2 gamma). */
+double LaplaceResidual(const Mesh& m, Index h, double gamma)
+{
+  const Vec2 c = m.Chord(h);
+  const double L = std::hypot(c.x, c.y);
+  const double dp = m.cells[m.Face(h)].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure;
+  return std::sin(m.Bulge(h)) - L * dp / (4.0 * gamma);
+}
+} // namespace
+
+std::string EquilibriumReport::ToString() const
+{
+  return Cat(this->converged ? "converged" : "not converged", " after ", this->sweeps,
+    " sweeps in ", this->seconds, " s; area error max ", this->maxAreaError, " mean ",
+    this->meanAreaError, "; angle error max ", this->maxAngleError, " deg mean ",
+    this->meanAngleError, " deg; Laplace ", this->maxLaplaceError, "; energy ", this->energy,
+    "; T1 flips ", this->t1Flips, this->failure.empty() ? "" : "; " + this->failure);
+}
+
+void JunctionAngles(const Mesh& m, Index v, double angles[3])
+{
+  Index h = m.junctions[v].halfEdge;
+  Vec2 t[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    t[k] = StartTangent(m, h);
+    h = m.NextAround(h);
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    angles[k] = ClockwiseAngle(t[k], t[(k + 1) % 3]);
+  }
+}
+
+EquilibriumReport Measure(const Mesh& m, const EquilibriumOptions& o)
+{
+  EquilibriumReport r;
+  double sumArea = 0.0;
+  Index cells = 0;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (m.IsGhost(f))
+    {
+      continue;
+    }
+    const double target = m.cells[f].targetArea;
+    const double e = std::abs(CellArea(m, f) - target) / target;
+    r.maxAreaError = std::max(r.maxAreaError, std::isfinite(e) ? e : 1e300);
+    sumArea += e;
+    ++cells;
+  }
+  r.meanAreaError = cells ? sumArea / cells : 0.0;
+  double sumAngle = 0.0;
+  for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+  {
+    double a[3];
+    JunctionAngles(m, v, a);
+    for (double x : a)
+    {
+      const double e = std::abs(x - TwoPiOverThree) * 180.0 / Pi;
+      r.maxAngleError = std::max(r.maxAngleError, std::isfinite(e) ? e : 1e300);
+      sumAngle += e;
+    }
+  }
+  r.meanAngleError = m.NumberOfJunctions() ? sumAngle / (3.0 * m.NumberOfJunctions()) : 0.0;
+  double length = 0.0;
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    const Vec2 c = m.Chord(2 * e);
+    length += ArcLength(m.bulges[e], std::hypot(c.x, c.y));
+    r.maxLaplaceError = std::max(r.maxLaplaceError, std::abs(LaplaceResidual(m, 2 * e, o.gamma)));
+  }
+  r.energy = 2.0 * o.gamma * length;
+  r.converged = r.maxAreaError <= o.areaTolerance &&
+    r.maxAngleError * Pi / 180.0 <= o.angleTolerance && r.maxLaplaceError <= o.angleTolerance;
+  return r;
+}
+
+int BulgesFromPressures(Mesh& m, double gamma)
+{
+  int impossible = 0;
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    const Index h = 2 * e;
+    const Vec2 c = m.Chord(h);
+    const double L = std::hypot(c.x, c.y);
+    const double dp = m.cells[m.Face(h)].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure;
+    double s = L * dp / (4.0 * gamma);
+    if (std::abs(s) > 1.0)
+    {
+      ++impossible;
+      s = s > 0 ? 1.0 : -1.0;
+    }
+    const double minor = std::asin(s);
+    const bool major = std::abs(m.bulges[e]) > Pi / 2;
+    m.bulges[e] = major ? (s >= 0 ? Pi - minor : -Pi - minor) : minor;
+  }
+  return impossible;
+}
+
+double TurningResidual(const Mesh& m, Index f, double gamma)
+{
+  double sum = 0.0;
+  int n = 0;
+  const Index start = m.cells[f].halfEdge;
+  Index h = start;
+  do
+  {
+    const Vec2 c = m.Chord(h);
+    const double s = ArcLength(m.Bulge(h), std::hypot(c.x, c.y));
+    sum += (m.cells[f].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure) * s;
+    ++n;
+    h = m.Next(h);
+  } while (h != start);
+  return sum - 2.0 * gamma * (2.0 * Pi - n * Pi / 3.0);
+}
+
+namespace
+{
+using BlockVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
+using BlockMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 8>;
+
+/** One junction's block: unknowns, their scales, and the equations around it. */
+class JunctionBlock
+{
+public:
+  JunctionBlock(Mesh& m, Index v, const EquilibriumOptions& o)
+    : M(m)
+    , V(v)
+    , O(o)
+  {
+    Index h = m.junctions[v].halfEdge;
+    for (int k = 0; k < 3; ++k)
+    {
+      this->H[k] = h;
+      this->F[k] = m.Face(h);
+      h = m.NextAround(h);
+    }
+    this->Cells = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      if (!m.IsGhost(this->F[k]))
+      {
+        this->Real[this->Cells++] = this->F[k];
+      }
+    }
+    this->N = 2 + this->Cells + 3;
+  }
+
+  int Size() const { return this->N; }
+
+  BlockVector Get() const
+  {
+    BlockVector z(this->N);
+    z[0] = this->M.junctions[this->V].pos.x;
+    z[1] = this->M.junctions[this->V].pos.y;
+    for (int c = 0; c < this->Cells; ++c)
+    {
+      z[2 + c] = this->M.cells[this->Real[c]].pressure / this->O.gamma;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      z[2 + this->Cells + k] = this->M.Bulge(this->H[k]);
+    }
+    return z;
+  }
+
+  void Set(const BlockVector& z)
+  {
+    this->M.junctions[this->V].pos = { z[0], z[1] };
+    for (int c = 0; c < this->Cells; ++c)
+    {
+      this->M.cells[this->Real[c]].pressure = z[2 + c] * this->O.gamma;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      this->M.SetBulge(this->H[k], z[2 + this->Cells + k]);
+    }
+  }
+
+  /** Scale of each unknown, for the difference steps. */
+  double Scale(int i) const
+  {
+    if (i < 2)
+    {
+      // A fraction of the shortest film at the junction.
+      double shortest = 1.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        const Vec2 c = this->M.Chord(this->H[k]);
+        shortest = std::min(shortest, std::hypot(c.x, c.y));
+      }
+      return std::max(shortest, 1e-6);
+    }
+    return 1.0;
+  }
+
+  BlockVector Residual() const
+  {
+    BlockVector r(this->N);
+    for (int c = 0; c < this->Cells; ++c)
+    {
+      const double t = this->M.cells[this->Real[c]].targetArea;
+      r[c] = (CellArea(this->M, this->Real[c]) - t) / t;
+    }
+    double a[3];
+    JunctionAngles(this->M, this->V, a);
+    r[this->Cells] = a[0] - TwoPiOverThree;
+    r[this->Cells + 1] = a[1] - TwoPiOverThree;
+    for (int k = 0; k < 3; ++k)
+    {
+      r[this->Cells + 2 + k] = LaplaceResidual(this->M, this->H[k], this->O.gamma);
+    }
+    return r;
+  }
+
+  /** Central-difference Jacobian, each column's step halved until two estimates agree. */
+  BlockMatrix Jacobian(const BlockVector& z)
+  {
+    BlockMatrix J(this->N, this->N);
+    BlockVector zp = z, zm = z;
+    for (int j = 0; j < this->N; ++j)
+    {
+      double step = this->O.jacobianStep * this->Scale(j);
+      auto column = [&](double s) {
+        zp = z;
+        zm = z;
+        zp[j] += s;
+        zm[j] -= s;
+        this->Set(zp);
+        const BlockVector rp = this->Residual();
+        this->Set(zm);
+        const BlockVector rm = this->Residual();
+        return BlockVector((rp - rm) / (2.0 * s));
+      };
+      BlockVector previous = column(step);
+      for (int halving = 0; halving < 20; ++halving)
+      {
+        step *= 0.5;
+        const BlockVector current = column(step);
+        const double diff = (current - previous).norm();
+        previous = current;
+        if (diff <= this->O.jacobianAgreement * std::max(current.norm(), 1e-12))
+        {
+          break;
+        }
+      }
+      J.col(j) = previous;
+    }
+    this->Set(z);
+    return J;
+  }
+
+  /** One Newton step on the block, by SVD; keeps the step only if it lowers the residual. */
+  bool Solve()
+  {
+    const BlockVector z = this->Get();
+    const BlockVector r0 = this->Residual();
+    const double n0 = r0.norm();
+    if (!std::isfinite(n0))
+    {
+      return false;
+    }
+    if (n0 == 0.0)
+    {
+      return true;
+    }
+    const BlockMatrix J = this->Jacobian(z);
+    Eigen::JacobiSVD<BlockMatrix> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    svd.setThreshold(1e-12);
+    BlockVector dz = svd.solve(-r0);
+    // Keep films valid: bulges inside (-pi, pi).
+    for (double scale = 1.0; scale > 1.0 / 64.0; scale *= 0.5)
+    {
+      BlockVector z1 = z + scale * dz;
+      bool inside = true;
+      for (int k = 0; k < 3; ++k)
+      {
+        inside = inside && std::abs(z1[2 + this->Cells + k]) < Pi * (1.0 - 1e-9);
+      }
+      if (!inside)
+      {
+        continue;
+      }
+      this->Set(z1);
+      const double n1 = this->Residual().norm();
+      if (std::isfinite(n1) && n1 < n0)
+      {
+        return true;
+      }
+    }
+    this->Set(z);
+    return true;
+  }
+
+private:
+  Mesh& M;
+  Index V;
+  const EquilibriumOptions& O;
+  Index H[3];
+  Index F[3];
+  Index Real[3];
+  int Cells = 0;
+  int N = 0;
+};
+
+/** Keeps a periodic junction inside the rectangle, moving its offsets along. */
+void WrapJunction(Mesh& m, Index v)
+{
+  if (!m.IsPeriodic())
+  {
+    return;
+  }
+  Vec2& p = m.junctions[v].pos;
+  const int sx = static_cast<int>(std::floor(p.x / m.lx));
+  const int sy = static_cast<int>(std::floor(p.y / m.ly));
+  if (sx == 0 && sy == 0)
+  {
+    return;
+  }
+  p.x -= sx * m.lx;
+  p.y -= sy * m.ly;
+  if (p.x >= m.lx)
+  {
+    p.x = 0.0;
+  }
+  if (p.y >= m.ly)
+  {
+    p.y = 0.0;
+  }
+  Index h = m.junctions[v].halfEdge;
+  for (int k = 0; k < 3; ++k)
+  {
+    // The start moved back by (sx, sy) periods: the end's offset, relative to it, shrinks.
+    m.halfEdges[h].ox -= sx;
+    m.halfEdges[h].oy -= sy;
+    m.halfEdges[Mesh::Twin(h)].ox += sx;
+    m.halfEdges[Mesh::Twin(h)].oy += sy;
+    h = m.NextAround(h);
+  }
+}
+
+bool Converged(const EquilibriumReport& r, const EquilibriumOptions& o)
+{
+  return r.maxAreaError <= o.areaTolerance && r.maxAngleError * Pi / 180.0 <= o.angleTolerance &&
+    r.maxLaplaceError <= o.angleTolerance;
+}
+} // namespace
+
+EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&]() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  EquilibriumReport r;
+  if (!(o.gamma > 0.0) || !std::isfinite(o.gamma))
+  {
+    r.failure = "gamma must be positive and finite";
+    return r;
+  }
+  double meanPressure = 0.0;
+  if (m.IsPeriodic())
+  {
+    double targets = 0.0;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      targets += m.cells[f].targetArea;
+      meanPressure += m.cells[f].pressure;
+    }
+    meanPressure /= m.NumberOfFaces();
+    const double box = m.lx * m.ly;
+    if (std::abs(targets - box) > 1e-12 * box)
+    {
+      r = Measure(m, o);
+      r.failure = Cat("the target areas add up to ", targets, " but the periodic rectangle has area ",
+        box, ": no equilibrium can meet them");
+      r.seconds = elapsed();
+      return r;
+    }
+  }
+  r = Measure(m, o);
+  while (!Converged(r, o) && r.sweeps < o.maxSweeps)
+  {
+    for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+    {
+      JunctionBlock block(m, v, o);
+      if (!block.Solve())
+      {
+        const int sweeps = r.sweeps;
+        r = Measure(m, o);
+        r.sweeps = sweeps;
+        const Vec2 p = m.junctions[v].pos;
+        r.failure = Cat("the equations at junction ", v, " (", p.x, ", ", p.y,
+          ") are not finite (a film collapsed or an arc is impossible there)");
+        r.seconds = elapsed();
+        return r;
+      }
+      WrapJunction(m, v);
+    }
+    if (m.IsPeriodic())
+    {
+      // Pressures are defined up to a constant: keep their mean.
+      double mean = 0.0;
+      for (const Cell& c : m.cells)
+      {
+        mean += c.pressure;
+      }
+      const double shift = meanPressure - mean / m.NumberOfFaces();
+      for (Cell& c : m.cells)
+      {
+        c.pressure += shift;
+      }
+    }
+    const int sweeps = r.sweeps + 1;
+    r = Measure(m, o);
+    r.sweeps = sweeps;
+    if (o.maxSeconds > 0.0 && elapsed() > o.maxSeconds)
+    {
+      r.failure = "time limit reached";
+      break;
+    }
+  }
+  r.converged = Converged(r, o);
+  r.seconds = elapsed();
+  return r;
+}
+
+} // namespace foam

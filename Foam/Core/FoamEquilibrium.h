@@ -1,0 +1,87 @@
+/**
+ * @file FoamEquilibrium.h
+ * @brief The quasi-static equilibrium of Kelager & Erleben: residuals, reports and the paper's
+ * blocked Gauss-Seidel Newton solver.
+ *
+ * Equilibrium (FOAM-PHYSICS.md): every film is a circular arc whose curvature obeys
+ * Laplace-Young, k = (p_left - p_right) / (2 gamma) for a half-edge with cell "left" on its left;
+ * three films meet at 120 degrees at every junction; every real cell has its target area.
+ *
+ * Unknowns: the junction positions, the pressures of the real cells (the ghost's is fixed) and,
+ * per film, its bulge theta. The bulge is an unknown with its own Laplace equation
+ * 4 gamma sin(theta) - L (p_left - p_right) = 0 (k = 2 sin(theta) / L) instead of being derived
+ * from sin(theta) = k L / 2: that derivation cannot tell a minor arc from a major one, and its
+ * derivative is infinite at the semicircle. With theta as an unknown the equations are smooth
+ * through the semicircle and beyond (the 240-degree films of a double bubble).
+ *
+ * The solver follows the paper (sections 4.1 and 4.2): nonlinear blocked Gauss-Seidel over the
+ * junctions; a block holds the junction's x and y, the pressures of its (up to) three real cells
+ * and, with the bulges as unknowns, the bulges of its three films; its equations are the three
+ * area equations, two angle equations and the three Laplace equations; its Jacobian comes from
+ * central differences whose step is halved until two successive estimates agree; each block
+ * system is solved by SVD, so that singular blocks (e.g. a junction on the ghost, whose ghost row
+ * and column vanish, eq. 15) do not break it.
+ */
+#ifndef FoamEquilibrium_h
+#define FoamEquilibrium_h
+
+#include "FoamMesh.h"
+
+#include <string>
+
+namespace foam
+{
+
+struct EquilibriumOptions
+{
+  double gamma = 0.00025;        ///< film tension (paper's convention: p_i - p_j = 2 gamma / r)
+  double areaTolerance = 1e-9;   ///< largest relative area error |A - A*| / A* at convergence
+  double angleTolerance = 1e-7;  ///< largest angle error (radians) at convergence
+  int maxSweeps = 20000;         ///< sweep limit
+  double jacobianStep = 1e-4;    ///< first central-difference step (relative to the unknown's scale)
+  double jacobianAgreement = 1e-6; ///< successive Jacobian estimates must agree this well (relative)
+  double maxSeconds = 0.0;       ///< time limit (0: none)
+};
+
+/** What a solve did and where it ended. */
+struct EquilibriumReport
+{
+  int sweeps = 0;
+  double seconds = 0.0;
+  double maxAreaError = 0.0;   ///< relative
+  double meanAreaError = 0.0;  ///< relative
+  double maxAngleError = 0.0;  ///< degrees
+  double meanAngleError = 0.0; ///< degrees
+  double maxLaplaceError = 0.0; ///< largest |sin(theta) - k L / 2| over the films
+  double energy = 0.0;         ///< 2 gamma * total film length
+  bool converged = false;
+  int t1Flips = 0;
+  std::string failure; ///< empty, or why and where the solve failed
+  std::string ToString() const;
+};
+
+/** The three angles at junction v, clockwise from each outgoing film to the next (sum 2 pi). */
+void JunctionAngles(const Mesh& mesh, Index v, double angles[3]);
+
+/** Residuals of the current state (no solve): areas, angles, Laplace, energy. */
+EquilibriumReport Measure(const Mesh& mesh, const EquilibriumOptions& options);
+
+/**
+ * Sets each film's bulge from the pressures by sin(theta) = k L / 2, keeping its current branch
+ * (minor or major arc). Films whose |k L / 2| exceeds 1 (no such arc) become semicircles; returns
+ * how many.
+ */
+int BulgesFromPressures(Mesh& mesh, double gamma);
+
+/** The paper's blocked nonlinear Gauss-Seidel with numerical block Jacobians (see above). */
+EquilibriumReport RelaxGaussSeidel(Mesh& mesh, const EquilibriumOptions& options);
+
+/**
+ * The turning identity of FOAM-PHYSICS.md for cell f: sum_j (p_f - p_j) s_fj - 2 gamma (2 pi -
+ * n pi / 3), with s_fj the arc lengths; zero at an exact equilibrium.
+ */
+double TurningResidual(const Mesh& mesh, Index f, double gamma);
+
+} // namespace foam
+
+#endif
