@@ -3,6 +3,9 @@
 
 #include "FoamGenerators.h"
 #include "FoamNetworkFile.h"
+#include "FoamPolyData.h"
+
+#include <vtkPolyData.h>
 #include "FoamValidate.h"
 
 #include <chrono>
@@ -73,7 +76,7 @@ int GenerateCommand(int argc, char** argv)
   std::string what;
   if (vm.count("from"))
   {
-    for (const char* o : { "kind", "boundary", "cells", "seed", "lloyd", "ratio", "sides" })
+    for (const char* o : { "kind", "boundary", "cells", "seed", "lloyd", "ratio", "sides", "gamma" })
     {
       if (Given(vm, o))
       {
@@ -81,9 +84,27 @@ int GenerateCommand(int argc, char** argv)
       }
     }
     const std::string from = vm["from"].as<std::string>();
-    if (!ReadNetworkFile(from, mesh, &error))
+    vtkSmartPointer<vtkPolyData> pd = ReadPolyDataFile(from, &error);
+    if (!pd)
     {
       throw UsageError{ error };
+    }
+    const bool ours = HasFoamNetwork(pd);
+    if (ours && Given(vm, "ghost-pressure"))
+    {
+      throw UsageError{ "--ghost-pressure cannot change a network read from a FoamVTK file (it "
+                        "carries its own pressures)" };
+    }
+    const double pg = vm["ghost-pressure"].as<double>();
+    if (!std::isfinite(pg))
+    {
+      throw UsageError{ "--ghost-pressure must be finite" };
+    }
+    const bool read = ours ? PolyDataToMesh(pd, mesh, &error)
+                           : PlainPolyDataToMesh(pd, pg, mesh, &error);
+    if (!read)
+    {
+      throw UsageError{ from + ": " + error };
     }
     if (vm.count("rescale"))
     {

@@ -333,42 +333,6 @@ private:
   int N = 0;
 };
 
-/** Keeps a periodic junction inside the rectangle, moving its offsets along. */
-void WrapJunction(Mesh& m, Index v)
-{
-  if (!m.IsPeriodic())
-  {
-    return;
-  }
-  Vec2& p = m.junctions[v].pos;
-  const int sx = static_cast<int>(std::floor(p.x / m.lx));
-  const int sy = static_cast<int>(std::floor(p.y / m.ly));
-  if (sx == 0 && sy == 0)
-  {
-    return;
-  }
-  p.x -= sx * m.lx;
-  p.y -= sy * m.ly;
-  if (p.x >= m.lx)
-  {
-    p.x = 0.0;
-  }
-  if (p.y >= m.ly)
-  {
-    p.y = 0.0;
-  }
-  Index h = m.junctions[v].halfEdge;
-  for (int k = 0; k < 3; ++k)
-  {
-    // The start moved back by (sx, sy) periods: the end's offset, relative to it, shrinks.
-    m.halfEdges[h].ox -= sx;
-    m.halfEdges[h].oy -= sy;
-    m.halfEdges[Mesh::Twin(h)].ox += sx;
-    m.halfEdges[Mesh::Twin(h)].oy += sy;
-    h = m.NextAround(h);
-  }
-}
-
 bool Converged(const EquilibriumReport& r, const EquilibriumOptions& o)
 {
   return r.maxAreaError <= o.areaTolerance && r.maxAngleError * Pi / 180.0 <= o.angleTolerance &&
@@ -425,7 +389,7 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
         r.seconds = elapsed();
         return r;
       }
-      WrapJunction(m, v);
+      m.WrapJunction(v);
     }
     if (m.IsPeriodic())
     {

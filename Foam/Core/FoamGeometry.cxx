@@ -38,8 +38,14 @@ double SegmentArea(double theta, double chordLength)
   {
     return 0.0;
   }
+  const double L2 = chordLength * chordLength;
+  if (std::abs(theta) < 1e-4)
+  {
+    // L^2 (theta/6 + theta^3/45 + ...): no underflow of the ratio for tiny theta.
+    return L2 * theta * (1.0 / 6.0 + theta * theta / 45.0);
+  }
   const double s = std::sin(theta);
-  return chordLength * chordLength * TwoXMinusSin2X(theta) / (8.0 * s * s);
+  return L2 * TwoXMinusSin2X(theta) / (8.0 * s * s);
 }
 
 double BulgeForSegmentArea(double area, double chordLength)

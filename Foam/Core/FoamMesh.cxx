@@ -4,6 +4,7 @@
 #include "FoamValidate.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 #include <unordered_map>
 
@@ -60,12 +61,70 @@ void Mesh::Scale(double s)
   }
   this->lx *= s;
   this->ly *= s;
+  double reference = 0.0;
+  if (this->ghost != None)
+  {
+    reference = this->cells[this->ghost].pressure;
+  }
+  else if (!this->cells.empty())
+  {
+    for (const Cell& c : this->cells)
+    {
+      reference += c.pressure;
+    }
+    reference /= static_cast<double>(this->cells.size());
+  }
   for (Index f = 0; f < this->NumberOfFaces(); ++f)
   {
+    Cell& c = this->cells[f];
+    c.pressure = reference + (c.pressure - reference) / s;
     if (!this->IsGhost(f))
     {
-      this->cells[f].targetArea *= s * s;
+      c.targetArea *= s * s;
     }
+  }
+  if (this->IsPeriodic())
+  {
+    for (Index v = 0; v < this->NumberOfJunctions(); ++v)
+    {
+      this->WrapJunction(v);
+    }
+  }
+}
+
+void Mesh::WrapJunction(Index v)
+{
+  if (!this->IsPeriodic())
+  {
+    return;
+  }
+  Vec2& p = this->junctions[v].pos;
+  const int sx = static_cast<int>(std::floor(p.x / this->lx));
+  const int sy = static_cast<int>(std::floor(p.y / this->ly));
+  if (sx == 0 && sy == 0)
+  {
+    return;
+  }
+  p.x -= sx * this->lx;
+  p.y -= sy * this->ly;
+  // Rounding can land exactly on the far edge.
+  if (p.x >= this->lx)
+  {
+    p.x = 0.0;
+  }
+  if (p.y >= this->ly)
+  {
+    p.y = 0.0;
+  }
+  // The start moved back by (sx, sy) periods: the offsets of its films' ends shrink by as much.
+  Index h = this->junctions[v].halfEdge;
+  for (int k = 0; k < 3; ++k)
+  {
+    this->halfEdges[h].ox -= sx;
+    this->halfEdges[h].oy -= sy;
+    this->halfEdges[Twin(h)].ox += sx;
+    this->halfEdges[Twin(h)].oy += sy;
+    h = this->NextAround(h);
   }
 }
 

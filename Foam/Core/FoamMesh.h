@@ -136,8 +136,15 @@ public:
   /** A new persistent id (never reused). */
   std::int64_t NewId() { return nextId++; }
 
-  /** Scale all lengths by s (positions, periods, target areas by s^2). Bulges are unchanged. */
+  /**
+   * Scales all lengths by s: positions, periods, target areas (by s^2). Bulges are unchanged, and
+   * pressure differences (from the ghost's pressure, or from the mean when periodic) are divided
+   * by s, so that an equilibrium stays one (Laplace: dp = 2 gamma k).
+   */
   void Scale(double s);
+
+  /** Periodic: moves junction v back into the rectangle, keeping its films (offsets follow). */
+  void WrapJunction(Index v);
 };
 
 /**

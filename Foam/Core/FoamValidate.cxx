@@ -1,5 +1,6 @@
 #include "FoamValidate.h"
 
+#include "FoamGeometry.h"
 #include "FoamText.h"
 
 #include <cmath>
@@ -29,8 +30,6 @@ std::string ValidationReport::Summary() const
 
 namespace
 {
-constexpr double Pi = 3.14159265358979323846;
-
 class Checker
 {
 public:
@@ -70,6 +69,7 @@ private:
   void CheckEuler();
   void CheckConnected();
   void CheckData();
+  void CheckGeometry();
 
   const Mesh& M;
   std::size_t Max;
@@ -271,6 +271,10 @@ void Checker::CheckBoundary()
       this->Add("ghost", "network", "a free network needs a ghost face (the outside)");
       return;
     }
+    if (m.lx != 0.0 || m.ly != 0.0)
+    {
+      this->Add("period", "network", "a free network has no period (got ", m.lx, " x ", m.ly, ")");
+    }
     if (m.ghost != m.NumberOfFaces() - 1)
     {
       this->Add("ghost", "network", "the ghost is face ", m.ghost, " but must be the last face (",
@@ -315,6 +319,11 @@ void Checker::CheckBoundary()
   {
     const HalfEdge& a = m.halfEdges[h];
     const HalfEdge& b = m.halfEdges[h + 1];
+    if (std::abs(a.ox) > 4 || std::abs(a.oy) > 4)
+    {
+      this->Add("offset", Cat("film ", h / 2), "has the lattice offset (", a.ox, ",", a.oy,
+        "): a film may not span more than a few periods");
+    }
     if (a.ox != -b.ox || a.oy != -b.oy)
     {
       this->Add("offset", Cat("film ", h / 2), "its two half-edges have offsets (", a.ox, ",", a.oy,
@@ -441,6 +450,54 @@ void Checker::CheckConnected()
   }
 }
 
+void Checker::CheckGeometry()
+{
+  // Counter-clockwise cells of positive area that cover the cluster once (free: the ghost's
+  // signed area is minus the cluster's) or the periodic rectangle once; films of non-zero length.
+  const Mesh& m = this->M;
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    const Vec2 c = m.Chord(2 * e);
+    if (c.x == 0.0 && c.y == 0.0)
+    {
+      this->Add("length", Cat("film ", e), "has zero length (its junctions coincide)");
+    }
+  }
+  double total = 0.0;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (m.IsGhost(f))
+    {
+      continue;
+    }
+    const double a = CellArea(m, f);
+    if (!(a > 0.0))
+    {
+      this->Add("area", this->CellName(f), "has area ", a,
+        " (cells are counter-clockwise, of positive area)");
+    }
+    total += a;
+  }
+  if (!(total > 0.0))
+  {
+    return;
+  }
+  if (m.boundary == Boundary::Free)
+  {
+    const double outside = CellArea(m, m.ghost);
+    if (std::abs(total + outside) > 1e-9 * total)
+    {
+      this->Add("area", this->CellName(m.ghost), "encloses ", -outside,
+        " but the cells cover ", total, " (cells overlap or are turned inside out)");
+    }
+  }
+  else if (std::abs(total - m.lx * m.ly) > 1e-9 * m.lx * m.ly)
+  {
+    this->Add("area", "network", "the cells cover ", total, " but the periodic rectangle has ",
+      m.lx * m.ly, " (a wrong lattice covering)");
+  }
+}
+
 void Checker::CheckData()
 {
   const Mesh& m = this->M;
@@ -514,6 +571,10 @@ ValidationReport Checker::Run()
   this->CheckBoundary();
   this->CheckEuler();
   this->CheckConnected();
+  if (this->Report.count == 0)
+  {
+    this->CheckGeometry(); // only meaningful on a sound network with finite data
+  }
   return this->Report;
 }
 } // namespace

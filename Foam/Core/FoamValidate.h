@@ -37,9 +37,11 @@ struct ValidationReport
  * half-edge once; trivalence (exactly three films at every junction, one fan); ghost rules (free:
  * one ghost, the last face, touching each junction at most once, zero offsets; periodic: no ghost,
  * positive periods, opposite twin offsets, offsets adding up to zero around every face, junctions
- * inside the rectangle); Euler relations of FOAM-PHYSICS.md; a connected network; finite
- * positions, pressures and bulges in (-pi, pi); positive finite target areas; unique ids below
- * nextId.
+ * inside the rectangle, offsets of at most 4 periods; free: no period); Euler relations of
+ * FOAM-PHYSICS.md; a connected network; finite positions, pressures and bulges in (-pi, pi);
+ * positive finite target areas; unique ids below nextId; and geometry: films of non-zero length,
+ * cells of positive area covering the cluster (the ghost encloses what the cells cover) or the
+ * rectangle exactly once.
  */
 ValidationReport Validate(const Mesh& mesh, std::size_t maxProblems = 20);
 

@@ -162,6 +162,20 @@ bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* 
       " does not exist or is not writable"));
   }
   const std::string tmp = TemporaryName(path);
+  // Removes the temporary file on every way out (an error, an exception) unless it was renamed.
+  struct TemporaryGuard
+  {
+    const std::string& Path;
+    bool Keep = false;
+    ~TemporaryGuard()
+    {
+      if (!this->Keep)
+      {
+        std::remove(this->Path.c_str());
+      }
+      ClearPending();
+    }
+  } guard{ tmp };
   SetPending(tmp);
   CaptureVTK messages;
   vtkNew<vtkXMLPolyDataWriter> writer;
@@ -174,18 +188,14 @@ bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* 
   const int ok = writer->Write();
   if (!ok || messages.Errors() > 0)
   {
-    std::remove(tmp.c_str());
-    ClearPending();
     return Fail(error, Cat("cannot write ", path, ": ",
       messages.First().empty() ? "the writer failed" : messages.First()));
   }
-  const bool renamed = std::rename(tmp.c_str(), path.c_str()) == 0;
-  ClearPending();
-  if (!renamed)
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
   {
-    std::remove(tmp.c_str());
     return Fail(error, Cat("cannot write ", path, ": renaming the finished file failed"));
   }
+  guard.Keep = true;
   return true;
 }
 

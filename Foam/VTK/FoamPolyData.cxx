@@ -41,8 +41,9 @@ bool Fail(std::string* error, const std::string& msg)
 
 std::uint64_t ImageKey(std::uint64_t element, int ix, int iy)
 {
-  return (element << 16) | (static_cast<std::uint64_t>(ix + 128) & 0xff) << 8 |
-    (static_cast<std::uint64_t>(iy + 128) & 0xff);
+  // Images within +-32767 periods (the validator bounds offsets far tighter).
+  return (element << 32) | (static_cast<std::uint64_t>(ix + 32768) & 0xffff) << 16 |
+    (static_cast<std::uint64_t>(iy + 32768) & 0xffff);
 }
 
 template <typename A>
@@ -79,21 +80,22 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
   const double maxDeviation =
     options.MaxSampleDeviation > 0.0 ? options.MaxSampleDeviation : 1e-4;
   auto segments = [&](double theta, double chord) {
-    if (theta == 0.0)
-    {
-      return 1;
-    }
-    // n pieces: each turns by 2|theta|/n and strays r (1 - cos(|theta|/n)) from its chord.
     const double t = std::abs(theta);
+    if (t < 1e-12)
+    {
+      return 1; // straight to rounding: its segment is below 1e-13 of the chord squared
+    }
+    // n pieces: each turns by 2t/n and strays r (1 - cos(t/n)) = 2 r sin^2(t/2n) from its chord.
     const double r = chord / (2.0 * std::sin(t));
     double n = std::ceil(2.0 * t / maxAngle - 1e-12);
-    const double c = 1.0 - maxDeviation / r; // cos of the largest half-angle allowed
-    if (c > -1.0)
+    const double halfLimit = 2.0 * std::asin(std::min(1.0, std::sqrt(maxDeviation / (2.0 * r))));
+    if (halfLimit > 0.0)
     {
-      n = std::max(n, std::ceil(t / std::acos(std::max(-1.0, std::min(1.0, c))) - 1e-12));
+      n = std::max(n, std::ceil(t / halfLimit - 1e-12));
     }
     return static_cast<int>(std::min(std::max(n, 1.0), 100000.0));
   };
+
   const Index nc = m.NumberOfCells();
   vtkNew<vtkCellArray> polys;
   auto bubbleId = NewArray<vtkTypeInt64Array>("BubbleId", 1, nc);
@@ -327,14 +329,14 @@ vtkDataArray* GetNumbers(vtkFieldData* fd, const char* name, int components, vtk
   return a;
 }
 
-bool IntegerValued(vtkDataArray* a, const char* name, std::string* error)
+bool IntegerValued(vtkDataArray* a, const char* name, std::string* error, double limit = 2e9)
 {
   for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
   {
     for (int c = 0; c < a->GetNumberOfComponents(); ++c)
     {
       const double v = a->GetComponent(i, c);
-      if (v != std::floor(v) || std::abs(v) > 2e9)
+      if (v != std::floor(v) || std::abs(v) > limit)
       {
         return Fail(error, Cat("array ", name, " has a non-integer value at index ", i));
       }
@@ -381,7 +383,7 @@ bool ExactPolyDataToMesh(vtkPolyData* pd, Mesh& out, std::string* error)
       boundary->GetComponent(0, 0)));
   }
   if (!IntegerValued(fj, "FoamFilmJunctions", error) || !IntegerValued(fc, "FoamFilmCells", error) ||
-    !IntegerValued(fo, "FoamFilmOffset", error) || !IntegerValued(nextId, "FoamNextBubbleId", error))
+    !IntegerValued(fo, "FoamFilmOffset", error) || !IntegerValued(nextId, "FoamNextBubbleId", error, 9007199254740992.0))
   {
     return false;
   }
@@ -395,7 +397,7 @@ bool ExactPolyDataToMesh(vtkPolyData* pd, Mesh& out, std::string* error)
   vtkDataArray* ids = GetNumbers(cd, "BubbleId", 1, nc, error);
   vtkDataArray* pressure = ids ? GetNumbers(cd, "Pressure", 1, nc, error) : nullptr;
   vtkDataArray* target = pressure ? GetNumbers(cd, "TargetArea", 1, nc, error) : nullptr;
-  if (!target || !IntegerValued(ids, "BubbleId", error))
+  if (!target || !IntegerValued(ids, "BubbleId", error, 9007199254740992.0))
   {
     return false;
   }
@@ -532,7 +534,10 @@ bool ExactPolyDataToMesh(vtkPolyData* pd, Mesh& out, std::string* error)
   // The polygons must show this network: as many junction points as sides, at its junctions.
   vtkCellArray* polys = pd->GetPolys();
   vtkNew<vtkIdList> pts;
-  const double scale = std::max({ 1.0, m.lx, m.ly });
+  double bounds[6];
+  pd->GetPoints()->GetBounds(bounds);
+  const double scale = std::max({ 1.0, std::abs(bounds[0]), std::abs(bounds[1]),
+    std::abs(bounds[2]), std::abs(bounds[3]) });
   for (vtkIdType c = 0; c < nc; ++c)
   {
     polys->GetCellAtId(c, pts);
@@ -598,6 +603,27 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
   if (!input || input->GetNumberOfPolys() == 0)
   {
     return Fail(error, "the input has no polygons");
+  }
+  if (input->GetNumberOfCells() != input->GetNumberOfPolys())
+  {
+    return Fail(error, Cat("the input has ", input->GetNumberOfCells() - input->GetNumberOfPolys(),
+      " cells that are not polygons (vertices, lines or strips): a cell network is polygons only"));
+  }
+  {
+    const vtkIdType np0 = input->GetNumberOfPoints();
+    vtkNew<vtkIdList> ids0;
+    for (vtkIdType c = 0; c < input->GetNumberOfPolys(); ++c)
+    {
+      input->GetPolys()->GetCellAtId(c, ids0);
+      for (vtkIdType k = 0; k < ids0->GetNumberOfIds(); ++k)
+      {
+        if (ids0->GetId(k) < 0 || ids0->GetId(k) >= np0)
+        {
+          return Fail(error, Cat("polygon ", c, " refers to point ", ids0->GetId(k),
+            ", which does not exist"));
+        }
+      }
+    }
   }
   for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
   {

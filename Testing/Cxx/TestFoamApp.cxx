@@ -139,6 +139,25 @@ TEST(FoamApp, SameSeedSameBytesAndConfigFile)
   }
 }
 
+TEST(FoamApp, FromAPlainPolygonFileWithAGhostPressure)
+{
+  const std::string out = Temp("from-pg.vtp"), again = Temp("again.vtp");
+  ASSERT_EQ(Foam("generate -q --from '" + std::string(FOAMVTK_DATA_DIR) +
+              "/Reader/plain-hexagons.vtp' --ghost-pressure 2.5 -o '" + out + "'")
+              .code,
+    0);
+  foam::Mesh m;
+  std::string err;
+  ASSERT_TRUE(foam::ReadNetworkFile(out, m, &err)) << err;
+  EXPECT_EQ(m.cells[m.ghost].pressure, 2.5);
+  // Our own file carries its pressures: changing them on the way in is refused.
+  const Result r = Foam("generate --from '" + out + "' --ghost-pressure 3 -o '" + again + "'");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.err.find("--ghost-pressure cannot change"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(again));
+  std::remove(out.c_str());
+}
+
 TEST(FoamApp, FromAPlainPolygonFile)
 {
   const std::string out = Temp("from.vtp");
@@ -214,7 +233,8 @@ INSTANTIATE_TEST_SUITE_P(Cases, FoamAppBadOptions,
     BadCase{ "--from @DATA@/Reader/bad-squares.vtp", "not a trivalent network" },
     BadCase{ "--from @DATA@/Reader/bad-truncated.vtp", "cannot read" },
     BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --cells 5", "--from cannot be combined" },
-    BadCase{ "--cells 10 NOOUTPUT", "--output" }),
+    BadCase{ "--cells 10 NOOUTPUT", "--output" },
+    BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --gamma 0.1", "--from cannot be combined" }),
   [](const ::testing::TestParamInfo<BadCase>& p) { return "Case" + std::to_string(p.index); });
 
 TEST(FoamApp, InterruptedRunLeavesNoPartialFile)

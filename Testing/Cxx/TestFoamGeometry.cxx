@@ -32,6 +32,9 @@ TEST(FoamGeometry, SegmentAreaHasNoCancellationAtSmallBulge)
     const double series = L * L * (t / 6.0 + t * t * t / 45.0);
     EXPECT_NEAR(SegmentArea(t, L) / series, 1.0, std::max(1e-15, t * t * t * t)) << t;
   }
+  // No underflow to 0/0 for tiny bulges.
+  EXPECT_DOUBLE_EQ(SegmentArea(1e-200, 1.0), 1e-200 / 6.0);
+  EXPECT_DOUBLE_EQ(SegmentArea(-1e-300, 2.0), -4e-300 / 6.0);
   // The series and the direct formula meet smoothly at the switch (|theta| = 0.25).
   const double below = SegmentArea(0.25 - 1e-12, L), above = SegmentArea(0.25 + 1e-12, L);
   EXPECT_NEAR(above - below, 2e-12 * (1.0 / 6.0 + 0.0625 / 15.0), 2e-15);

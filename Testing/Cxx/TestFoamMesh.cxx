@@ -346,3 +346,64 @@ TEST(FoamMesh, ReportSummaryIsOneLine)
   EXPECT_NE(s.find("junction 1"), std::string::npos) << s;
   EXPECT_NE(s.find("1 more problem"), std::string::npos) << s;
 }
+
+TEST(FoamMesh, ValidatorCatchesTurnedAndMiscoveredNetworks)
+{
+  {
+    // A mirrored cluster: same topology, every cell clockwise (negative area).
+    Mesh m = Flower();
+    for (auto& j : m.junctions)
+    {
+      j.pos.x = -j.pos.x;
+    }
+    for (auto& b : m.bulges)
+    {
+      b = -b;
+    }
+    const ValidationReport r = Validate(m);
+    EXPECT_TRUE(HasProblem(r, "area", "cell 0 (id 0)")) << Problems(r);
+  }
+  {
+    // A periodic network whose offsets were all dropped covers the torus a wrong number of times.
+    Mesh m = PeriodicHoneycomb();
+    for (auto& h : m.halfEdges)
+    {
+      h.ox = h.oy = 0;
+    }
+    const ValidationReport r = Validate(m);
+    EXPECT_FALSE(r.Ok()) << Problems(r);
+  }
+  {
+    Mesh m = Flower();
+    m.junctions[1].pos = m.junctions[m.Dest(m.junctions[1].halfEdge)].pos;
+    const ValidationReport r = Validate(m);
+    EXPECT_TRUE(HasProblem(r, "length")) << Problems(r);
+  }
+  {
+    Mesh m = Flower();
+    m.lx = 1e300;
+    EXPECT_TRUE(HasProblem(Validate(m), "period", "network")) << Problems(Validate(m));
+  }
+  {
+    Mesh m = PeriodicHoneycomb();
+    m.halfEdges[0].ox += 200;
+    m.halfEdges[1].ox -= 200;
+    EXPECT_TRUE(HasProblem(Validate(m), "offset", "film 0")) << Problems(Validate(m));
+  }
+}
+
+TEST(FoamMesh, ScalingKeepsLaplacePressures)
+{
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(MakeDoubleBubble(2.0, 1.0, 0.5, m, &err)) << err;
+  const double dp = m.cells[0].pressure - 1.0;
+  m.Scale(2.0);
+  EXPECT_NEAR(m.cells[0].pressure - 1.0, dp / 2.0, 1e-15); // curvature halves
+  EXPECT_EQ(m.cells[m.ghost].pressure, 1.0);
+  EXPECT_NEAR(m.cells[0].targetArea + m.cells[1].targetArea, 8.0, 1e-12);
+  // Periodic junctions stay inside the rectangle.
+  Mesh p = PeriodicHoneycomb();
+  p.Scale(1.0 / 3.0);
+  EXPECT_TRUE(Validate(p).Ok()) << Problems(Validate(p));
+}

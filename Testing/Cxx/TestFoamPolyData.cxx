@@ -400,6 +400,60 @@ TEST(FoamPolyData, EditedFilesAreRefused)
   }
 }
 
+TEST(FoamPolyData, NearlyStraightFilmsAreNotOversampled)
+{
+  // Bulges at rounding level (what a solver leaves on films that should be straight).
+  Mesh m = Make(NetworkKind::Honeycomb, Boundary::Periodic, 48);
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    m.bulges[e] = (e % 2 ? 1 : -1) * 1e-13;
+  }
+  EXPECT_EQ(MeshToPolyData(m)->GetNumberOfPoints(), MeshToPolyData(Make(NetworkKind::Honeycomb,
+    Boundary::Periodic, 48))->GetNumberOfPoints());
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    m.bulges[e] = 1e-3; // sagitta L/2 tan(theta/2) ~ 1.5e-4: two pieces each
+  }
+  vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+  EXPECT_LE(pd->GetNumberOfPoints(), 4 * m.NumberOfFilms());
+}
+
+TEST(FoamPolyData, PlainReaderRefusesBadPointIdsAndOtherCells)
+{
+  auto refuse = [](vtkPolyData* pd, const std::string& words) {
+    Mesh out;
+    std::string err;
+    EXPECT_FALSE(PolyDataToMesh(pd, out, &err));
+    EXPECT_NE(err.find(words), std::string::npos) << err;
+  };
+  vtkNew<vtkPoints> pts;
+  pts->InsertNextPoint(0, 0, 0);
+  pts->InsertNextPoint(1, 0, 0);
+  pts->InsertNextPoint(0, 1, 0);
+  {
+    vtkNew<vtkPolyData> pd;
+    pd->SetPoints(pts);
+    vtkNew<vtkCellArray> polys;
+    const vtkIdType bad[3] = { 0, 1, 1000000000 };
+    polys->InsertNextCell(3, bad);
+    pd->SetPolys(polys);
+    refuse(pd, "refers to point 1000000000");
+  }
+  {
+    vtkNew<vtkPolyData> pd;
+    pd->SetPoints(pts);
+    vtkNew<vtkCellArray> polys;
+    const vtkIdType tri[3] = { 0, 1, 2 };
+    polys->InsertNextCell(3, tri);
+    pd->SetPolys(polys);
+    vtkNew<vtkCellArray> lines;
+    const vtkIdType seg[2] = { 0, 1 };
+    lines->InsertNextCell(2, seg);
+    pd->SetLines(lines);
+    refuse(pd, "not polygons");
+  }
+}
+
 TEST(FoamPolyData, WritingIsAtomic)
 {
   const Mesh m = Make(NetworkKind::Voronoi, Boundary::Free, 50, 2);
