@@ -33,9 +33,10 @@ namespace
 class Checker
 {
 public:
-  Checker(const Mesh& m, std::size_t maxProblems)
+  Checker(const Mesh& m, std::size_t maxProblems, bool geometry)
     : M(m)
     , Max(maxProblems)
+    , Geometry(geometry)
   {
   }
 
@@ -73,6 +74,7 @@ private:
 
   const Mesh& M;
   std::size_t Max;
+  bool Geometry;
   ValidationReport Report;
 };
 
@@ -571,7 +573,7 @@ ValidationReport Checker::Run()
   this->CheckBoundary();
   this->CheckEuler();
   this->CheckConnected();
-  if (this->Report.count == 0)
+  if (this->Geometry && this->Report.count == 0)
   {
     this->CheckGeometry(); // only meaningful on a sound network with finite data
   }
@@ -581,7 +583,12 @@ ValidationReport Checker::Run()
 
 ValidationReport Validate(const Mesh& mesh, std::size_t maxProblems)
 {
-  return Checker(mesh, maxProblems).Run();
+  return Checker(mesh, maxProblems, true).Run();
+}
+
+ValidationReport ValidateTopology(const Mesh& mesh, std::size_t maxProblems)
+{
+  return Checker(mesh, maxProblems, false).Run();
 }
 
 } // namespace foam

@@ -45,6 +45,9 @@ struct ValidationReport
  */
 ValidationReport Validate(const Mesh& mesh, std::size_t maxProblems = 20);
 
+/** Validate without the geometric checks (lengths, areas, covering): the topology and data only. */
+ValidationReport ValidateTopology(const Mesh& mesh, std::size_t maxProblems = 20);
+
 } // namespace foam
 
 #endif
