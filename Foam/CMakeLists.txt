@@ -4,6 +4,7 @@ add_library(FoamCore
   Core/FoamGeometry.cxx
   Core/FoamGenerators.cxx
   Core/FoamMesh.cxx
+  Core/FoamNewton.cxx
   Core/FoamTopology.cxx
   Core/FoamValidate.cxx
   Core/FoamVoronoi.cxx)

@@ -4,6 +4,7 @@ set(FOAMVTK_DATA_DIR ${PROJECT_SOURCE_DIR}/Data)
 
 add_executable(FoamCoreTests
   Cxx/TestFoamMesh.cxx
+  Cxx/TestFoamNewton.cxx
   Cxx/TestFoamEquilibrium.cxx
   Cxx/TestFoamGeometry.cxx
   Cxx/TestFoamGenerators.cxx

@@ -43,7 +43,8 @@ std::string EquilibriumReport::ToString() const
     " sweeps in ", this->seconds, " s; area error max ", this->maxAreaError, " mean ",
     this->meanAreaError, "; angle error max ", this->maxAngleError, " deg mean ",
     this->meanAngleError, " deg; Laplace ", this->maxLaplaceError, "; energy ", this->energy,
-    "; T1 flips ", this->t1Flips, this->failure.empty() ? "" : "; " + this->failure);
+    "; T1 flips ", this->t1Flips, " (", this->t1Refused, " refused)",
+    this->failure.empty() ? "" : "; " + this->failure);
 }
 
 void JunctionAngles(const Mesh& m, Index v, double angles[3])

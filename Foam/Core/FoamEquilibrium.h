@@ -41,6 +41,9 @@ struct EquilibriumOptions
   double jacobianStep = 1e-4;    ///< first central-difference step (relative to the unknown's scale)
   double jacobianAgreement = 1e-6; ///< successive Jacobian estimates must agree this well (relative)
   double maxSeconds = 0.0;       ///< time limit (0: none)
+  double t1Distance = 0.0;       ///< Newton: films shorter than this flip between steps (0: none)
+  double t1Length = 1.5;         ///< length of a new film, in units of t1Distance (> 1)
+  int t1Cooldown = 5;            ///< iterations during which a new film may not flip again
 };
 
 /** What a solve did and where it ended. */
@@ -56,6 +59,7 @@ struct EquilibriumReport
   double energy = 0.0;         ///< 2 gamma * total film length
   bool converged = false;
   int t1Flips = 0;
+  int t1Refused = 0; ///< short films that FoamTopology.h's rules kept from flipping
   std::string failure; ///< empty, or why and where the solve failed
   std::string ToString() const;
 };

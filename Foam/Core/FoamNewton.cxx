@@ -1,0 +1,342 @@
+#include "FoamNewton.h"
+
+#include "FoamGeometry.h"
+#include "FoamText.h"
+#include "FoamTopology.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+namespace foam
+{
+
+namespace
+{
+constexpr double TwoPiOverThree = 2.0 * Pi / 3.0;
+
+/**
+ * The global system: unknowns (junction positions, real-cell pressures / gamma, film bulges) and
+ * equations (relative area errors, two angle errors per junction, Laplace residuals), with the
+ * local dependencies needed to difference each unknown cheaply.
+ */
+class GlobalSystem
+{
+public:
+  GlobalSystem(Mesh& m, double gamma)
+    : M(m)
+    , Gamma(gamma)
+  {
+    this->CellUnknown.assign(m.NumberOfFaces(), -1);
+    int k = 2 * m.NumberOfJunctions();
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (!m.IsGhost(f))
+      {
+        this->CellUnknown[f] = k++;
+      }
+    }
+    this->FirstBulge = k;
+    this->Size = k + m.NumberOfFilms();
+    // Equations: areas of real cells (same order as their pressures), then angles, then Laplace.
+    this->FirstAngle = m.NumberOfCells();
+    this->FirstLaplace = this->FirstAngle + 2 * m.NumberOfJunctions();
+    this->BuildAreaRows();
+  }
+
+  int Unknowns() const { return this->Size; }
+
+  double Get(int i) const
+  {
+    const Index nv = this->M.NumberOfJunctions();
+    if (i < 2 * nv)
+    {
+      return (i & 1) ? this->M.junctions[i / 2].pos.y : this->M.junctions[i / 2].pos.x;
+    }
+    if (i < this->FirstBulge)
+    {
+      return this->M.cells[this->CellOf(i)].pressure / this->Gamma;
+    }
+    return this->M.bulges[i - this->FirstBulge];
+  }
+
+  void Set(int i, double value)
+  {
+    const Index nv = this->M.NumberOfJunctions();
+    if (i < 2 * nv)
+    {
+      ((i & 1) ? this->M.junctions[i / 2].pos.y : this->M.junctions[i / 2].pos.x) = value;
+    }
+    else if (i < this->FirstBulge)
+    {
+      this->M.cells[this->CellOf(i)].pressure = value * this->Gamma;
+    }
+    else
+    {
+      this->M.bulges[i - this->FirstBulge] = value;
+    }
+  }
+
+  /** Equation rows that depend on unknown i. */
+  void Rows(int i, std::vector<int>& rows) const
+  {
+    rows.clear();
+    const Mesh& m = this->M;
+    const Index nv = m.NumberOfJunctions();
+    auto areaRow = [&](Index f) {
+      if (!m.IsGhost(f))
+      {
+        rows.push_back(this->AreaRow(f));
+      }
+    };
+    auto angleRows = [&](Index v) {
+      rows.push_back(this->FirstAngle + 2 * v);
+      rows.push_back(this->FirstAngle + 2 * v + 1);
+    };
+    if (i < 2 * nv)
+    {
+      const Index v = i / 2;
+      Index h = m.junctions[v].halfEdge;
+      angleRows(v);
+      for (int k = 0; k < 3; ++k)
+      {
+        areaRow(m.Face(h));
+        angleRows(m.Dest(h));
+        rows.push_back(this->FirstLaplace + Mesh::FilmOf(h));
+        h = m.NextAround(h);
+      }
+    }
+    else if (i < this->FirstBulge)
+    {
+      const Index f = this->CellOf(i);
+      for (Index h : m.FaceHalfEdges(f))
+      {
+        rows.push_back(this->FirstLaplace + Mesh::FilmOf(h));
+      }
+    }
+    else
+    {
+      const Index e = i - this->FirstBulge;
+      areaRow(m.Face(2 * e));
+      areaRow(m.Face(2 * e + 1));
+      angleRows(m.Origin(2 * e));
+      angleRows(m.Origin(2 * e + 1));
+      rows.push_back(this->FirstLaplace + e);
+    }
+    std::sort(rows.begin(), rows.end());
+    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  }
+
+  double Row(int r) const
+  {
+    const Mesh& m = this->M;
+    if (r < this->FirstAngle)
+    {
+      const Index f = this->AreaCell[r];
+      const double t = m.cells[f].targetArea;
+      return (CellArea(m, f) - t) / t;
+    }
+    if (r < this->FirstLaplace)
+    {
+      const Index v = (r - this->FirstAngle) / 2;
+      Index h = m.junctions[v].halfEdge;
+      Vec2 t[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        t[k] = StartTangent(m, h);
+        h = m.NextAround(h);
+      }
+      const int k = (r - this->FirstAngle) % 2;
+      double a = std::atan2(Cross(t[k + 1], t[k]), Dot(t[k], t[k + 1]));
+      if (a < 0.0)
+      {
+        a += 2.0 * Pi;
+      }
+      return a - TwoPiOverThree;
+    }
+    const Index e = r - this->FirstLaplace;
+    const Vec2 c = m.Chord(2 * e);
+    const double L = std::hypot(c.x, c.y);
+    const double dp = m.cells[m.Face(2 * e)].pressure - m.cells[m.Face(2 * e + 1)].pressure;
+    return std::sin(m.bulges[e]) - L * dp / (4.0 * this->Gamma);
+  }
+
+  Eigen::VectorXd Residual() const
+  {
+    Eigen::VectorXd r(this->Size);
+    for (int i = 0; i < this->Size; ++i)
+    {
+      r[i] = this->Row(i);
+    }
+    return r;
+  }
+
+  double Step(int i) const
+  {
+    const Index nv = this->M.NumberOfJunctions();
+    return i < 2 * nv ? 1e-7 : (i < this->FirstBulge ? 1e-6 : 1e-7);
+  }
+
+  void BuildAreaRows()
+  {
+    this->AreaCell.clear();
+    for (Index f = 0; f < this->M.NumberOfFaces(); ++f)
+    {
+      if (!this->M.IsGhost(f))
+      {
+        this->AreaCell.push_back(f);
+      }
+    }
+  }
+
+  int AreaRow(Index f) const { return this->CellUnknown[f] - 2 * this->M.NumberOfJunctions(); }
+  Index CellOf(int unknown) const { return this->AreaCell[unknown - 2 * this->M.NumberOfJunctions()]; }
+
+  Mesh& M;
+  double Gamma;
+  std::vector<int> CellUnknown;
+  std::vector<Index> AreaCell;
+  int FirstBulge = 0;
+  int FirstAngle = 0;
+  int FirstLaplace = 0;
+  int Size = 0;
+};
+} // namespace
+
+EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxIterations)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  GlobalSystem sys(m, o.gamma);
+  const int n = sys.Unknowns();
+  EquilibriumReport r = Measure(m, o);
+  double lambda = 1e-6;
+  Eigen::VectorXd res = sys.Residual();
+  std::vector<int> rows;
+  std::vector<Eigen::Triplet<double>> triplets;
+  std::vector<int> bornAt(m.NumberOfFilms(), -1000000);
+  int flips = 0, refused = 0;
+  int it = 0;
+  for (; it < maxIterations && !r.converged; ++it)
+  {
+    // Jacobian by central differences, each unknown touching only its own rows.
+    triplets.clear();
+    for (int i = 0; i < n; ++i)
+    {
+      sys.Rows(i, rows);
+      const double x = sys.Get(i);
+      const double s = sys.Step(i);
+      std::vector<double> plus(rows.size());
+      sys.Set(i, x + s);
+      for (std::size_t k = 0; k < rows.size(); ++k)
+      {
+        plus[k] = sys.Row(rows[k]);
+      }
+      sys.Set(i, x - s);
+      for (std::size_t k = 0; k < rows.size(); ++k)
+      {
+        const double d = (plus[k] - sys.Row(rows[k])) / (2.0 * s);
+        if (d != 0.0)
+        {
+          triplets.emplace_back(rows[k], i, d);
+        }
+      }
+      sys.Set(i, x);
+    }
+    Eigen::SparseMatrix<double> J(n, n);
+    J.setFromTriplets(triplets.begin(), triplets.end());
+    const Eigen::SparseMatrix<double> JtJ = Eigen::SparseMatrix<double>(J.transpose()) * J;
+    const Eigen::VectorXd g = J.transpose() * res;
+    const double n0 = res.norm();
+    bool accepted = false;
+    for (int tries = 0; tries < 12 && !accepted; ++tries)
+    {
+      Eigen::SparseMatrix<double> A = JtJ;
+      for (int i = 0; i < n; ++i)
+      {
+        A.coeffRef(i, i) += lambda * (1.0 + JtJ.coeff(i, i));
+      }
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+      if (ldlt.info() != Eigen::Success)
+      {
+        lambda *= 10.0;
+        continue;
+      }
+      const Eigen::VectorXd dz = ldlt.solve(-g);
+      std::vector<double> saved(n);
+      for (int i = 0; i < n; ++i)
+      {
+        saved[i] = sys.Get(i);
+        sys.Set(i, saved[i] + dz[i]);
+      }
+      bool inside = true;
+      for (Index e = 0; e < m.NumberOfFilms(); ++e)
+      {
+        inside = inside && std::abs(m.bulges[e]) < Pi;
+      }
+      const Eigen::VectorXd res1 = inside ? sys.Residual() : res;
+      if (inside && std::isfinite(res1.norm()) && res1.norm() < n0)
+      {
+        res = res1;
+        accepted = true;
+        lambda = std::max(lambda / 10.0, 1e-15);
+      }
+      else
+      {
+        for (int i = 0; i < n; ++i)
+        {
+          sys.Set(i, saved[i]);
+        }
+        lambda *= 10.0;
+      }
+    }
+    for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+    {
+      m.WrapJunction(v);
+    }
+    if (o.t1Distance > 0.0)
+    {
+      bool flipped = false;
+      for (Index e = 0; e < m.NumberOfFilms(); ++e)
+      {
+        const Vec2 c = m.Chord(2 * e);
+        if (std::hypot(c.x, c.y) >= o.t1Distance || it - bornAt[e] < o.t1Cooldown)
+        {
+          continue;
+        }
+        bornAt[e] = it;
+        if (T1Flip(m, e, o.t1Length * o.t1Distance) == T1Refusal::Done)
+        {
+          ++flips;
+          flipped = true;
+        }
+        else
+        {
+          ++refused;
+        }
+      }
+      if (flipped)
+      {
+        res = sys.Residual();
+        lambda = std::max(lambda, 1e-6);
+        accepted = true;
+      }
+    }
+    r = Measure(m, o);
+    r.t1Flips = flips;
+    r.t1Refused = refused;
+    if (!accepted)
+    {
+      r.failure = "no step lowers the residual";
+      break;
+    }
+  }
+  r.sweeps = it;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+} // namespace foam

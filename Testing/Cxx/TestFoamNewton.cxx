@@ -1,0 +1,111 @@
+// The global Newton (Levenberg-Marquardt) equilibrium: exact cases, the same equilibrium as the
+// paper's Gauss-Seidel, and 500-cell networks to 1e-9 in area and 1e-7 rad in angle.
+#include "FoamEquilibrium.h"
+#include "FoamGenerators.h"
+#include "FoamGeometry.h"
+#include "FoamNewton.h"
+#include "FoamTestUtilities.h"
+#include "FoamValidate.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace foam;
+using foamtest::Problems;
+
+namespace
+{
+constexpr double Gamma = 0.00025;
+
+double Radius(const Mesh& m, Index e)
+{
+  const Vec2 c = m.Chord(2 * e);
+  return std::hypot(c.x, c.y) / (2.0 * std::sin(std::abs(m.bulges[e])));
+}
+} // namespace
+
+TEST(FoamNewton, DoubleBubbleThroughTheSemicircle)
+{
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, m, &err)) << err;
+  m.junctions[0].pos.x += 0.03;
+  m.bulges[0] = 1.2; // minor arcs: the equilibrium has 240-degree films
+  m.bulges[2] = -1.2;
+  EquilibriumOptions o;
+  const EquilibriumReport r = RelaxNewton(m, o, 50);
+  ASSERT_TRUE(r.converged) << r.ToString();
+  const double r0 = 1.0 / std::sqrt(2 * Pi / 3 + std::sqrt(3.0) / 4);
+  EXPECT_NEAR(Radius(m, 0) / r0, 1.0, 1e-9);
+  EXPECT_NEAR(Radius(m, 2) / r0, 1.0, 1e-9);
+  EXPECT_NEAR(m.bulges[0], 2 * Pi / 3, 1e-9);
+  EXPECT_NEAR(m.bulges[1], 0.0, 1e-9);
+  EXPECT_NEAR((m.cells[0].pressure - 1.0) / (2 * Gamma / r0), 1.0, 1e-9);
+}
+
+TEST(FoamNewton, SameEquilibriumAsGaussSeidel)
+{
+  // The flower (straight start) relaxed by both solvers: same pressures and shape.
+  Mesh a, b;
+  std::string err;
+  ASSERT_TRUE(MakeFlower(5, 1.0, a, &err)) << err;
+  b = a;
+  EquilibriumOptions o;
+  const EquilibriumReport ra = RelaxGaussSeidel(a, o);
+  const EquilibriumReport rb = RelaxNewton(b, o, 50);
+  ASSERT_TRUE(ra.converged) << ra.ToString();
+  ASSERT_TRUE(rb.converged) << rb.ToString();
+  for (Index f = 0; f < a.NumberOfCells(); ++f)
+  {
+    EXPECT_NEAR((a.cells[f].pressure - 1.0) / Gamma, (b.cells[f].pressure - 1.0) / Gamma, 1e-5) << f;
+  }
+  EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-9);
+}
+
+class NewtonNetwork : public ::testing::TestWithParam<Boundary>
+{
+};
+
+TEST_P(NewtonNetwork, FiveHundredCellsToTolerance)
+{
+  // Starts where no film has to vanish (T1 during relaxation is not reliable yet): a free
+  // hexagonal patch of 469 cells with target areas spread by 20%, and a Lloyd-relaxed periodic
+  // foam of 500 cells with target areas spread by 10%.
+  GeneratorOptions g;
+  g.boundary = GetParam();
+  g.seed = 3;
+  if (g.boundary == Boundary::Free)
+  {
+    g.kind = NetworkKind::Honeycomb;
+    g.cells = 469;
+    g.polydispersity = 0.2;
+  }
+  else
+  {
+    g.cells = 500;
+    g.lloyd = 10;
+    g.polydispersity = 0.1;
+  }
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+  EquilibriumOptions o; // 1e-9 relative area, 1e-7 rad
+  const EquilibriumReport r = RelaxNewton(m, o, 60);
+  ASSERT_TRUE(r.converged) << r.ToString();
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  EXPECT_LE(r.maxAreaError, 1e-9);
+  EXPECT_LE(r.maxAngleError * Pi / 180.0, 1e-7);
+  // The turning identity holds for every cell, to the order of the tolerances.
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      EXPECT_NEAR(TurningResidual(m, f, o.gamma) / o.gamma, 0.0, 1e-5) << f;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Boundaries, NewtonNetwork,
+  ::testing::Values(Boundary::Free, Boundary::Periodic),
+  [](const ::testing::TestParamInfo<Boundary>& p) { return std::string(BoundaryName(p.param)); });
