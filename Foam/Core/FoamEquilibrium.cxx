@@ -42,7 +42,8 @@ std::string EquilibriumReport::ToString() const
   return Cat(this->converged ? "converged" : "not converged", " after ", this->sweeps,
     " sweeps in ", this->seconds, " s; area error max ", this->maxAreaError, " mean ",
     this->meanAreaError, "; angle error max ", this->maxAngleError, " deg mean ",
-    this->meanAngleError, " deg; Laplace ", this->maxLaplaceError, "; energy ", this->energy,
+    this->meanAngleError, " deg; Laplace ", this->maxLaplaceError, "; turning ",
+    this->maxTurningError, "; energy ", this->energy,
     "; T1 flips ", this->t1Flips, " (", this->t1Refused, " refused)",
     this->failure.empty() ? "" : "; " + this->failure);
 }
@@ -101,8 +102,17 @@ EquilibriumReport Measure(const Mesh& m, const EquilibriumOptions& o)
     r.maxLaplaceError = std::max(r.maxLaplaceError, std::abs(LaplaceResidual(m, 2 * e, o.gamma)));
   }
   r.energy = 2.0 * o.gamma * length;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      r.maxTurningError =
+        std::max(r.maxTurningError, std::abs(TurningResidual(m, f, o.gamma)) / (2.0 * o.gamma));
+    }
+  }
   r.converged = r.maxAreaError <= o.areaTolerance &&
-    r.maxAngleError * Pi / 180.0 <= o.angleTolerance && r.maxLaplaceError <= o.angleTolerance;
+    r.maxAngleError * Pi / 180.0 <= o.angleTolerance && r.maxLaplaceError <= o.angleTolerance &&
+    r.maxTurningError <= o.turningTolerance;
   return r;
 }
 
@@ -334,10 +344,9 @@ private:
   int N = 0;
 };
 
-bool Converged(const EquilibriumReport& r, const EquilibriumOptions& o)
+bool Converged(const EquilibriumReport& r, const EquilibriumOptions&)
 {
-  return r.maxAreaError <= o.areaTolerance && r.maxAngleError * Pi / 180.0 <= o.angleTolerance &&
-    r.maxLaplaceError <= o.angleTolerance;
+  return r.converged; // as Measure judged it
 }
 } // namespace
 

@@ -37,6 +37,7 @@ struct EquilibriumOptions
   double gamma = 0.00025;        ///< film tension (paper's convention: p_i - p_j = 2 gamma / r)
   double areaTolerance = 1e-9;   ///< largest relative area error |A - A*| / A* at convergence
   double angleTolerance = 1e-7;  ///< largest angle error (radians) at convergence
+  double turningTolerance = 1e-4; ///< largest turning-identity error (radians) at convergence
   int maxSweeps = 20000;         ///< sweep limit
   double jacobianStep = 1e-4;    ///< first central-difference step (relative to the unknown's scale)
   double jacobianAgreement = 1e-6; ///< successive Jacobian estimates must agree this well (relative)
@@ -56,6 +57,8 @@ struct EquilibriumReport
   double maxAngleError = 0.0;  ///< degrees
   double meanAngleError = 0.0; ///< degrees
   double maxLaplaceError = 0.0; ///< largest |sin(theta) - k L / 2| over the films
+  /** Largest |turning residual| / (2 gamma) over the cells (radians of turning, FOAM-PHYSICS.md). */
+  double maxTurningError = 0.0;
   double energy = 0.0;         ///< 2 gamma * total film length
   bool converged = false;
   int t1Flips = 0;

@@ -218,6 +218,9 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
   std::vector<int> rows;
   std::vector<Eigen::Triplet<double>> triplets;
   std::vector<int> bornAt(m.NumberOfFilms(), -1000000);
+  // Films that are short from the start count as shrinking at the first look (starting from the
+  // measured lengths instead let a boundary lens collapse in a 500-cell free cluster).
+  std::vector<double> lastLength(m.NumberOfFilms(), 1e300);
   int flips = 0, refused = 0;
   int it = 0;
   for (; it < maxIterations && !r.converged; ++it)
@@ -303,7 +306,12 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       for (Index e = 0; e < m.NumberOfFilms(); ++e)
       {
         const Vec2 c = m.Chord(2 * e);
-        if (std::hypot(c.x, c.y) >= o.t1Distance || it - bornAt[e] < o.t1Cooldown)
+        const double length = std::hypot(c.x, c.y);
+        const bool shrinking = length < lastLength[e];
+        lastLength[e] = length;
+        // Only films that are short and still shrinking: a short film of the start that the
+        // relaxation lengthens is left alone.
+        if (length >= o.t1Distance || !shrinking || it - bornAt[e] < o.t1Cooldown)
         {
           continue;
         }
@@ -312,6 +320,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
         {
           ++flips;
           flipped = true;
+          lastLength[e] = o.t1Length * o.t1Distance;
         }
         else
         {

@@ -109,3 +109,27 @@ TEST_P(NewtonNetwork, FiveHundredCellsToTolerance)
 INSTANTIATE_TEST_SUITE_P(Boundaries, NewtonNetwork,
   ::testing::Values(Boundary::Free, Boundary::Periodic),
   [](const ::testing::TestParamInfo<Boundary>& p) { return std::string(BoundaryName(p.param)); });
+
+
+
+TEST(FoamNewton, TurningIdentityIsPartOfTheReport)
+{
+  // Converged states must also meet the turning identity (a cell whose boundary winds twice can
+  // meet the area, angle and Laplace equations; it is off by 4 pi there).
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, m, &err)) << err;
+  EquilibriumOptions o;
+  EquilibriumReport r = Measure(m, o);
+  EXPECT_TRUE(r.converged) << r.ToString();
+  EXPECT_LT(r.maxTurningError, 1e-9);
+  m.cells[1].pressure += 1e-4;
+  r = Measure(m, o);
+  double worst = 0.0;
+  for (Index f = 0; f < 2; ++f)
+  {
+    worst = std::max(worst, std::abs(TurningResidual(m, f, Gamma)) / (2 * Gamma));
+  }
+  EXPECT_DOUBLE_EQ(r.maxTurningError, worst);
+  EXPECT_FALSE(r.converged);
+}
