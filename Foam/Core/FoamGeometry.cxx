@@ -133,6 +133,31 @@ Vec2 StartTangent(const Mesh& m, Index h)
   return { u.x * ct + u.y * st, -u.x * st + u.y * ct };
 }
 
+Vec2 EndTangent(const Mesh& m, Index h)
+{
+  const Vec2 c = m.Chord(h);
+  const double L = std::hypot(c.x, c.y);
+  const Vec2 u = (1.0 / L) * c;
+  const double theta = m.Bulge(h);
+  const double ct = std::cos(theta), st = std::sin(theta);
+  return { u.x * ct - u.y * st, u.x * st + u.y * ct };
+}
+
+double CellTurning(const Mesh& m, Index f)
+{
+  const Index start = m.cells[f].halfEdge;
+  double turning = 0.0;
+  Index h = start;
+  do
+  {
+    const Index n = m.Next(h);
+    const Vec2 in = EndTangent(m, h), out = StartTangent(m, n);
+    turning += 2.0 * m.Bulge(h) + std::atan2(Cross(in, out), Dot(in, out));
+    h = n;
+  } while (h != start);
+  return turning;
+}
+
 double PolygonArea(const std::vector<Vec2>& p)
 {
   double s = 0.0;

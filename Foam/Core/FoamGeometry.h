@@ -35,6 +35,16 @@ Vec2 ArcPoint(Vec2 a, Vec2 b, double theta, double t);
 /** Unit tangent of the arc of half-edge h where it leaves its origin (the chord turned by -theta). */
 Vec2 StartTangent(const Mesh& mesh, Index h);
 
+/** Unit tangent of the arc of half-edge h where it arrives at its end (the chord turned by +theta). */
+Vec2 EndTangent(const Mesh& mesh, Index h);
+
+/**
+ * Total turning of the tangent along the boundary of face f: the arcs' turning (2 theta each)
+ * plus the turn at each corner, taken in (-pi, pi]. 2 pi for a simple counter-clockwise cell
+ * (-2 pi for the ghost of a free cluster); other multiples of 2 pi mean a boundary that loops.
+ */
+double CellTurning(const Mesh& mesh, Index f);
+
 /** Signed (shoelace) area of a closed polygon. */
 double PolygonArea(const std::vector<Vec2>& points);
 

@@ -218,6 +218,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
   std::vector<int> rows;
   std::vector<Eigen::Triplet<double>> triplets;
   std::vector<int> bornAt(m.NumberOfFilms(), -1000000);
+  std::vector<char> simple(m.NumberOfFaces(), 0);
   // Films that are short from the start count as shrinking at the first look (starting from the
   // measured lengths instead let a boundary lens collapse in a 500-cell free cluster).
   std::vector<double> lastLength(m.NumberOfFilms(), 1e300);
@@ -254,6 +255,10 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
     const Eigen::SparseMatrix<double> JtJ = Eigen::SparseMatrix<double>(J.transpose()) * J;
     const Eigen::VectorXd g = J.transpose() * res;
     const double n0 = res.norm();
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      simple[f] = !m.IsGhost(f) && std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi;
+    }
     bool accepted = false;
     for (int tries = 0; tries < 12 && !accepted; ++tries)
     {
@@ -276,9 +281,18 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
         sys.Set(i, saved[i] + dz[i]);
       }
       bool inside = true;
-      for (Index e = 0; e < m.NumberOfFilms(); ++e)
+      for (Index e = 0; e < m.NumberOfFilms() && inside; ++e)
       {
-        inside = inside && std::abs(m.bulges[e]) < Pi;
+        inside = std::abs(m.bulges[e]) < Pi;
+      }
+      // A step may not make a simple cell's boundary loop (winding other than once): such states
+      // can meet every equation and still be no foam.
+      for (Index f = 0; f < m.NumberOfFaces() && inside; ++f)
+      {
+        if (simple[f])
+        {
+          inside = std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi;
+        }
       }
       const Eigen::VectorXd res1 = inside ? sys.Residual() : res;
       if (inside && std::isfinite(res1.norm()) && res1.norm() < n0)

@@ -8,11 +8,11 @@
  * perturbing only the equations it enters; each step solves (J^T J + lambda D) dz = -J^T r with a
  * sparse Cholesky factorization (the damping also absorbs the rigid motions and the periodic
  * pressure gauge, which make J singular), lambda adapting to whether the residual fell.
+ * A step that would make a simple cell's boundary loop (CellTurning other than 2 pi) is refused:
+ * such states can meet every equation and still be no foam.
  * With EquilibriumOptions::t1Distance > 0, films shorter than it that are still shrinking flip
  * (FoamTopology.h) between steps; a new film rests t1Cooldown iterations. This relaxes raw
- * 500-cell Poisson-Voronoi networks to the area and angle tolerances (about 60 flips, 60-70
- * iterations), but a few cells can end winding twice around (the turning identity off by 4 pi),
- * which the report catches (not converged). Experimental: the start of the fast solver.
+ * Poisson-Voronoi networks: 500 cells in 19-26 iterations (about 60 flips), 1000 in about 34.
  */
 #ifndef FoamNewton_h
 #define FoamNewton_h

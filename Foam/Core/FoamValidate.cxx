@@ -478,6 +478,12 @@ void Checker::CheckGeometry()
       this->Add("area", this->CellName(f), "has area ", a,
         " (cells are counter-clockwise, of positive area)");
     }
+    const double turning = CellTurning(m, f);
+    if (std::abs(turning - 2.0 * Pi) >= Pi)
+    {
+      this->Add("winding", this->CellName(f), "its boundary turns by ", turning,
+        " rad instead of 2 pi: it loops");
+    }
     total += a;
   }
   if (!(total > 0.0))

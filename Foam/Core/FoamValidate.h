@@ -40,7 +40,7 @@ struct ValidationReport
  * inside the rectangle, offsets of at most 4 periods; free: no period); Euler relations of
  * FOAM-PHYSICS.md; a connected network; finite positions, pressures and bulges in (-pi, pi);
  * positive finite target areas; unique ids below nextId; and geometry: films of non-zero length,
- * cells of positive area covering the cluster (the ghost encloses what the cells cover) or the
+ * cells of positive area whose boundaries turn once (no loops), covering the cluster (the ghost encloses what the cells cover) or the
  * rectangle exactly once.
  */
 ValidationReport Validate(const Mesh& mesh, std::size_t maxProblems = 20);

@@ -112,6 +112,48 @@ INSTANTIATE_TEST_SUITE_P(Boundaries, NewtonNetwork,
 
 
 
+TEST_P(NewtonNetwork, RawVoronoiWithT1Flips)
+{
+  // A raw Poisson-Voronoi start has films that must vanish on the way: T1 flips them. Steps that
+  // would make a cell's boundary loop are refused, so the end state is a foam.
+  GeneratorOptions g;
+  g.boundary = GetParam();
+  g.cells = 500;
+  g.seed = 1;
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+  EquilibriumOptions o;
+  o.t1Distance = 0.05;
+  const EquilibriumReport r = RelaxNewton(m, o, 150);
+  ASSERT_TRUE(r.converged) << r.ToString();
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  EXPECT_GT(r.t1Flips, 0);
+  EXPECT_EQ(m.NumberOfCells(), 500);
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      EXPECT_NEAR(CellArea(m, f) / m.cells[f].targetArea, 1.0, 1e-9) << f;
+      EXPECT_NEAR(TurningResidual(m, f, o.gamma) / o.gamma, 0.0, 1e-5) << f;
+    }
+  }
+  double a[3];
+  for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+  {
+    JunctionAngles(m, v, a);
+    for (double x : a)
+    {
+      EXPECT_NEAR(x, 2 * Pi / 3, 1e-7) << v;
+    }
+  }
+  if (m.IsPeriodic())
+  {
+    const foamtest::SideStats s = foamtest::Sides(m);
+    EXPECT_EQ(s.sumN, 6 * s.cells); // Euler after every flip
+  }
+}
+
 TEST(FoamNewton, TurningIdentityIsPartOfTheReport)
 {
   // Converged states must also meet the turning identity (a cell whose boundary winds twice can
