@@ -1,4 +1,4 @@
-add_executable(foam foam/foam.cxx foam/FoamGenerateCommand.cxx)
+add_executable(foam foam/foam.cxx foam/FoamGenerateCommand.cxx foam/FoamRelaxCommand.cxx)
 target_link_libraries(foam PRIVATE FoamVTK::VTK FoamVTK::Core Boost::program_options
   VTK::IOXML foamvtk_warnings)
 vtk_module_autoinit(TARGETS foam MODULES VTK::IOXML VTK::CommonDataModel)

@@ -5,6 +5,9 @@
 #ifndef FoamCommand_h
 #define FoamCommand_h
 
+#include "FoamEquilibrium.h"
+#include "FoamMesh.h"
+
 #include <boost/program_options.hpp>
 
 #include <string>
@@ -26,7 +29,8 @@ struct UsageError
  * options. Returns false when --help was printed.
  */
 bool ParseOptions(const std::string& command, const std::string& synopsis,
-  po::options_description& options, int argc, char** argv, po::variables_map& vm);
+  po::options_description& options, int argc, char** argv, po::variables_map& vm,
+  const po::positional_options_description* positional = nullptr);
 
 /** True when the option was given by the user (command line or config file). */
 inline bool Given(const po::variables_map& vm, const char* name)
@@ -35,6 +39,13 @@ inline bool Given(const po::variables_map& vm, const char* name)
 }
 
 int GenerateCommand(int argc, char** argv);
+/** The solver options shared by relax and generate --relax, and their use. */
+void AddSolverOptions(po::options_description& opts);
+bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool& newton);
+EquilibriumReport Relax(Mesh& mesh, const EquilibriumOptions& o, bool newton);
+bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,
+  const std::string& path, std::string* error);
+int RelaxCommand(int argc, char** argv);
 
 } // namespace app
 } // namespace foam

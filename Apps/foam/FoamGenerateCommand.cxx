@@ -50,12 +50,12 @@ int GenerateCommand(int argc, char** argv)
     ("sides", po::value<int>()->value_name("N"), "flower: sides of the central cell (default 5)")
     ("ghost-pressure", po::value<double>()->default_value(1.0)->value_name("P"),
      "pressure of the atmosphere (and initial pressure of the cells)")
-    ("gamma", po::value<double>()->default_value(0.00025)->value_name("G"),
-     "film tension for the Laplace pressures of the exact clusters (p_i - p_j = 2 gamma k)")
     ("from", po::value<std::string>()->value_name("FILE.vtp"),
      "rebuild the network from a .vtp file (ours, or plain polygons from any program)")
     ("rescale", "with --from: scale lengths so that the mean cell area is 1")
+    ("relax", "bring the network to equilibrium before writing it (solver options below)")
     ("quiet,q", "print nothing on success");
+  AddSolverOptions(opts);
   po::variables_map vm;
   if (!ParseOptions("generate", "-o FILE.vtp [OPTIONS]", opts, argc, argv, vm))
   {
@@ -76,7 +76,7 @@ int GenerateCommand(int argc, char** argv)
   std::string what;
   if (vm.count("from"))
   {
-    for (const char* o : { "kind", "boundary", "cells", "seed", "lloyd", "ratio", "sides", "gamma" })
+    for (const char* o : { "kind", "boundary", "cells", "seed", "lloyd", "ratio", "sides" })
     {
       if (Given(vm, o))
       {
@@ -202,13 +202,23 @@ int GenerateCommand(int argc, char** argv)
     what = std::string(BoundaryName(g.boundary)) + " " + NetworkKindName(g.kind) +
       (g.kind == NetworkKind::Voronoi ? ", seed " + std::to_string(g.seed) : std::string());
   }
+  EquilibriumOptions eq;
+  bool newton = true;
+  SolverOptionsFrom(vm, eq, newton);
+  EquilibriumReport relaxed;
+  if (vm.count("relax"))
+  {
+    relaxed = Relax(mesh, eq, newton);
+  }
   const ValidationReport report = Validate(mesh);
   if (!report.Ok())
   {
     throw UsageError{ "the network is invalid: " + report.Summary() };
   }
   const auto t1 = std::chrono::steady_clock::now();
-  if (!WriteNetworkFile(mesh, output, &error))
+  const bool wrote = vm.count("relax") ? WriteRelaxed(mesh, relaxed, eq.gamma, output, &error)
+                                         : WriteNetworkFile(mesh, output, &error);
+  if (!wrote)
   {
     throw UsageError{ error };
   }
@@ -220,6 +230,16 @@ int GenerateCommand(int argc, char** argv)
               << mesh.NumberOfFilms() << " films, " << mesh.NumberOfJunctions() << " junctions ("
               << what << "); made in " << made << " s, written in " << written
               << " s, peak memory " << PeakMemoryMiB() << " MiB\n";
+    if (vm.count("relax"))
+    {
+      std::cout << "relaxation: " << relaxed.ToString() << "\n";
+    }
+  }
+  if (vm.count("relax") && !relaxed.converged)
+  {
+    std::cerr << "foam generate: not converged (the state reached is written): "
+              << (relaxed.failure.empty() ? "iteration limit" : relaxed.failure) << "\n";
+    return 3;
   }
   return 0;
 }

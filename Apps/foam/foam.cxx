@@ -12,7 +12,8 @@ namespace app
 {
 
 bool ParseOptions(const std::string& command, const std::string& synopsis,
-  po::options_description& options, int argc, char** argv, po::variables_map& vm)
+  po::options_description& options, int argc, char** argv, po::variables_map& vm,
+  const po::positional_options_description* positional)
 {
   po::options_description common("General options");
   common.add_options()("help,h", "show this help and exit")(
@@ -22,7 +23,13 @@ bool ParseOptions(const std::string& command, const std::string& synopsis,
   all.add(options).add(common);
   try
   {
-    po::store(po::command_line_parser(argc, argv).options(all).run(), vm);
+    po::command_line_parser parser(argc, argv);
+    parser.options(all);
+    if (positional)
+    {
+      parser.positional(*positional);
+    }
+    po::store(parser.run(), vm);
     if (vm.count("help"))
     {
       std::cout << "Usage: foam " << command << " " << synopsis << "\n\n" << all << "\n";
@@ -58,7 +65,8 @@ void Usage(std::ostream& out)
          "Simulates and analyses two-dimensional dry foam (quasi-static vertex model).\n\n"
          "Commands:\n"
          "  generate   make an initial foam network (random Voronoi, honeycomb, exact clusters)\n"
-         "             or rebuild one from a polygon network (.vtp)\n\n"
+         "             or rebuild one from a polygon network (.vtp)\n"
+         "  relax      bring a network to equilibrium (Plateau, Laplace-Young, target areas)\n\n"
          "Run 'foam COMMAND --help' for the options of a command.\n";
 }
 }
@@ -82,6 +90,10 @@ int main(int argc, char** argv)
     if (cmd == "generate")
     {
       return foam::app::GenerateCommand(argc - 1, argv + 1);
+    }
+    if (cmd == "relax")
+    {
+      return foam::app::RelaxCommand(argc - 1, argv + 1);
     }
   }
   catch (const foam::app::UsageError& e)

@@ -1,8 +1,13 @@
 // The foam program as a user runs it: help, outputs, reproducibility, config files, and one clear
 // line on stderr with a non-zero exit and no output file for every bad option.
+#include "FoamEquilibrium.h"
 #include "FoamMesh.h"
 #include "FoamNetworkFile.h"
 #include "FoamValidate.h"
+
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkPolyData.h>
 
 #include <gtest/gtest.h>
 
@@ -263,4 +268,61 @@ TEST(FoamApp, InterruptedRunLeavesNoPartialFile)
     std::remove(listing.c_str());
   }
   EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
+TEST(FoamApp, RelaxWritesAnEquilibriumWithItsReport)
+{
+  const std::string in = Temp("relax-in.vtp"), out = Temp("relax-out.vtp");
+  ASSERT_EQ(Foam("generate -q --cells 200 --seed 4 -o '" + in + "'").code, 0);
+  const Result r = Foam("relax '" + in + "' -o '" + out + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("converged after"), std::string::npos) << r.out;
+  foam::Mesh m;
+  std::string err;
+  ASSERT_TRUE(foam::ReadNetworkFile(out, m, &err)) << err;
+  ASSERT_TRUE(foam::Validate(m).Ok());
+  foam::EquilibriumOptions o;
+  const foam::EquilibriumReport measured = foam::Measure(m, o);
+  EXPECT_TRUE(measured.converged) << measured.ToString();
+  vtkSmartPointer<vtkPolyData> pd = foam::ReadPolyDataFile(out, &err);
+  ASSERT_TRUE(pd);
+  ASSERT_NE(pd->GetFieldData()->GetArray("FoamRelaxConverged"), nullptr);
+  EXPECT_EQ(pd->GetFieldData()->GetArray("FoamRelaxConverged")->GetComponent(0, 0), 1.0);
+  EXPECT_EQ(pd->GetFieldData()->GetArray("FoamGamma")->GetComponent(0, 0), 0.00025);
+  // generate --relax does both in one go, with the same result.
+  const std::string both = Temp("relax-both.vtp");
+  ASSERT_EQ(Foam("generate -q --cells 200 --seed 4 --relax -o '" + both + "'").code, 0);
+  foam::Mesh m2;
+  ASSERT_TRUE(foam::ReadNetworkFile(both, m2, &err)) << err;
+  std::string why;
+  EXPECT_TRUE(foam::SameNetwork(m, m2, &why)) << why;
+  for (const auto& p : { in, out, both })
+  {
+    std::remove(p.c_str());
+  }
+}
+
+TEST(FoamApp, RelaxBadOptions)
+{
+  const std::string in = Temp("relax-bad-in.vtp"), out = Temp("relax-bad-out.vtp");
+  ASSERT_EQ(Foam("generate -q --cells 20 -o '" + in + "'").code, 0);
+  for (const char* args : { "--gamma -1", "--gamma nan", "--t1-distance -0.1",
+         "--solver magic", "--max-iterations 0", "--area-tolerance 0" })
+  {
+    const Result r = Foam("relax '" + in + "' -o '" + out + "' " + args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(Lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_FALSE(Exists(out)) << args;
+  }
+  Result r = Foam("relax /nonexistent.vtp -o '" + out + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+  r = Foam("relax -o '" + out + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no input"), std::string::npos) << r.err;
+  r = Foam("relax --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--t1-distance"), std::string::npos);
+  EXPECT_FALSE(Exists(out));
+  std::remove(in.c_str());
 }
