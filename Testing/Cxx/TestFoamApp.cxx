@@ -239,7 +239,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, FoamAppBadOptions,
     BadCase{ "--from @DATA@/Reader/bad-truncated.vtp", "cannot read" },
     BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --cells 5", "--from cannot be combined" },
     BadCase{ "--cells 10 NOOUTPUT", "--output" },
-    BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --gamma 0.1", "--from cannot be combined" }),
+    BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --lloyd 3", "--from cannot be combined" }),
   [](const ::testing::TestParamInfo<BadCase>& p) { return "Case" + std::to_string(p.index); });
 
 TEST(FoamApp, InterruptedRunLeavesNoPartialFile)
