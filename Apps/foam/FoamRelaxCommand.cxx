@@ -114,6 +114,8 @@ int RelaxCommand(int argc, char** argv)
   opts.add_options()
     ("input,i", po::value<std::string>()->value_name("IN.vtp"), "the network to relax (or first argument)")
     ("output,o", po::value<std::string>()->value_name("OUT.vtp"), "the relaxed network (required)")
+    ("ghost-pressure", po::value<double>()->value_name("P"),
+     "set the atmosphere's pressure first (free networks)")
     ("quiet,q", "print nothing but errors");
   AddSolverOptions(opts);
   po::positional_options_description positional;
@@ -144,6 +146,19 @@ int RelaxCommand(int argc, char** argv)
   if (!ReadNetworkFile(vm["input"].as<std::string>(), mesh, &error))
   {
     throw UsageError{ error };
+  }
+  if (vm.count("ghost-pressure"))
+  {
+    const double pg = vm["ghost-pressure"].as<double>();
+    if (!std::isfinite(pg))
+    {
+      throw UsageError{ "--ghost-pressure must be finite" };
+    }
+    if (mesh.ghost == None)
+    {
+      throw UsageError{ "--ghost-pressure applies to free networks only (this one is periodic)" };
+    }
+    mesh.cells[mesh.ghost].pressure = pg;
   }
   const EquilibriumReport r = Relax(mesh, o, newton);
   const ValidationReport v = Validate(mesh);
