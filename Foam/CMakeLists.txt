@@ -14,6 +14,16 @@ target_include_directories(FoamCore PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK>)
 target_link_libraries(FoamCore PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL $<BUILD_INTERFACE:foamvtk_warnings>)
+# SuiteSparse CHOLMOD (Debian: libsuitesparse-dev) for the Newton solver's factorization, when
+# present; Eigen's own simplicial Cholesky otherwise.
+find_path(FOAMVTK_CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse)
+find_library(FOAMVTK_CHOLMOD_LIBRARY cholmod)
+if(FOAMVTK_CHOLMOD_INCLUDE AND FOAMVTK_CHOLMOD_LIBRARY)
+  target_include_directories(FoamCore PRIVATE ${FOAMVTK_CHOLMOD_INCLUDE})
+  target_compile_definitions(FoamCore PRIVATE FOAMVTK_HAVE_CHOLMOD)
+  target_link_libraries(FoamCore PRIVATE ${FOAMVTK_CHOLMOD_LIBRARY})
+  message(STATUS "FoamVTK: using CHOLMOD (${FOAMVTK_CHOLMOD_LIBRARY})")
+endif()
 
 # Foam::VTK: the thin VTK layer (vtkPolyData conversion, .vtp files).
 add_library(FoamVTKLayer

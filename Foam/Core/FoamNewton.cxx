@@ -6,6 +6,9 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#ifdef FOAMVTK_HAVE_CHOLMOD
+#include <Eigen/CholmodSupport>
+#endif
 
 #include <algorithm>
 #include <chrono>
@@ -267,7 +270,12 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       {
         A.coeffRef(i, i) += lambda * (1.0 + JtJ.coeff(i, i));
       }
+#ifdef FOAMVTK_HAVE_CHOLMOD
+      // SuiteSparse's supernodal Cholesky: far faster than the simplicial one at 10^4 cells.
+      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ldlt(A);
+#else
       Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+#endif
       if (ldlt.info() != Eigen::Success)
       {
         lambda *= 10.0;
@@ -330,11 +338,34 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
           continue;
         }
         bornAt[e] = it;
-        if (T1Flip(m, e, o.t1Length * o.t1Distance) == T1Refusal::Done)
+        // The cells around the film; the flip must leave each of them a simple loop.
+        const Index around[4] = { m.Face(2 * e), m.Face(2 * e + 1),
+          m.Face(m.NextAround(m.NextAround(2 * e))), m.Face(m.NextAround(m.NextAround(2 * e + 1))) };
+        bool done = false;
+        for (double scale : { 1.0, 0.5, 2.0 })
+        {
+          const Mesh before = m;
+          if (T1Flip(m, e, scale * o.t1Length * o.t1Distance) != T1Refusal::Done)
+          {
+            break;
+          }
+          bool simpleCells = true;
+          for (Index f : around)
+          {
+            simpleCells = simpleCells && (m.IsGhost(f) || std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi);
+          }
+          if (simpleCells)
+          {
+            done = true;
+            lastLength[e] = scale * o.t1Length * o.t1Distance;
+            break;
+          }
+          m = before; // that flip would tangle the cells: undo it
+        }
+        if (done)
         {
           ++flips;
           flipped = true;
-          lastLength[e] = o.t1Length * o.t1Distance;
         }
         else
         {
