@@ -123,24 +123,29 @@ Vec2 ArcPoint(Vec2 a, Vec2 b, double theta, double t)
   return a + along * et + side * er;
 }
 
-Vec2 StartTangent(const Mesh& m, Index h)
+
+namespace
+{
+/** The chord of h turned by sign * theta: the arc's direction at its start (-1) or end (+1). */
+Vec2 TurnedChord(const Mesh& m, Index h, double sign)
 {
   const Vec2 c = m.Chord(h);
   const double L = std::hypot(c.x, c.y);
   const Vec2 u = (1.0 / L) * c;
-  const double theta = m.Bulge(h);
-  const double ct = std::cos(theta), st = std::sin(theta);
-  return { u.x * ct + u.y * st, -u.x * st + u.y * ct };
+  const double a = sign * m.Bulge(h);
+  const double ca = std::cos(a), sa = std::sin(a);
+  return { u.x * ca - u.y * sa, u.x * sa + u.y * ca };
+}
+}
+
+Vec2 StartTangent(const Mesh& m, Index h)
+{
+  return TurnedChord(m, h, -1.0);
 }
 
 Vec2 EndTangent(const Mesh& m, Index h)
 {
-  const Vec2 c = m.Chord(h);
-  const double L = std::hypot(c.x, c.y);
-  const Vec2 u = (1.0 / L) * c;
-  const double theta = m.Bulge(h);
-  const double ct = std::cos(theta), st = std::sin(theta);
-  return { u.x * ct - u.y * st, u.x * st + u.y * ct };
+  return TurnedChord(m, h, 1.0);
 }
 
 double CellTurning(const Mesh& m, Index f)
