@@ -103,3 +103,28 @@ TEST(FoamGeometry, PolygonArea)
   EXPECT_DOUBLE_EQ(
     PolygonArea({ { 1e8, 1e8 }, { 1e8 + 1, 1e8 }, { 1e8 + 1, 1e8 + 1 }, { 1e8, 1e8 + 1 } }), 1.0);
 }
+
+#include "FoamGenerators.h"
+
+TEST(FoamGeometry, CellBoundariesTurnOnce)
+{
+  std::string err;
+  Mesh d, f, h;
+  ASSERT_TRUE(MakeDoubleBubble(2.0, 1.0, 0.00025, d, &err)) << err;
+  ASSERT_TRUE(MakeFlower(7, 1.0, f, &err)) << err;
+  ASSERT_TRUE(MakePeriodicHoneycomb(4, 4, h, &err)) << err;
+  for (const Mesh* m : { &d, &f, &h })
+  {
+    for (Index c = 0; c < m->NumberOfFaces(); ++c)
+    {
+      // Real cells turn once counter-clockwise; the ghost, seen from outside, once clockwise.
+      EXPECT_NEAR(CellTurning(*m, c), m->IsGhost(c) ? -2 * Pi : 2 * Pi, 1e-12) << c;
+    }
+  }
+  // A double bubble cell: 240 + 0 degrees of arc turning plus two 60-degree corners.
+  EXPECT_NEAR(CellTurning(d, 0), 2 * Pi, 1e-12);
+  // Reversing a bulge past the chord folds the cell: its boundary no longer turns once.
+  Mesh folded = d;
+  folded.bulges[0] = -folded.bulges[0];
+  EXPECT_GT(std::abs(CellTurning(folded, 1) - 2 * Pi), Pi);
+}
