@@ -105,6 +105,8 @@ bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,
   number("FoamRelaxMeanAngleErrorDegrees", r.meanAngleError);
   number("FoamRelaxEnergy", r.energy);
   number("FoamRelaxT1Flips", r.t1Flips);
+  number("FoamRelaxT1Refused", r.t1Refused);
+  number("FoamRelaxT1FlipBacks", r.t1FlipBacks);
   return WritePolyDataFile(pd, path, error);
 }
 

@@ -44,7 +44,7 @@ std::string EquilibriumReport::ToString() const
     this->meanAreaError, "; angle error max ", this->maxAngleError, " deg mean ",
     this->meanAngleError, " deg; Laplace ", this->maxLaplaceError, "; turning ",
     this->maxTurningError, "; energy ", this->energy,
-    "; T1 flips ", this->t1Flips, " (", this->t1Refused, " refused)",
+    "; T1 flips ", this->t1Flips, " (", this->t1Refused, " refused, ", this->t1FlipBacks, " flipped back)",
     this->failure.empty() ? "" : "; " + this->failure);
 }
 
@@ -63,6 +63,98 @@ void JunctionAngles(const Mesh& m, Index v, double angles[3])
   }
 }
 
+std::string LargestErrors(const Mesh& m, const EquilibriumOptions&)
+{
+  double worstArea = -1.0, worstAngle = -1.0;
+  Index cell = None, junction = None;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      double e = std::abs(CellArea(m, f) - m.cells[f].targetArea) / m.cells[f].targetArea;
+      e = std::isfinite(e) ? e : 1e300;
+      if (e > worstArea)
+      {
+        worstArea = e;
+        cell = f;
+      }
+    }
+  }
+  for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+  {
+    double a[3];
+    JunctionAngles(m, v, a);
+    for (double x : a)
+    {
+      double e = std::abs(x - TwoPiOverThree) * 180.0 / Pi;
+      e = std::isfinite(e) ? e : 1e300;
+      if (e > worstAngle)
+      {
+        worstAngle = e;
+        junction = v;
+      }
+    }
+  }
+  std::string s;
+  if (cell != None)
+  {
+    s = Cat("largest area error ", worstArea, " at cell ", cell, " (BubbleId ", m.cells[cell].id, ")");
+  }
+  if (junction != None)
+  {
+    const Vec2 p = m.junctions[junction].pos;
+    s += Cat(s.empty() ? "" : ", ", "largest angle error ", worstAngle, " deg at junction ",
+      junction, " (", p.x, ", ", p.y, ")");
+  }
+  return s;
+}
+
+std::string CheckSolvable(const Mesh& m, const EquilibriumOptions& o)
+{
+  if (!(o.gamma > 0.0) || !std::isfinite(o.gamma))
+  {
+    return "gamma must be positive and finite";
+  }
+  if (m.IsPeriodic())
+  {
+    double targets = 0.0;
+    for (const Cell& c : m.cells)
+    {
+      targets += c.targetArea;
+    }
+    const double box = m.lx * m.ly;
+    if (!(std::abs(targets - box) <= 1e-12 * box))
+    {
+      return Cat("the target areas add up to ", targets, " but the periodic rectangle has area ",
+        box, ": no equilibrium can meet them");
+    }
+  }
+  for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+  {
+    const Vec2 p = m.junctions[v].pos;
+    if (!std::isfinite(p.x) || !std::isfinite(p.y))
+    {
+      return Cat("junction ", v, " has a position that is not finite");
+    }
+  }
+  for (const Cell& c : m.cells)
+  {
+    if (!std::isfinite(c.pressure))
+    {
+      return Cat("cell with BubbleId ", c.id, " has a pressure that is not finite");
+    }
+  }
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    if (!(std::abs(m.bulges[e]) < Pi))
+    {
+      return Cat("film ", e, " between junctions ", m.Origin(2 * e), " and ", m.Dest(2 * e),
+        " has a bulge outside (-pi, pi)");
+    }
+  }
+  return std::string();
+}
+
 EquilibriumReport Measure(const Mesh& m, const EquilibriumOptions& o)
 {
   EquilibriumReport r;
@@ -77,7 +169,7 @@ EquilibriumReport Measure(const Mesh& m, const EquilibriumOptions& o)
     const double target = m.cells[f].targetArea;
     const double e = std::abs(CellArea(m, f) - target) / target;
     r.maxAreaError = std::max(r.maxAreaError, std::isfinite(e) ? e : 1e300);
-    sumArea += e;
+    sumArea += std::isfinite(e) ? e : 1e300;
     ++cells;
   }
   r.meanAreaError = cells ? sumArea / cells : 0.0;
@@ -90,7 +182,7 @@ EquilibriumReport Measure(const Mesh& m, const EquilibriumOptions& o)
     {
       const double e = std::abs(x - TwoPiOverThree) * 180.0 / Pi;
       r.maxAngleError = std::max(r.maxAngleError, std::isfinite(e) ? e : 1e300);
-      sumAngle += e;
+      sumAngle += std::isfinite(e) ? e : 1e300;
     }
   }
   r.meanAngleError = m.NumberOfJunctions() ? sumAngle / (3.0 * m.NumberOfJunctions()) : 0.0;
@@ -98,16 +190,18 @@ EquilibriumReport Measure(const Mesh& m, const EquilibriumOptions& o)
   for (Index e = 0; e < m.NumberOfFilms(); ++e)
   {
     const Vec2 c = m.Chord(2 * e);
-    length += ArcLength(m.bulges[e], std::hypot(c.x, c.y));
-    r.maxLaplaceError = std::max(r.maxLaplaceError, std::abs(LaplaceResidual(m, 2 * e, o.gamma)));
+    const double s = ArcLength(m.bulges[e], std::hypot(c.x, c.y));
+    length += std::isfinite(s) ? s : 1e300;
+    const double l = std::abs(LaplaceResidual(m, 2 * e, o.gamma));
+    r.maxLaplaceError = std::max(r.maxLaplaceError, std::isfinite(l) ? l : 1e300);
   }
-  r.energy = 2.0 * o.gamma * length;
+  r.energy = std::min(2.0 * o.gamma * length, 1e300);
   for (Index f = 0; f < m.NumberOfFaces(); ++f)
   {
     if (!m.IsGhost(f))
     {
-      r.maxTurningError =
-        std::max(r.maxTurningError, std::abs(TurningResidual(m, f, o.gamma)) / (2.0 * o.gamma));
+      const double t = std::abs(TurningResidual(m, f, o.gamma)) / (2.0 * o.gamma);
+      r.maxTurningError = std::max(r.maxTurningError, std::isfinite(t) ? t : 1e300);
     }
   }
   r.converged = r.maxAreaError <= o.areaTolerance &&
@@ -356,31 +450,18 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
   auto elapsed = [&]() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
-  EquilibriumReport r;
-  if (!(o.gamma > 0.0) || !std::isfinite(o.gamma))
+  EquilibriumReport r = Measure(m, o);
+  r.failure = CheckSolvable(m, o);
+  if (!r.failure.empty())
   {
-    r.failure = "gamma must be positive and finite";
+    r.converged = false;
+    r.seconds = elapsed();
     return r;
   }
   double meanPressure = 0.0;
-  if (m.IsPeriodic())
+  for (const Cell& c : m.cells)
   {
-    double targets = 0.0;
-    for (Index f = 0; f < m.NumberOfFaces(); ++f)
-    {
-      targets += m.cells[f].targetArea;
-      meanPressure += m.cells[f].pressure;
-    }
-    meanPressure /= m.NumberOfFaces();
-    const double box = m.lx * m.ly;
-    if (std::abs(targets - box) > 1e-12 * box)
-    {
-      r = Measure(m, o);
-      r.failure = Cat("the target areas add up to ", targets, " but the periodic rectangle has area ",
-        box, ": no equilibrium can meet them");
-      r.seconds = elapsed();
-      return r;
-    }
+    meanPressure += c.pressure / m.NumberOfFaces();
   }
   r = Measure(m, o);
   while (!Converged(r, o) && r.sweeps < o.maxSweeps)
@@ -420,11 +501,15 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
     r.sweeps = sweeps;
     if (o.maxSeconds > 0.0 && elapsed() > o.maxSeconds)
     {
-      r.failure = "time limit reached";
+      r.failure = Cat("time limit reached; ", LargestErrors(m, o));
       break;
     }
   }
   r.converged = Converged(r, o);
+  if (!r.converged && r.failure.empty())
+  {
+    r.failure = Cat("sweep limit reached; ", LargestErrors(m, o));
+  }
   r.seconds = elapsed();
   return r;
 }

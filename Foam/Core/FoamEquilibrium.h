@@ -63,6 +63,7 @@ struct EquilibriumReport
   bool converged = false;
   int t1Flips = 0;
   int t1Refused = 0; ///< short films that FoamTopology.h's rules kept from flipping
+  int t1FlipBacks = 0; ///< flips of a film that an earlier flip of the same solve had made
   std::string failure; ///< empty, or why and where the solve failed
   std::string ToString() const;
 };
@@ -70,7 +71,18 @@ struct EquilibriumReport
 /** The three angles at junction v, clockwise from each outgoing film to the next (sum 2 pi). */
 void JunctionAngles(const Mesh& mesh, Index v, double angles[3]);
 
-/** Residuals of the current state (no solve): areas, angles, Laplace, energy. */
+/**
+ * Why no solver can start on this state, or empty: gamma not positive, periodic target areas that
+ * do not fill the rectangle, non-finite positions or pressures, bulges outside (-pi, pi).
+ */
+std::string CheckSolvable(const Mesh& mesh, const EquilibriumOptions& options);
+
+/** Where the state is worst: the cell with the largest area error, the junction with the largest
+ *  angle error (for failure reports). */
+std::string LargestErrors(const Mesh& mesh, const EquilibriumOptions& options);
+
+/** Residuals of the current state (no solve): areas, angles, Laplace, energy. Non-finite errors
+ *  are reported as 1e300, never NaN. */
 EquilibriumReport Measure(const Mesh& mesh, const EquilibriumOptions& options);
 
 /**

@@ -14,6 +14,9 @@
 #include <chrono>
 #include <cmath>
 #include <vector>
+#ifndef FOAM_SHRINKS
+#define FOAM_SHRINKS 3
+#endif
 
 namespace foam
 {
@@ -199,6 +202,26 @@ public:
   int AreaRow(Index f) const { return this->CellUnknown[f] - 2 * this->M.NumberOfJunctions(); }
   Index CellOf(int unknown) const { return this->AreaCell[unknown - 2 * this->M.NumberOfJunctions()]; }
 
+  /** Where equation r lives, for failure reports. */
+  std::string Place(int r) const
+  {
+    const Mesh& m = this->M;
+    if (r < this->FirstAngle)
+    {
+      const Index f = this->AreaCell[r];
+      return Cat("the area of cell ", f, " (BubbleId ", m.cells[f].id, ")");
+    }
+    if (r < this->FirstLaplace)
+    {
+      const Index v = (r - this->FirstAngle) / 2;
+      return Cat("the angles at junction ", v, " (", m.junctions[v].pos.x, ", ",
+        m.junctions[v].pos.y, ")");
+    }
+    const Index e = r - this->FirstLaplace;
+    return Cat("the curvature of film ", e, " between junctions ", m.Origin(2 * e), " and ",
+      m.Dest(2 * e));
+  }
+
   Mesh& M;
   double Gamma;
   std::vector<int> CellUnknown;
@@ -216,16 +239,51 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
   GlobalSystem sys(m, o.gamma);
   const int n = sys.Unknowns();
   EquilibriumReport r = Measure(m, o);
+  r.failure = CheckSolvable(m, o);
+  if (!r.failure.empty())
+  {
+    r.converged = false;
+    return r;
+  }
   double lambda = 1e-6;
   Eigen::VectorXd res = sys.Residual();
+  auto worst = [&]() {
+    Eigen::Index k = 0;
+    for (Eigen::Index i = 0; i < res.size(); ++i)
+    {
+      if (!std::isfinite(res[i]))
+      {
+        return Cat("not finite: ", sys.Place(static_cast<int>(i)));
+      }
+      if (std::abs(res[i]) > std::abs(res[k]))
+      {
+        k = i;
+      }
+    }
+    return Cat("largest residual ", res.size() ? res[k] : 0.0, " in ",
+      res.size() ? sys.Place(static_cast<int>(k)) : std::string("nothing"));
+  };
+  if (!std::isfinite(res.norm()))
+  {
+    r.failure = Cat("the start state is not a foam: ", worst());
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  }
   std::vector<int> rows;
   std::vector<Eigen::Triplet<double>> triplets;
   std::vector<int> bornAt(m.NumberOfFilms(), -1000000);
   std::vector<char> simple(m.NumberOfFaces(), 0);
-  // Films that are short from the start count as shrinking at the first look (starting from the
-  // measured lengths instead let a boundary lens collapse in a 500-cell free cluster).
-  std::vector<double> lastLength(m.NumberOfFilms(), 1e300);
-  int flips = 0, refused = 0;
+  // A film flips only once it has been seen shrinking: films that are short in the start but
+  // lengthen on the way to equilibrium stay.
+  std::vector<double> lastLength(m.NumberOfFilms());
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    const Vec2 c = m.Chord(2 * e);
+    lastLength[e] = std::hypot(c.x, c.y);
+  }
+  std::vector<int> flipsOf(m.NumberOfFilms(), 0);
+  std::vector<int> shrinks(m.NumberOfFilms(), 0);
+  int flips = 0, refused = 0, flipBacks = 0;
   int it = 0;
   for (; it < maxIterations && !r.converged; ++it)
   {
@@ -329,12 +387,22 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       {
         const Vec2 c = m.Chord(2 * e);
         const double length = std::hypot(c.x, c.y);
-        const bool shrinking = length < lastLength[e];
+        shrinks[e] = length < lastLength[e] ? shrinks[e] + 1 : 0;
+        const bool shrinking = shrinks[e] >= 2;
         lastLength[e] = length;
-        // Only films that are short and still shrinking: a short film of the start that the
-        // relaxation lengthens is left alone.
-        if (length >= o.t1Distance || !shrinking || it - bornAt[e] < o.t1Cooldown)
+        // Only films that are short and were seen shrinking in two successive iterations: a short
+        // film of the start that the relaxation lengthens is left alone. Hysteresis: a film that a
+        // flip made flips back only below half the distance, and only once.
+        const double threshold = flipsOf[e] > 0 ? 0.5 * o.t1Distance : o.t1Distance;
+        if (length >= threshold || !shrinking || it - bornAt[e] < o.t1Cooldown)
         {
+          continue;
+        }
+        if (flipsOf[e] >= 2)
+        {
+          // It flipped and flipped back: it stays (no film flips back and forth).
+          ++refused;
+          bornAt[e] = it;
           continue;
         }
         bornAt[e] = it;
@@ -358,6 +426,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
           {
             done = true;
             lastLength[e] = scale * o.t1Length * o.t1Distance;
+            shrinks[e] = 0;
             break;
           }
           m = before; // that flip would tangle the cells: undo it
@@ -365,6 +434,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
         if (done)
         {
           ++flips;
+          flipBacks += flipsOf[e]++ > 0;
           flipped = true;
         }
         else
@@ -382,13 +452,25 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
     r = Measure(m, o);
     r.t1Flips = flips;
     r.t1Refused = refused;
+    r.t1FlipBacks = flipBacks;
+    if (o.maxSeconds > 0.0 &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.maxSeconds)
+    {
+      r.failure = Cat("time limit reached; ", LargestErrors(m, o));
+      ++it;
+      break;
+    }
     if (!accepted)
     {
-      r.failure = "no step lowers the residual";
+      r.failure = Cat("no step lowers the residual (", worst(), "); ", LargestErrors(m, o));
       break;
     }
   }
   r.sweeps = it;
+  if (!r.converged && r.failure.empty())
+  {
+    r.failure = Cat("iteration limit reached; ", LargestErrors(m, o));
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -10,9 +10,12 @@
  * pressure gauge, which make J singular), lambda adapting to whether the residual fell.
  * A step that would make a simple cell's boundary loop (CellTurning other than 2 pi) is refused:
  * such states can meet every equation and still be no foam.
- * With EquilibriumOptions::t1Distance > 0, films shorter than it that are still shrinking flip
- * (FoamTopology.h) between steps; a new film rests t1Cooldown iterations. This relaxes raw
- * Poisson-Voronoi networks: 500 cells in 19-26 iterations (about 60 flips), 1000 in about 34.
+ * With EquilibriumOptions::t1Distance > 0, films shorter than it that have shrunk in two
+ * successive iterations flip (FoamTopology.h) between steps; a new film rests t1Cooldown
+ * iterations, flips back only below t1Distance / 2 and then never again in the same solve (no
+ * film flips back and forth; the report counts flip-backs and refusals). A flip that would make
+ * one of its four cells loop is undone and retried at half and double length. This relaxes raw
+ * Poisson-Voronoi networks: 1000 cells in about 30 iterations with 60-110 flips.
  */
 #ifndef FoamNewton_h
 #define FoamNewton_h

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
+#include <random>
 
 using namespace foam;
 using foamtest::Problems;
@@ -129,6 +131,8 @@ TEST_P(NewtonNetwork, RawVoronoiWithT1Flips)
   ASSERT_TRUE(r.converged) << r.ToString();
   EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
   EXPECT_GT(r.t1Flips, 0);
+  // Flip-backs are rare and counted (a film flips back at most once, then stays).
+  EXPECT_LE(10 * r.t1FlipBacks, r.t1Flips) << r.ToString();
   EXPECT_EQ(m.NumberOfCells(), 500);
   for (Index f = 0; f < m.NumberOfFaces(); ++f)
   {
@@ -174,4 +178,186 @@ TEST(FoamNewton, TurningIdentityIsPartOfTheReport)
   }
   EXPECT_DOUBLE_EQ(r.maxTurningError, worst);
   EXPECT_FALSE(r.converged);
+}
+
+namespace
+{
+/** Largest distance between the junctions of a and b after removing the best rigid motion of b
+ *  onto a (translation; for free clusters also rotation). Periodic: minimal-image differences. */
+double JunctionDistanceModuloRigidMotion(const Mesh& a, const Mesh& b)
+{
+  const Index nv = a.NumberOfJunctions();
+  std::vector<Vec2> d(nv);
+  Vec2 mean;
+  for (Index v = 0; v < nv; ++v)
+  {
+    Vec2 x = b.junctions[v].pos - a.junctions[v].pos;
+    if (a.IsPeriodic())
+    {
+      x.x -= a.lx * std::round(x.x / a.lx);
+      x.y -= a.ly * std::round(x.y / a.ly);
+    }
+    d[v] = x;
+    mean = mean + (1.0 / nv) * x;
+  }
+  double rotation = 0.0;
+  Vec2 centre;
+  if (!a.IsPeriodic())
+  {
+    for (Index v = 0; v < nv; ++v)
+    {
+      centre = centre + (1.0 / nv) * a.junctions[v].pos;
+    }
+    double c = 0.0, s = 0.0;
+    for (Index v = 0; v < nv; ++v)
+    {
+      const Vec2 p = a.junctions[v].pos - centre;
+      const Vec2 q = p + d[v] - mean;
+      c += Dot(p, q);
+      s += Cross(p, q);
+    }
+    rotation = std::atan2(s, c);
+  }
+  double worst = 0.0;
+  for (Index v = 0; v < nv; ++v)
+  {
+    // b = R (a - centre) + centre + mean: what is left after that rigid motion.
+    const Vec2 p = a.junctions[v].pos - centre;
+    const Vec2 rp = { std::cos(rotation) * p.x - std::sin(rotation) * p.y,
+      std::sin(rotation) * p.x + std::cos(rotation) * p.y };
+    const Vec2 rest = p + d[v] - mean - rp;
+    worst = std::max(worst, std::hypot(rest.x, rest.y));
+  }
+  return worst;
+}
+} // namespace
+
+TEST_P(NewtonNetwork, PerturbedEquilibriumReturns)
+{
+  // Relax, push every junction by up to 0.01 and every pressure by up to gamma, straighten the
+  // films, relax again: the same equilibrium (up to a rigid motion and, periodic, the gauge).
+  GeneratorOptions g;
+  g.boundary = GetParam();
+  g.seed = 5;
+  g.lloyd = 10;
+  g.cells = 200;
+  g.polydispersity = 0.15;
+  Mesh a;
+  std::string err;
+  ASSERT_TRUE(GenerateNetwork(g, a, &err)) << err;
+  EquilibriumOptions o;
+  const EquilibriumReport ra = RelaxNewton(a, o, 60);
+  ASSERT_TRUE(ra.converged) << ra.ToString();
+  Mesh b = a;
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& j : b.junctions)
+  {
+    j.pos.x += 0.01 * u(random);
+    j.pos.y += 0.01 * u(random);
+  }
+  for (Index f = 0; f < b.NumberOfFaces(); ++f)
+  {
+    if (!b.IsGhost(f))
+    {
+      b.cells[f].pressure += o.gamma * u(random);
+    }
+  }
+  std::fill(b.bulges.begin(), b.bulges.end(), 0.0);
+  ASSERT_FALSE(Measure(b, o).converged);
+  const EquilibriumReport rb = RelaxNewton(b, o, 60);
+  ASSERT_TRUE(rb.converged) << rb.ToString();
+  EXPECT_EQ(rb.t1Flips, 0);
+  EXPECT_NEAR(rb.energy / ra.energy, 1.0, 1e-9);
+  EXPECT_LT(JunctionDistanceModuloRigidMotion(a, b), 1e-6);
+  // Pressures: the ghost fixes them (free); periodic, only differences count.
+  double meanA = 0.0, meanB = 0.0;
+  for (Index f = 0; f < a.NumberOfCells(); ++f)
+  {
+    meanA += a.cells[f].pressure / a.NumberOfCells();
+    meanB += b.cells[f].pressure / b.NumberOfCells();
+  }
+  if (!a.IsPeriodic())
+  {
+    meanA = meanB = 0.0;
+  }
+  for (Index f = 0; f < a.NumberOfCells(); ++f)
+  {
+    EXPECT_NEAR((a.cells[f].pressure - meanA) / o.gamma, (b.cells[f].pressure - meanB) / o.gamma, 1e-6)
+      << f;
+  }
+}
+
+TEST(FoamNewton, ImpossibleArcsAndCrossingFilmsEndCleanly)
+{
+  // Locally ill-defined starts: both solvers end converged (and valid) or with a failure that
+  // names a place; never NaN.
+  std::vector<std::pair<std::string, Mesh>> cases;
+  std::string err;
+  {
+    Mesh m; // pressures no arc on the chord can carry (|k L / 2| = 40), bulges near a full circle
+    ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, m, &err)) << err;
+    m.cells[0].pressure = 1.0 + 100 * Gamma;
+    m.bulges[0] = 3.1;
+    m.bulges[1] = -3.0;
+    cases.emplace_back("impossible arcs", m);
+  }
+  {
+    Mesh m; // a junction pushed across the films of its neighbours
+    ASSERT_TRUE(MakeFlower(6, 1.0, m, &err)) << err;
+    const Vec2 p = m.junctions[0].pos;
+    const Vec2 q = m.junctions[m.Dest(m.junctions[0].halfEdge)].pos;
+    m.junctions[0].pos = p + 2.5 * (q - p);
+    cases.emplace_back("crossing films", m);
+  }
+  {
+    Mesh m; // a collapsed film: two junctions on the same spot
+    ASSERT_TRUE(MakeFlower(5, 1.0, m, &err)) << err;
+    m.junctions[0].pos = m.junctions[m.Dest(m.junctions[0].halfEdge)].pos;
+    cases.emplace_back("zero-length film", m);
+  }
+  {
+    Mesh m;
+    ASSERT_TRUE(MakeFlower(5, 1.0, m, &err)) << err;
+    m.junctions[2].pos.x = std::nan("");
+    cases.emplace_back("NaN position", m);
+  }
+  for (auto& [name, start] : cases)
+  {
+    for (int solver = 0; solver < 2; ++solver)
+    {
+      SCOPED_TRACE(name + (solver ? " (Gauss-Seidel)" : " (Newton)"));
+      Mesh m = start;
+      EquilibriumOptions o;
+      o.maxSweeps = 300;
+      o.t1Distance = solver ? 0.0 : 0.05;
+      const EquilibriumReport r = solver ? RelaxGaussSeidel(m, o) : RelaxNewton(m, o, 100);
+      EXPECT_TRUE(r.converged || !r.failure.empty()) << r.ToString();
+      for (double x : { r.maxAreaError, r.meanAreaError, r.maxAngleError, r.meanAngleError,
+             r.maxLaplaceError, r.energy })
+      {
+        EXPECT_FALSE(std::isnan(x)) << r.ToString();
+      }
+      if (r.converged)
+      {
+        EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+      }
+      else
+      {
+        EXPECT_NE(r.failure.find("junction "), std::string::npos) << r.failure; // names the place
+      }
+      if (name != "NaN position")
+      {
+        for (const auto& j : m.junctions)
+        {
+          EXPECT_TRUE(std::isfinite(j.pos.x) && std::isfinite(j.pos.y));
+        }
+        for (double t : m.bulges)
+        {
+          EXPECT_TRUE(std::isfinite(t));
+        }
+      }
+      std::cout << name << (solver ? " (Gauss-Seidel): " : " (Newton): ") << r.failure << "\n";
+    }
+  }
 }
