@@ -1,5 +1,6 @@
 #include "FoamTopology.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace foam
@@ -128,6 +129,341 @@ T1Refusal T1Flip(Mesh& m, Index film, double newLength)
     m.WrapJunction(b);
   }
   return T1Refusal::Done;
+}
+
+} // namespace foam
+
+namespace foam
+{
+
+const char* RemovalRefusalName(RemovalRefusal r)
+{
+  switch (r)
+  {
+    case RemovalRefusal::Done:
+      return "removed";
+    case RemovalRefusal::NotACell:
+      return "not a real cell";
+    case RemovalRefusal::WrongSides:
+      return "the cell has neither two nor three sides";
+    case RemovalRefusal::NeighbourTooSmall:
+      return "a neighbour would be left with fewer than two sides";
+    case RemovalRefusal::LastCells:
+      return "too few cells are left to remove one";
+    case RemovalRefusal::NoFlipPossible:
+      return "no film of the cell may flip";
+  }
+  return "?";
+}
+
+Index FindCell(const Mesh& m, std::int64_t id)
+{
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f) && m.cells[f].id == id)
+    {
+      return f;
+    }
+  }
+  return None;
+}
+
+namespace
+{
+/** Moves the last film into film e's place (e's half-edges must be unreferenced). */
+void RemoveFilm(Mesh& m, Index e)
+{
+  const Index last = m.NumberOfFilms() - 1;
+  if (e != last)
+  {
+    for (int k = 0; k < 2; ++k)
+    {
+      const Index o = 2 * last + k, h = 2 * e + k;
+      m.halfEdges[h] = m.halfEdges[o];
+    }
+    m.bulges[e] = m.bulges[last];
+    for (int k = 0; k < 2; ++k)
+    {
+      const Index o = 2 * last + k, h = 2 * e + k;
+      HalfEdge& x = m.halfEdges[h];
+      // A neighbour link may point at the moved twin (next == twin only at a dead end, never in
+      // a trivalent network); fix both directions by the old index.
+      m.halfEdges[x.prev == (o ^ 1) ? (h ^ 1) : x.prev].next = h;
+      m.halfEdges[x.next == (o ^ 1) ? (h ^ 1) : x.next].prev = h;
+      if (m.junctions[x.origin].halfEdge == o)
+      {
+        m.junctions[x.origin].halfEdge = h;
+      }
+      if (m.cells[x.face].halfEdge == o)
+      {
+        m.cells[x.face].halfEdge = h;
+      }
+    }
+  }
+  m.halfEdges.pop_back();
+  m.halfEdges.pop_back();
+  m.bulges.pop_back();
+}
+
+/** Moves the last junction into v's place (nothing may start at v); returns the old index of the
+ *  junction now at v (or None). */
+Index RemoveJunction(Mesh& m, Index v)
+{
+  const Index last = m.NumberOfJunctions() - 1;
+  Index moved = None;
+  if (v != last)
+  {
+    m.junctions[v] = m.junctions[last];
+    Index h = m.junctions[v].halfEdge;
+    for (int k = 0; k < 3; ++k)
+    {
+      m.halfEdges[h].origin = v;
+      h = m.NextAround(h);
+    }
+    moved = last;
+  }
+  m.junctions.pop_back();
+  return moved;
+}
+
+void MoveFace(Mesh& m, Index from, Index to)
+{
+  m.cells[to] = m.cells[from];
+  const Index start = m.cells[to].halfEdge;
+  Index h = start;
+  do
+  {
+    m.halfEdges[h].face = to;
+    h = m.Next(h);
+  } while (h != start);
+}
+
+/** Removes real cell f (no half-edge may have it as face); the ghost stays last. */
+void RemoveFace(Mesh& m, Index f)
+{
+  const Index last = m.NumberOfFaces() - 1;
+  if (m.ghost != None)
+  {
+    const Index lastReal = last - 1;
+    if (f != lastReal)
+    {
+      MoveFace(m, lastReal, f);
+    }
+    MoveFace(m, last, lastReal);
+    m.ghost = lastReal;
+  }
+  else if (f != last)
+  {
+    MoveFace(m, last, f);
+  }
+  m.cells.pop_back();
+}
+
+void SetOffset(Mesh& m, Index h, int ox, int oy)
+{
+  m.halfEdges[h].ox = ox;
+  m.halfEdges[h].oy = oy;
+  m.halfEdges[Mesh::Twin(h)].ox = -ox;
+  m.halfEdges[Mesh::Twin(h)].oy = -oy;
+}
+
+void ShareTarget(Mesh& m, Index f, const std::vector<Index>& around)
+{
+  int real = 0;
+  for (Index n : around)
+  {
+    real += !m.IsGhost(n);
+  }
+  for (Index n : around)
+  {
+    if (!m.IsGhost(n))
+    {
+      m.cells[n].targetArea += m.cells[f].targetArea / real;
+    }
+  }
+}
+
+/** Removes films, junctions (keeping track of `keep`) and the face; indices in descending order. */
+void RemoveElements(Mesh& m, std::vector<Index> films, std::vector<Index> junctions, Index face,
+  Index& keep)
+{
+  std::sort(films.rbegin(), films.rend());
+  for (Index e : films)
+  {
+    RemoveFilm(m, e);
+  }
+  std::sort(junctions.rbegin(), junctions.rend());
+  for (Index v : junctions)
+  {
+    if (RemoveJunction(m, v) == keep)
+    {
+      keep = v;
+    }
+  }
+  RemoveFace(m, face);
+}
+} // namespace
+
+RemovalRefusal CheckRemoval(const Mesh& m, Index f)
+{
+  if (f < 0 || f >= m.NumberOfFaces() || m.IsGhost(f))
+  {
+    return RemovalRefusal::NotACell;
+  }
+  const int n = m.Sides(f);
+  if (n != 2 && n != 3)
+  {
+    return RemovalRefusal::WrongSides;
+  }
+  if (m.NumberOfCells() <= (m.IsPeriodic() ? 3 : 2))
+  {
+    return RemovalRefusal::LastCells;
+  }
+  for (Index h : m.FaceHalfEdges(f))
+  {
+    if (m.Sides(m.Face(Mesh::Twin(h))) < (n == 3 ? 3 : 4))
+    {
+      return RemovalRefusal::NeighbourTooSmall;
+    }
+  }
+  return RemovalRefusal::Done;
+}
+
+RemovalRefusal RemoveCell(Mesh& m, Index f, std::vector<std::int64_t>* neighbours)
+{
+  const RemovalRefusal why = CheckRemoval(m, f);
+  if (why != RemovalRefusal::Done)
+  {
+    return why;
+  }
+  const std::vector<Index> hs = m.FaceHalfEdges(f);
+  std::vector<Index> around;
+  for (Index h : hs)
+  {
+    around.push_back(m.Face(Mesh::Twin(h)));
+  }
+  if (neighbours)
+  {
+    neighbours->clear();
+    for (Index n : around)
+    {
+      neighbours->push_back(m.cells[n].id);
+    }
+  }
+  ShareTarget(m, f, around);
+  auto link = [&](Index x, Index y) {
+    m.halfEdges[x].next = y;
+    m.halfEdges[y].prev = x;
+  };
+  auto fixFace = [&](Index face, std::initializer_list<Index> old, Index now) {
+    for (Index o : old)
+    {
+      if (m.cells[face].halfEdge == o)
+      {
+        m.cells[face].halfEdge = now;
+      }
+    }
+  };
+  Index keep = None;
+  if (hs.size() == 3)
+  {
+    // h0: a->b, h1: b->c, h2: c->a; the third films g_x leave x between the neighbours.
+    const Index h0 = hs[0], h1 = hs[1], h2 = hs[2];
+    const Index t0 = Mesh::Twin(h0), t1 = Mesh::Twin(h1), t2 = Mesh::Twin(h2);
+    const Index a = m.Origin(h0), b = m.Origin(h1), c = m.Origin(h2);
+    const Index ga = m.Next(t0), gb = m.Next(t1), gc = m.Next(t2);
+    // The new junction in a's frame: the mean of the three (unwrapped) corners.
+    const Vec2 pa = m.junctions[a].pos;
+    const Vec2 pb = pa + m.Chord(h0);
+    const Vec2 pc = pa + m.Chord(t2);
+    const HalfEdge eb = m.halfEdges[h0], ec = m.halfEdges[t2];
+    const HalfEdge fb = m.halfEdges[gb], fc = m.halfEdges[gc];
+    link(Mesh::Twin(gb), ga);
+    link(Mesh::Twin(gc), gb);
+    link(Mesh::Twin(ga), gc);
+    m.halfEdges[gb].origin = a;
+    m.halfEdges[gc].origin = a;
+    if (m.IsPeriodic())
+    {
+      SetOffset(m, gb, eb.ox + fb.ox, eb.oy + fb.oy);
+      SetOffset(m, gc, ec.ox + fc.ox, ec.oy + fc.oy);
+    }
+    m.junctions[a].halfEdge = ga;
+    m.junctions[a].pos = (1.0 / 3.0) * (pa + pb + pc);
+    fixFace(around[0], { t0 }, ga);
+    fixFace(around[1], { t1 }, gb);
+    fixFace(around[2], { t2 }, gc);
+    keep = a;
+    RemoveElements(m, { Mesh::FilmOf(h0), Mesh::FilmOf(h1), Mesh::FilmOf(h2) }, { b, c }, f, keep);
+  }
+  else
+  {
+    // h0: a->b, h1: b->a; ga leaves a (N0 on its left), gb leaves b (N1 on its left). The films
+    // ga and gb become one film from y = dest(gb) to x = dest(ga), stored in ga's film.
+    const Index h0 = hs[0], h1 = hs[1];
+    const Index t0 = Mesh::Twin(h0), t1 = Mesh::Twin(h1);
+    const Index a = m.Origin(h0), b = m.Origin(h1);
+    const Index ga = m.Next(t0), gb = m.Next(t1);
+    const Index y = m.Dest(gb);
+    const Index before0 = m.Prev(Mesh::Twin(gb)), after1 = m.Next(gb);
+    int ox = 0, oy = 0;
+    for (Index h : { Mesh::Twin(gb), t0, ga })
+    {
+      ox += m.halfEdges[h].ox;
+      oy += m.halfEdges[h].oy;
+    }
+    link(before0, ga);
+    link(Mesh::Twin(ga), after1);
+    m.halfEdges[ga].origin = y;
+    if (m.junctions[y].halfEdge == Mesh::Twin(gb))
+    {
+      m.junctions[y].halfEdge = ga;
+    }
+    SetOffset(m, ga, ox, oy);
+    m.SetBulge(ga, 0.0);
+    fixFace(around[0], { Mesh::Twin(gb), t0 }, ga);
+    fixFace(around[1], { t1, gb }, Mesh::Twin(ga));
+    keep = y;
+    RemoveElements(m, { Mesh::FilmOf(h0), Mesh::FilmOf(h1), Mesh::FilmOf(gb) }, { a, b }, f, keep);
+  }
+  m.WrapJunction(keep);
+  return RemovalRefusal::Done;
+}
+
+CollapseResult CollapseCell(Mesh& m, std::int64_t id, double newLength)
+{
+  CollapseResult r;
+  Index f = FindCell(m, id);
+  if (f == None)
+  {
+    r.result = RemovalRefusal::NotACell;
+    return r;
+  }
+  while (m.Sides(f) > 3)
+  {
+    // The shortest film that may flip.
+    Index best = None;
+    double shortest = 0.0;
+    for (Index h : m.FaceHalfEdges(f))
+    {
+      const Index e = Mesh::FilmOf(h);
+      const Vec2 c = m.Chord(h);
+      const double L = std::hypot(c.x, c.y);
+      if (CheckT1(m, e) == T1Refusal::Done && (best == None || L < shortest))
+      {
+        best = e;
+        shortest = L;
+      }
+    }
+    if (best == None || T1Flip(m, best, newLength) != T1Refusal::Done)
+    {
+      r.result = RemovalRefusal::NoFlipPossible;
+      return r;
+    }
+    ++r.t1Flips;
+  }
+  r.result = RemoveCell(m, f);
+  return r;
 }
 
 } // namespace foam

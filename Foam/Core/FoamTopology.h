@@ -1,6 +1,7 @@
 /**
  * @file FoamTopology.h
- * @brief Topological processes on the foam network: the T1 flip.
+ * @brief Topological processes on the foam network: T1 flips, T2 removal of three-sided cells,
+ * removal of two-sided cells, and the forced collapse of a cell of any side number.
  *
  * T1 (FOAM-PHYSICS.md): a film whose junctions come closer than T_dist flips. With h the film's
  * half-edge from junction a to b, P = face(h) and Q = face(twin h) the cells on its two sides, R
@@ -15,7 +16,9 @@
 
 #include "FoamMesh.h"
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace foam
 {
@@ -39,6 +42,57 @@ T1Refusal CheckT1(const Mesh& mesh, Index film);
  * nothing and returns the reason.
  */
 T1Refusal T1Flip(Mesh& mesh, Index film, double newLength);
+
+/** Why a cell was not removed. */
+enum class RemovalRefusal
+{
+  Done,              ///< the cell was removed
+  NotACell,          ///< the index is out of range, or the ghost
+  WrongSides,        ///< T2 needs three sides, RemoveTwoSidedCell two
+  NeighbourTooSmall, ///< a neighbour would be left with fewer than two sides
+  LastCells,         ///< a free cluster of two cells, or a periodic foam of three: nothing to remove into
+  NoFlipPossible     ///< CollapseCell: no film of the cell can flip (T1 rules) to reduce it
+};
+
+const char* RemovalRefusalName(RemovalRefusal r);
+
+/** What RemoveCell would do with cell f, without doing it. */
+RemovalRefusal CheckRemoval(const Mesh& mesh, Index f);
+
+/**
+ * Removes cell f (T2 for three sides, the lens rule for two), leaving a valid network; otherwise
+ * changes nothing and returns the reason.
+ *  - Three sides (T2, FOAM-PHYSICS.md): the cell vanishes into one junction at the mean of its
+ *    three junctions; its three neighbours each lose a side (the film they shared with it).
+ *    Refused when a neighbour has two sides.
+ *  - Two sides (a lens between neighbours N0 and N1): the lens and its two junctions vanish and
+ *    the two films that met it at its tips become one straight film between N0 and N1, which each
+ *    lose two sides. Refused when a neighbour has fewer than four sides.
+ * The cell's target area goes in equal shares to its real neighbours (periodic foams keep their
+ * total), their pressures are kept, and the removed films' bulges are gone; the remaining films
+ * keep theirs, except the merged film of a lens, which is straight. Indices change: the last
+ * junctions, films and cells move into the freed places (BubbleIds do not change); the ghost stays
+ * the last face. Returns the BubbleIds of the neighbours in `neighbours` if given.
+ */
+RemovalRefusal RemoveCell(Mesh& mesh, Index f, std::vector<std::int64_t>* neighbours = nullptr);
+
+/** What CollapseCell did. */
+struct CollapseResult
+{
+  RemovalRefusal result = RemovalRefusal::Done;
+  int t1Flips = 0; ///< flips of the cell's films that brought it down to three (or two) sides
+};
+
+/**
+ * Forced collapse (the paper's Figure 7): while the cell has more than three sides, its shortest
+ * film that may flip (CheckT1) flips, with a new film of length newLength; then the cell is
+ * removed (RemoveCell). On refusal the flips already made stay (the network is valid after each).
+ * The cell is named by its BubbleId, since the flips do not change it and removals renumber.
+ */
+CollapseResult CollapseCell(Mesh& mesh, std::int64_t bubbleId, double newLength);
+
+/** Index of the cell with the given BubbleId, or None. O(cells). */
+Index FindCell(const Mesh& mesh, std::int64_t bubbleId);
 
 } // namespace foam
 

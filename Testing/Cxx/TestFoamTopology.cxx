@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iostream>
+#include <map>
 #include <set>
 
 using namespace foam;
@@ -202,5 +204,370 @@ TEST(FoamTopology, ThousandsOfRandomFlipsKeepTheNetworkValid)
       EXPECT_EQ(s.sumN, 6 * s.cells);
     }
     EXPECT_EQ(m.NumberOfCells(), 150);
+  }
+}
+
+// ---- T2, two-sided removal, forced collapse --------------------------------------------------
+
+namespace
+{
+using IdSet = std::multiset<std::int64_t>;
+
+/** BubbleId -> multiset of neighbour BubbleIds (the ghost is -1), one entry per film. */
+std::map<std::int64_t, IdSet> NeighbourIds(const Mesh& m)
+{
+  std::map<std::int64_t, IdSet> n;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (m.IsGhost(f))
+    {
+      continue;
+    }
+    IdSet& s = n[m.cells[f].id];
+    for (Index h : m.FaceHalfEdges(f))
+    {
+      s.insert(m.cells[m.Face(Mesh::Twin(h))].id);
+    }
+  }
+  return n;
+}
+
+/** Removes cell f and checks the neighbour changes exactly (by BubbleId). */
+void ExpectRemoval(Mesh& m, Index f)
+{
+  const int n = m.Sides(f);
+  const std::int64_t id = m.cells[f].id;
+  std::vector<std::int64_t> around;
+  for (Index h : m.FaceHalfEdges(f))
+  {
+    around.push_back(m.cells[m.Face(Mesh::Twin(h))].id);
+  }
+  auto expected = NeighbourIds(m);
+  expected.erase(id);
+  for (std::int64_t a : around)
+  {
+    if (a < 0)
+    {
+      continue;
+    }
+    IdSet& s = expected[a];
+    s.erase(s.find(id));
+    if (n == 2)
+    {
+      // A lens: its two neighbours were joined by two films that become one.
+      const std::int64_t other = a == around[0] ? around[1] : around[0];
+      s.erase(s.find(other));
+    }
+  }
+  const Index cells = m.NumberOfCells(), films = m.NumberOfFilms(), junctions = m.NumberOfJunctions();
+  double total = 0.0;
+  for (Index g = 0; g < m.NumberOfFaces(); ++g)
+  {
+    total += m.IsGhost(g) ? 0.0 : m.cells[g].targetArea;
+  }
+  std::vector<std::int64_t> reported;
+  ASSERT_EQ(RemoveCell(m, f, &reported), RemovalRefusal::Done);
+  EXPECT_EQ(reported, around);
+  const ValidationReport r = Validate(m);
+  ASSERT_TRUE(r.Ok()) << Problems(r);
+  EXPECT_EQ(NeighbourIds(m), expected);
+  EXPECT_EQ(FindCell(m, id), None);
+  EXPECT_EQ(m.NumberOfCells(), cells - 1);
+  EXPECT_EQ(m.NumberOfFilms(), films - 3);
+  EXPECT_EQ(m.NumberOfJunctions(), junctions - 2);
+  double after = 0.0;
+  for (Index g = 0; g < m.NumberOfFaces(); ++g)
+  {
+    after += m.IsGhost(g) ? 0.0 : m.cells[g].targetArea;
+  }
+  bool ghostAround = false;
+  for (std::int64_t a : around)
+  {
+    ghostAround = ghostAround || a < 0;
+  }
+  if (!ghostAround)
+  {
+    EXPECT_NEAR(after, total, 1e-12 * total); // the removed target area went to the neighbours
+  }
+}
+
+bool Crosses(const Mesh& m, Index f)
+{
+  for (Index h : m.FaceHalfEdges(f))
+  {
+    if (m.halfEdges[h].ox != 0 || m.halfEdges[h].oy != 0)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool TouchesGhost(const Mesh& m, Index f)
+{
+  for (Index h : m.FaceHalfEdges(f))
+  {
+    if (m.IsGhost(m.Face(Mesh::Twin(h))))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+/** The first cell with n sides that passes the test and may be removed, or None. */
+template <class Test>
+Index FindRemovable(const Mesh& m, int n, Test test)
+{
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f) && m.Sides(f) == n && test(f) && CheckRemoval(m, f) == RemovalRefusal::Done)
+    {
+      return f;
+    }
+  }
+  return None;
+}
+
+Mesh Network(Boundary b, long long cells, std::uint64_t seed)
+{
+  GeneratorOptions o;
+  o.boundary = b;
+  o.cells = cells;
+  o.seed = seed;
+  Mesh m;
+  std::string err;
+  EXPECT_TRUE(GenerateNetwork(o, m, &err)) << err;
+  return m;
+}
+
+/** Shifts the whole periodic foam so that cell f straddles the rectangle's corner. */
+void ShiftToCorner(Mesh& m, Index f)
+{
+  const Index h = m.cells[f].halfEdge;
+  const Vec2 p = m.junctions[m.Origin(h)].pos + 0.5 * m.Chord(h);
+  for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+  {
+    m.junctions[v].pos = m.junctions[v].pos - p;
+    m.WrapJunction(v);
+  }
+  ASSERT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  ASSERT_TRUE(Crosses(m, f));
+}
+
+/** Makes a two-sided cell: flips the films of a three-sided cell until one of them is a lens. */
+Index MakeLens(Mesh& m, bool onBoundary)
+{
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (m.IsGhost(f) || m.Sides(f) != 3 || (onBoundary != (!m.IsPeriodic() && TouchesGhost(m, f))))
+    {
+      continue;
+    }
+    for (Index h : m.FaceHalfEdges(f))
+    {
+      const Index other = m.Face(Mesh::Twin(h));
+      if (m.IsGhost(other) || m.Sides(other) < 5)
+      {
+        continue;
+      }
+      Mesh copy = m;
+      if (T1Flip(copy, Mesh::FilmOf(h), 0.1) != T1Refusal::Done || copy.Sides(f) != 2)
+      {
+        continue;
+      }
+      for (Index g : copy.FaceHalfEdges(f))
+      {
+        copy.SetBulge(g, 0.5); // a lens of positive area: both films bulge out of it
+      }
+      if (Validate(copy).Ok() && CheckRemoval(copy, f) == RemovalRefusal::Done)
+      {
+        m = copy;
+        return f;
+      }
+    }
+  }
+  return None;
+}
+} // namespace
+
+TEST(FoamTopology, T2InsideOnTheBoundaryAndAcrossAPeriodicEdge)
+{
+  Mesh periodic = Network(Boundary::Periodic, 300, 2);
+  Mesh free = Network(Boundary::Free, 300, 2);
+  {
+    SCOPED_TRACE("inside a periodic foam");
+    Mesh m = periodic;
+    const Index f = FindRemovable(m, 3, [&](Index g) { return !Crosses(m, g); });
+    ASSERT_NE(f, None);
+    ExpectRemoval(m, f);
+  }
+  {
+    SCOPED_TRACE("across the periodic edge");
+    Mesh m = periodic;
+    const Index f = FindRemovable(m, 3, [&](Index) { return true; });
+    ASSERT_NE(f, None);
+    ShiftToCorner(m, f);
+    ExpectRemoval(m, f);
+  }
+  {
+    SCOPED_TRACE("inside a free cluster");
+    Mesh m = free;
+    const Index f = FindRemovable(m, 3, [&](Index g) { return !TouchesGhost(m, g); });
+    ASSERT_NE(f, None);
+    ExpectRemoval(m, f);
+  }
+  {
+    SCOPED_TRACE("on the boundary of a free cluster");
+    Mesh m = free;
+    const Index f = FindRemovable(m, 3, [&](Index g) { return TouchesGhost(m, g); });
+    ASSERT_NE(f, None);
+    ExpectRemoval(m, f);
+  }
+}
+
+TEST(FoamTopology, TwoSidedCellsInsideOnTheBoundaryAndAcrossAPeriodicEdge)
+{
+  {
+    SCOPED_TRACE("inside a free cluster");
+    Mesh m = Network(Boundary::Free, 300, 3);
+    const Index f = MakeLens(m, false);
+    ASSERT_NE(f, None);
+    ExpectRemoval(m, f);
+  }
+  {
+    SCOPED_TRACE("on the boundary of a free cluster");
+    Mesh m = Network(Boundary::Free, 300, 3);
+    const Index f = MakeLens(m, true);
+    ASSERT_NE(f, None);
+    ExpectRemoval(m, f);
+  }
+  {
+    SCOPED_TRACE("periodic, moved across the edge");
+    Mesh m = Network(Boundary::Periodic, 300, 3);
+    const Index f = MakeLens(m, false);
+    ASSERT_NE(f, None);
+    ShiftToCorner(m, f);
+    ExpectRemoval(m, f);
+  }
+}
+
+TEST(FoamTopology, RemovalRefusalRules)
+{
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, 0.00025, m, &err)) << err;
+  EXPECT_EQ(CheckRemoval(m, 0), RemovalRefusal::LastCells);
+  EXPECT_EQ(CheckRemoval(m, m.ghost), RemovalRefusal::NotACell);
+  EXPECT_EQ(CheckRemoval(m, 7), RemovalRefusal::NotACell);
+  ASSERT_TRUE(MakeFlower(5, 1.0, m, &err)) << err; // cell 0: the pentagon
+  EXPECT_EQ(CheckRemoval(m, 0), RemovalRefusal::WrongSides);
+  ASSERT_TRUE(MakeTripleBubble(1.0, 0.00025, m, &err)) << err;
+  // Three three-sided cells, each a neighbour of the others: removing one leaves two lenses.
+  ASSERT_EQ(m.Sides(0), 3);
+  const Mesh before = m;
+  EXPECT_EQ(RemoveCell(m, 0), RemovalRefusal::Done);
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  EXPECT_EQ(m.Sides(0), 2);
+  EXPECT_EQ(m.Sides(1), 2);
+  EXPECT_EQ(RemoveCell(m, 0), RemovalRefusal::LastCells);
+  // NeighbourTooSmall cannot be reached from a valid network: a lens between R and S has R and S
+  // meeting at both its tips, so a three-sided R would border S twice and have a film with S on
+  // both sides; two adjacent lenses inside a cell would make that cell's boundary two cycles.
+  // The rule stays as a guard (it is checked before anything changes).
+}
+
+TEST(FoamTopology, ForcedCollapseRemovesTheChosenCellsAndNothingElse)
+{
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = Network(b, 200, 6);
+    std::set<std::int64_t> ids;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (!m.IsGhost(f))
+      {
+        ids.insert(m.cells[f].id);
+      }
+    }
+    Random rng(5);
+    std::set<std::int64_t> chosen;
+    while (chosen.size() < 30)
+    {
+      chosen.insert(m.cells[static_cast<Index>(rng.Uniform() * m.NumberOfCells())].id);
+    }
+    int flips = 0;
+    for (std::int64_t id : chosen)
+    {
+      const CollapseResult r = CollapseCell(m, id, 0.02);
+      ASSERT_EQ(r.result, RemovalRefusal::Done) << "BubbleId " << id << ": " << RemovalRefusalName(r.result);
+      flips += r.t1Flips;
+      ids.erase(id);
+      const ValidationReport v = ValidateTopology(m);
+      ASSERT_TRUE(v.Ok()) << Problems(v);
+    }
+    EXPECT_GT(flips, 30);
+    std::set<std::int64_t> left;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (!m.IsGhost(f))
+      {
+        left.insert(m.cells[f].id);
+      }
+    }
+    EXPECT_EQ(left, ids);
+  }
+}
+
+TEST(FoamTopology, ThousandsOfRandomEventsKeepTheNetworkValid)
+{
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Random rng(17);
+    int removed = 0, flips = 0, refused = 0;
+    for (std::uint64_t seed = 1; seed <= 4; ++seed)
+    {
+      Mesh m = Network(b, 300, seed);
+      while (m.NumberOfCells() > 5)
+      {
+        // A random flip, then a random cell collapses.
+        const Index e = static_cast<Index>(rng.Uniform() * m.NumberOfFilms());
+        flips += T1Flip(m, e, 0.05) == T1Refusal::Done;
+        const Index f = static_cast<Index>(rng.Uniform() * m.NumberOfCells());
+        const CollapseResult r = CollapseCell(m, m.cells[f].id, 0.05); // real cells come first
+        flips += r.t1Flips;
+        if (r.result == RemovalRefusal::Done)
+        {
+          ++removed;
+        }
+        else
+        {
+          ++refused;
+          if (refused > 100000)
+          {
+            break;
+          }
+        }
+        const ValidationReport v = ValidateTopology(m);
+        ASSERT_TRUE(v.Ok()) << "after " << removed << " removals: " << Problems(v);
+        const foamtest::SideStats s = foamtest::Sides(m);
+        if (b == Boundary::Periodic)
+        {
+          ASSERT_EQ(s.sumN, 6 * s.cells);
+        }
+        else
+        {
+          ASSERT_EQ(m.NumberOfJunctions(), 2 * (m.NumberOfCells() - 1));
+          ASSERT_EQ(m.NumberOfFilms(), 3 * (m.NumberOfCells() - 1));
+        }
+      }
+      EXPECT_LE(m.NumberOfCells(), 5);
+    }
+    EXPECT_GT(removed, 1000);
+    EXPECT_GT(flips, 1000);
+    std::cout << BoundaryName(b) << ": " << removed << " removals, " << flips << " flips, "
+              << refused << " refused\n";
   }
 }
