@@ -1,5 +1,6 @@
 # Foam::Core: the VTK-free core (mesh, geometry, generators).
 add_library(FoamCore
+  Core/FoamCoarsening.cxx
   Core/FoamEquilibrium.cxx
   Core/FoamGeometry.cxx
   Core/FoamGenerators.cxx

@@ -3,6 +3,7 @@ include(GoogleTest)
 set(FOAMVTK_DATA_DIR ${PROJECT_SOURCE_DIR}/Data)
 
 add_executable(FoamCoreTests
+  Cxx/TestFoamCoarsening.cxx
   Cxx/TestFoamMesh.cxx
   Cxx/TestFoamNewton.cxx
   Cxx/TestFoamEquilibrium.cxx

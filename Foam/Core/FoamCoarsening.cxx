@@ -1,0 +1,192 @@
+#include "FoamCoarsening.h"
+
+#include "FoamGeometry.h"
+#include "FoamNewton.h"
+#include "FoamText.h"
+#include "FoamTopology.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+namespace foam
+{
+
+const char* GasModelName(GasModel g)
+{
+  return g == GasModel::Imposed ? "imposed" : "diffusion";
+}
+
+bool ParseGasModel(const std::string& text, GasModel& out)
+{
+  if (text == "imposed")
+  {
+    out = GasModel::Imposed;
+    return true;
+  }
+  if (text == "diffusion")
+  {
+    out = GasModel::Diffusion;
+    return true;
+  }
+  return false;
+}
+
+std::string CheckCoarseningOptions(const CoarseningOptions& o)
+{
+  auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
+  if (!positive(o.equilibrium.gamma))
+  {
+    return "gamma must be positive and finite";
+  }
+  if (!positive(o.kappa))
+  {
+    return "kappa must be positive and finite";
+  }
+  if (!positive(o.dt))
+  {
+    return "dt must be positive and finite";
+  }
+  if (!positive(o.equilibrium.t1Distance))
+  {
+    return "T_dist must be positive and finite";
+  }
+  if (!positive(o.t2Area))
+  {
+    return "T_area must be positive and finite";
+  }
+  if (o.maxIterations < 1)
+  {
+    return "the iteration limit must be at least 1";
+  }
+  if (!positive(o.equilibrium.areaTolerance) || !positive(o.equilibrium.angleTolerance))
+  {
+    return "the tolerances must be positive";
+  }
+  return std::string();
+}
+
+double GasFlux(const Mesh& m, Index f)
+{
+  double flux = 0.0;
+  for (Index h : m.FaceHalfEdges(f))
+  {
+    const Vec2 c = m.Chord(h);
+    const double s = ArcLength(m.Bulge(h), std::hypot(c.x, c.y));
+    flux += (m.cells[f].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure) * s;
+  }
+  return flux;
+}
+
+double TargetChange(const Mesh& m, Index f, const CoarseningOptions& o)
+{
+  if (o.gas == GasModel::Imposed)
+  {
+    return (2.0 * Pi / 3.0) * o.equilibrium.gamma * o.kappa * (m.Sides(f) - 6) * o.dt;
+  }
+  return -o.kappa * GasFlux(m, f) * o.dt;
+}
+
+bool CoarseningEnded(const Mesh& m, std::string* why)
+{
+  const Index n = m.NumberOfCells();
+  const bool ended = m.IsPeriodic() ? n <= 3 : n <= 2;
+  if (ended && why)
+  {
+    *why = m.IsPeriodic() ? Cat(n, " cells are left: a torus holds no fewer")
+                          : (n == 2 ? std::string("two cells are left: a double bubble")
+                                    : Cat(n, " cell is left"));
+  }
+  return ended;
+}
+
+StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  StepReport r;
+  const double floor = 0.1 * o.t2Area;
+  // 1. Gas exchange (all changes from the same state).
+  std::vector<double> change(m.NumberOfFaces(), 0.0);
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      change[f] = TargetChange(m, f, o);
+    }
+  }
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    m.cells[f].targetArea += change[f];
+  }
+  // 2. Events, smallest target first, by BubbleId (removals renumber the cells).
+  std::vector<std::pair<double, std::int64_t>> small;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      const int n = m.Sides(f);
+      const double a = m.cells[f].targetArea;
+      if ((n <= 3 && a <= o.t2Area) || a <= floor)
+      {
+        small.emplace_back(a, m.cells[f].id);
+      }
+    }
+  }
+  std::sort(small.begin(), small.end());
+  for (const auto& [area, id] : small)
+  {
+    (void)area;
+    if (CoarseningEnded(m))
+    {
+      break;
+    }
+    const Index f = FindCell(m, id);
+    if (f == None)
+    {
+      continue;
+    }
+    const int n = m.Sides(f);
+    if (n > 3 && m.cells[f].targetArea > floor)
+    {
+      continue; // a neighbour's removal changed it
+    }
+    const CollapseResult c = CollapseCell(m, id, o.equilibrium.t1Length * o.equilibrium.t1Distance);
+    r.collapseFlips += c.t1Flips;
+    if (c.result == RemovalRefusal::Done)
+    {
+      (n == 2 ? r.lenses : (n == 3 ? r.t2 : r.collapses))++;
+    }
+    else
+    {
+      ++r.refused;
+    }
+  }
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f) && m.cells[f].targetArea < floor)
+    {
+      m.cells[f].targetArea = floor; // a refused or shrinking cell keeps a valid target
+    }
+  }
+  if (m.IsPeriodic())
+  {
+    // Keep the sum exactly Lx*Ly (rounding, and the floor above).
+    double sum = 0.0;
+    for (const Cell& c : m.cells)
+    {
+      sum += c.targetArea;
+    }
+    const double s = m.lx * m.ly / sum;
+    for (Cell& c : m.cells)
+    {
+      c.targetArea *= s;
+    }
+  }
+  // 3. Equilibrium.
+  r.equilibrium = RelaxNewton(m, o.equilibrium, o.maxIterations);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+} // namespace foam

@@ -1,0 +1,86 @@
+/**
+ * @file FoamCoarsening.h
+ * @brief Coarsening in time: gas exchange, topological events, equilibrium (one step).
+ *
+ * One step (FOAM-PHYSICS.md, "Coarsening"):
+ *  1. Gas exchange changes the target areas over dt:
+ *     - imposed (the paper's eq. 14): A*_i += (2 pi / 3) gamma kappa (n_i - 6) dt;
+ *     - diffusion: A*_i += -kappa dt sum_j (p_i - p_j) s_ij over the films of i (the ghost
+ *       included), s_ij the arc length; at an exact equilibrium this is von Neumann's law.
+ *  2. Topological events: a cell with two or three sides whose target area is at most T_area is
+ *     removed (FoamTopology.h's RemoveCell: T2, or the lens rule); a cell of more sides whose target
+ *     has fallen to T_area / 10 or below (it shrank faster than its films could flip) is collapsed
+ *     by T1 flips of its shortest films and a final removal. A removed cell's target goes to its
+ *     neighbours. Refused events are counted; a refused cell keeps a target of at least
+ *     T_area / 10 so that the network stays valid.
+ *  3. Equilibrium (RelaxNewton), with T1 flips of films shorter than T_dist.
+ * The run has ended when a free cluster is down to two cells (a double bubble) or one, or a
+ * periodic foam to three (the fewest a torus can hold).
+ */
+#ifndef FoamCoarsening_h
+#define FoamCoarsening_h
+
+#include "FoamEquilibrium.h"
+
+#include <string>
+
+namespace foam
+{
+
+enum class GasModel
+{
+  Imposed,  ///< the paper's eq. 14: target areas follow von Neumann's law
+  Diffusion ///< flux through each film from the pressure difference and the arc length
+};
+
+const char* GasModelName(GasModel g);
+/** Parses "imposed" or "diffusion"; false otherwise. */
+bool ParseGasModel(const std::string& text, GasModel& out);
+
+struct CoarseningOptions
+{
+  GasModel gas = GasModel::Imposed;
+  double kappa = 100.0;  ///< diffusion constant (paper: 1e-3 to 1e3)
+  double dt = 1.0;       ///< time step
+  double t2Area = 0.05;  ///< T_area: two- and three-sided cells at or below it vanish
+  int maxIterations = 100; ///< Newton iterations per step
+  /** gamma, tolerances, T_dist (t1Distance, required > 0) and the time limit of each solve. */
+  EquilibriumOptions equilibrium;
+  CoarseningOptions() { this->equilibrium.t1Distance = 0.05; }
+};
+
+/** Why the options are impossible, or empty. */
+std::string CheckCoarseningOptions(const CoarseningOptions& options);
+
+/** What one step did. */
+struct StepReport
+{
+  int t2 = 0;          ///< three-sided cells removed
+  int lenses = 0;      ///< two-sided cells removed
+  int collapses = 0;   ///< cells of more sides collapsed (their flips are in collapseFlips)
+  int collapseFlips = 0;
+  int refused = 0;     ///< events a rule refused
+  EquilibriumReport equilibrium; ///< the solve, with its T1 flips
+  double seconds = 0.0;
+  int T1() const { return this->equilibrium.t1Flips + this->collapseFlips; }
+  int T2() const { return this->t2 + this->lenses + this->collapses; }
+};
+
+/** The gas flux of FOAM-PHYSICS.md for cell f: sum_j (p_f - p_j) s_fj over its films. */
+double GasFlux(const Mesh& mesh, Index f);
+
+/** The target-area change of cell f over one step (before events). */
+double TargetChange(const Mesh& mesh, Index f, const CoarseningOptions& options);
+
+/** True when nothing is left to coarsen (see above); `why` says what is left. */
+bool CoarseningEnded(const Mesh& mesh, std::string* why = nullptr);
+
+/**
+ * One step (see above). Returns the report; report.equilibrium.converged says whether the step
+ * reached equilibrium (report.equilibrium.failure says why not). The mesh is valid afterwards.
+ */
+StepReport CoarseningStep(Mesh& mesh, const CoarseningOptions& options);
+
+} // namespace foam
+
+#endif

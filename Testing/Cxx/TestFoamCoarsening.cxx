@@ -1,0 +1,192 @@
+// Coarsening: hundreds of steps with both gas models, every step converged and every invariant
+// true; with diffusion, von Neumann's law for the cells whose side number did not change.
+#include "FoamCoarsening.h"
+#include "FoamGenerators.h"
+#include "FoamGeometry.h"
+#include "FoamNewton.h"
+#include "FoamTestUtilities.h"
+#include "FoamTopology.h"
+#include "FoamValidate.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <map>
+
+using namespace foam;
+using foamtest::Problems;
+
+namespace
+{
+Mesh RelaxedFoam(Boundary b, long long cells, std::uint64_t seed)
+{
+  GeneratorOptions g;
+  g.boundary = b;
+  g.cells = cells;
+  g.seed = seed;
+  g.lloyd = 2;
+  Mesh m;
+  std::string err;
+  EXPECT_TRUE(GenerateNetwork(g, m, &err)) << err;
+  EquilibriumOptions o;
+  o.t1Distance = 0.05;
+  const EquilibriumReport r = RelaxNewton(m, o, 100);
+  EXPECT_TRUE(r.converged) << r.ToString();
+  return m;
+}
+
+struct CellState
+{
+  int sides;
+  double area;
+};
+
+std::map<std::int64_t, CellState> States(const Mesh& m)
+{
+  std::map<std::int64_t, CellState> s;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      s[m.cells[f].id] = { m.Sides(f), CellArea(m, f) };
+    }
+  }
+  return s;
+}
+} // namespace
+
+TEST(FoamCoarsening, OptionsAreChecked)
+{
+  CoarseningOptions o;
+  EXPECT_EQ(CheckCoarseningOptions(o), "");
+  o.equilibrium.gamma = -1.0;
+  EXPECT_NE(CheckCoarseningOptions(o), "");
+  o = CoarseningOptions();
+  o.equilibrium.t1Distance = 0.0;
+  EXPECT_NE(CheckCoarseningOptions(o).find("T_dist"), std::string::npos);
+  o = CoarseningOptions();
+  o.t2Area = std::nan("");
+  EXPECT_NE(CheckCoarseningOptions(o).find("T_area"), std::string::npos);
+  o = CoarseningOptions();
+  o.dt = 0.0;
+  EXPECT_NE(CheckCoarseningOptions(o).find("dt"), std::string::npos);
+  GasModel g;
+  EXPECT_TRUE(ParseGasModel("diffusion", g));
+  EXPECT_EQ(g, GasModel::Diffusion);
+  EXPECT_FALSE(ParseGasModel("osmosis", g));
+}
+
+TEST(FoamCoarsening, DiffusionIsVonNeumannAtEquilibrium)
+{
+  // The turning identity: at an exact equilibrium the diffusion flux is von Neumann's rate.
+  const Mesh m = RelaxedFoam(Boundary::Free, 120, 4);
+  CoarseningOptions imposed, diffusion;
+  diffusion.gas = GasModel::Diffusion;
+  const double law = (2.0 * Pi / 3.0) * imposed.equilibrium.gamma * imposed.kappa * imposed.dt;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      EXPECT_NEAR((TargetChange(m, f, diffusion) - TargetChange(m, f, imposed)) / law, 0.0, 1e-6)
+        << "cell " << f << " with " << m.Sides(f) << " sides";
+    }
+  }
+}
+
+class CoarseningRun : public ::testing::TestWithParam<std::tuple<GasModel, Boundary>>
+{
+};
+
+TEST_P(CoarseningRun, HundredsOfConvergedSteps)
+{
+  const auto [gas, boundary] = GetParam();
+  Mesh m = RelaxedFoam(boundary, 300, 7);
+  CoarseningOptions o;
+  o.gas = gas;
+  o.kappa = 40.0; // gamma kappa = 0.01: about a third of the cells go in 200 steps
+  int t1 = 0, t2 = 0, steps = 0;
+  long long checked = 0;
+  double worstLaw = 0.0;
+  const double law = (2.0 * Pi / 3.0) * o.equilibrium.gamma * o.kappa;
+  for (; steps < 200 && !CoarseningEnded(m); ++steps)
+  {
+    const auto before = States(m);
+    const StepReport r = CoarseningStep(m, o);
+    ASSERT_TRUE(r.equilibrium.converged) << "step " << steps << ": " << r.equilibrium.ToString();
+    ASSERT_EQ(r.refused, 0) << "step " << steps;
+    t1 += r.T1();
+    t2 += r.T2();
+    const ValidationReport v = Validate(m);
+    ASSERT_TRUE(v.Ok()) << "step " << steps << ": " << Problems(v);
+    const foamtest::SideStats s = foamtest::Sides(m);
+    if (m.IsPeriodic())
+    {
+      ASSERT_EQ(s.sumN, 6 * s.cells);
+    }
+    else
+    {
+      ASSERT_EQ(m.NumberOfJunctions(), 2 * (m.NumberOfCells() - 1));
+    }
+    if (gas == GasModel::Diffusion && r.T2() == 0)
+    {
+      // dA/dt of cells whose side number did not change against von Neumann's law.
+      for (const auto& [id, after] : States(m))
+      {
+        const auto it = before.find(id);
+        if (it == before.end() || it->second.sides != after.sides)
+        {
+          continue;
+        }
+        const double rate = (after.area - it->second.area) / o.dt;
+        worstLaw = std::max(worstLaw, std::abs(rate - law * (after.sides - 6)) / law);
+        ++checked;
+      }
+    }
+  }
+  std::cout << GasModelName(gas) << ", " << BoundaryName(boundary) << ": " << steps << " steps, "
+            << m.NumberOfCells() << " cells left, " << t1 << " T1, " << t2 << " T2";
+  if (gas == GasModel::Diffusion)
+  {
+    std::cout << "; von Neumann checked on " << checked << " cell steps, worst |rate - law| / "
+              << "(2 pi gamma kappa / 3) = " << worstLaw;
+    EXPECT_GT(checked, 5000);
+    EXPECT_LT(worstLaw, 1e-5);
+  }
+  std::cout << "\n";
+  EXPECT_EQ(steps, 200);
+  EXPECT_LT(m.NumberOfCells(), 250);
+  EXPECT_GT(t2, 30);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, CoarseningRun,
+  ::testing::Combine(::testing::Values(GasModel::Imposed, GasModel::Diffusion),
+    ::testing::Values(Boundary::Free, Boundary::Periodic)),
+  [](const ::testing::TestParamInfo<std::tuple<GasModel, Boundary>>& p) {
+    return std::string(GasModelName(std::get<0>(p.param))) + "_" +
+      BoundaryName(std::get<1>(p.param));
+  });
+
+TEST(FoamCoarsening, ARunEndsWithADoubleBubble)
+{
+  Mesh m = RelaxedFoam(Boundary::Free, 12, 3);
+  CoarseningOptions o;
+  o.kappa = 400.0;
+  int steps = 0;
+  std::string why;
+  for (; steps < 2000 && !CoarseningEnded(m, &why); ++steps)
+  {
+    const StepReport r = CoarseningStep(m, o);
+    ASSERT_TRUE(r.equilibrium.converged) << "step " << steps << ": " << r.equilibrium.ToString();
+    ASSERT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  }
+  EXPECT_EQ(m.NumberOfCells(), 2);
+  EXPECT_NE(why.find("double bubble"), std::string::npos);
+  // The last two cells are an equilibrium double bubble (their films are arcs of equal radius
+  // when their areas are equal; here only the turning identity is checked).
+  for (Index f = 0; f < 2; ++f)
+  {
+    EXPECT_EQ(m.Sides(f), 2);
+    EXPECT_NEAR(TurningResidual(m, f, o.equilibrium.gamma) / o.equilibrium.gamma, 0.0, 1e-5);
+  }
+}
