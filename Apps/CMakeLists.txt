@@ -1,4 +1,5 @@
-add_executable(foam foam/foam.cxx foam/FoamGenerateCommand.cxx foam/FoamRelaxCommand.cxx)
+add_executable(foam foam/foam.cxx foam/FoamGenerateCommand.cxx foam/FoamRelaxCommand.cxx
+  foam/FoamSimulateCommand.cxx)
 target_link_libraries(foam PRIVATE FoamVTK::VTK FoamVTK::Core Boost::program_options
   VTK::IOXML foamvtk_warnings)
 vtk_module_autoinit(TARGETS foam MODULES VTK::IOXML VTK::CommonDataModel)

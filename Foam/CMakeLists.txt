@@ -30,6 +30,7 @@ endif()
 add_library(FoamVTKLayer
   VTK/FoamPolyData.cxx
   VTK/FoamNetworkFile.cxx
+  VTK/FoamTimeSeries.cxx
   VTK/vtkFoamGenerator.cxx)
 add_library(FoamVTK::VTK ALIAS FoamVTKLayer)
 set_target_properties(FoamVTKLayer PROPERTIES EXPORT_NAME VTK OUTPUT_NAME foamvtk_vtk)

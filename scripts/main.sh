@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The main job: set up and build (scripts/setup.sh), then generate the default foams into output/.
+# The main job: set up and build (scripts/setup.sh), generate the default foams, and run the
+# default coarsening of a random 1000-cell free foam to completion, into output/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -8,11 +9,17 @@ build/bin/foam generate --kind voronoi --boundary free --cells 1000 --seed 1 -o 
 build/bin/foam generate --kind voronoi --boundary periodic --cells 1000 --seed 1 \
   -o output/foam-periodic.vtp
 build/bin/foam relax output/foam-free.vtp -o output/foam-free-relaxed.vtp
+# About a minute on one core: 1000 cells down to a double bubble in about 700 steps.
+build/bin/foam simulate --cells 1000 --seed 1 --boundary free --gas imposed --every 5 \
+  -o output/coarsening --name foam
 cat <<'MSG'
 
 Outputs (VTK XML PolyData, one polygon per bubble):
-  output/foam-free.vtp       a random free cluster of 1000 cells in the atmosphere
-  output/foam-periodic.vtp   a random periodic foam of 1000 cells
+  output/foam-free.vtp          a random free cluster of 1000 cells in the atmosphere
+  output/foam-periodic.vtp      a random periodic foam of 1000 cells
   output/foam-free-relaxed.vtp  the free cluster at equilibrium (curved films, 120 degrees)
-Open them in ParaView (File > Open), press Apply, and colour by BubbleId, Sides, Area or Pressure.
+  output/coarsening/foam.pvd    the coarsening of that cluster down to a double bubble, every
+                                5th step (foam_000000.vtp ...): open the .pvd in ParaView
+                                (File > Open, Apply, then the play button) and colour by
+                                Pressure, Sides or Area.
 MSG

@@ -46,6 +46,7 @@ EquilibriumReport Relax(Mesh& mesh, const EquilibriumOptions& o, bool newton);
 bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,
   const std::string& path, std::string* error);
 int RelaxCommand(int argc, char** argv);
+int SimulateCommand(int argc, char** argv);
 
 } // namespace app
 } // namespace foam

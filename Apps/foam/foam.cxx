@@ -1,4 +1,4 @@
-// foam: generate, and later simulate and analyse, two-dimensional dry foams.
+// foam: generate, relax and simulate (later also analyse) two-dimensional dry foams.
 #include "FoamCommand.h"
 #include "FoamNetworkFile.h"
 
@@ -66,7 +66,9 @@ void Usage(std::ostream& out)
          "Commands:\n"
          "  generate   make an initial foam network (random Voronoi, honeycomb, exact clusters)\n"
          "             or rebuild one from a polygon network (.vtp)\n"
-         "  relax      bring a network to equilibrium (Plateau, Laplace-Young, target areas)\n\n"
+         "  relax      bring a network to equilibrium (Plateau, Laplace-Young, target areas)\n"
+         "  simulate   coarsen a foam in time (gas exchange, T1, T2, equilibrium) and write a\n"
+         "             .vtp time series with a .pvd index for ParaView\n\n"
          "Run 'foam COMMAND --help' for the options of a command.\n";
 }
 }
@@ -94,6 +96,10 @@ int main(int argc, char** argv)
     if (cmd == "relax")
     {
       return foam::app::RelaxCommand(argc - 1, argv + 1);
+    }
+    if (cmd == "simulate")
+    {
+      return foam::app::SimulateCommand(argc - 1, argv + 1);
     }
   }
   catch (const foam::app::UsageError& e)

@@ -185,6 +185,7 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
   }
   // 3. Equilibrium.
   r.equilibrium = RelaxNewton(m, o.equilibrium, o.maxIterations);
+  m.CanonicalizeStoredHalfEdges(); // the state a file of it gives back exactly
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

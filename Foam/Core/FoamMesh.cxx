@@ -92,6 +92,31 @@ void Mesh::Scale(double s)
   }
 }
 
+void Mesh::CanonicalizeStoredHalfEdges()
+{
+  for (Cell& c : this->cells)
+  {
+    c.halfEdge = None;
+  }
+  for (Junction& j : this->junctions)
+  {
+    j.halfEdge = None;
+  }
+  for (Index h = 0; h < this->NumberOfHalfEdges(); ++h)
+  {
+    Cell& c = this->cells[this->halfEdges[h].face];
+    if (c.halfEdge == None)
+    {
+      c.halfEdge = h; // the smallest index of its cycle
+    }
+    Junction& j = this->junctions[this->halfEdges[h].origin];
+    if (j.halfEdge == None)
+    {
+      j.halfEdge = h; // its smallest outgoing half-edge
+    }
+  }
+}
+
 void Mesh::WrapJunction(Index v)
 {
   if (!this->IsPeriodic())
@@ -367,24 +392,7 @@ bool MeshBuilder::Build(Mesh& out, std::string* error)
                   "separate clusters)");
     }
   }
-  // Canonical stored half-edges.
-  for (Index f = 0; f < m.NumberOfFaces(); ++f)
-  {
-    m.cells[f].halfEdge = None;
-  }
-  for (Index h = 0; h < nh; ++h)
-  {
-    Cell& c = m.cells[m.halfEdges[h].face];
-    if (c.halfEdge == None)
-    {
-      c.halfEdge = h; // the smallest index of its cycle
-    }
-    Junction& j = m.junctions[m.halfEdges[h].origin];
-    if (j.halfEdge == None)
-    {
-      j.halfEdge = h;
-    }
-  }
+  m.CanonicalizeStoredHalfEdges();
   std::int64_t maxId = -1;
   for (Index f = 0; f < m.NumberOfFaces(); ++f)
   {

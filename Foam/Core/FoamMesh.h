@@ -143,6 +143,13 @@ public:
    */
   void Scale(double s);
 
+  /**
+   * Sets every face's stored half-edge to the smallest of its cycle and every junction's to its
+   * smallest outgoing one, as MeshBuilder does: then a network written and read back is the same
+   * in memory, so that a run resumed from a file repeats the run that wrote it exactly.
+   */
+  void CanonicalizeStoredHalfEdges();
+
   /** Periodic: moves junction v back into the rectangle, keeping its films (offsets follow). */
   void WrapJunction(Index v);
 };

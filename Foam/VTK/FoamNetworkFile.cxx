@@ -239,6 +239,29 @@ vtkSmartPointer<vtkPolyData> ReadPolyDataFile(const std::string& path, std::stri
   return out;
 }
 
+bool WriteTextFile(const std::string& path, const std::string& text, std::string* error)
+{
+  const std::string tmp = TemporaryName(path);
+  SetPending(tmp);
+  bool ok = false;
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    ok = static_cast<bool>(out);
+  }
+  if (ok)
+  {
+    ok = std::rename(tmp.c_str(), path.c_str()) == 0;
+  }
+  if (!ok)
+  {
+    std::remove(tmp.c_str());
+  }
+  ClearPending();
+  return ok ? true : Fail(error, Cat("cannot write ", path));
+}
+
 bool WriteNetworkFile(
   const Mesh& mesh, const std::string& path, std::string* error, const PolyDataOptions& options)
 {

@@ -31,6 +31,8 @@ void RemoveTemporaryFilesOnInterrupt();
 /** Writes any poly data atomically (binary, appended, zlib-compressed). */
 bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* error);
 
+/** Writes a text file atomically (temporary name in the same folder, then rename). */
+bool WriteTextFile(const std::string& path, const std::string& text, std::string* error);
 /** Reads a .vtp file; nullptr with a one-line reason on failure. */
 vtkSmartPointer<vtkPolyData> ReadPolyDataFile(const std::string& path, std::string* error);
 

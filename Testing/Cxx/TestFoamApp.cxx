@@ -3,6 +3,8 @@
 #include "FoamEquilibrium.h"
 #include "FoamMesh.h"
 #include "FoamNetworkFile.h"
+#include "FoamPolyData.h"
+#include "FoamTimeSeries.h"
 #include "FoamValidate.h"
 
 #include <vtkDataArray.h>
@@ -14,6 +16,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <set>
+#include <vector>
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -325,4 +330,139 @@ TEST(FoamApp, RelaxBadOptions)
   EXPECT_NE(r.out.find("--t1-distance"), std::string::npos);
   EXPECT_FALSE(Exists(out));
   std::remove(in.c_str());
+}
+
+// ---- foam simulate ---------------------------------------------------------------------------
+
+namespace
+{
+/** The frames a .pvd lists; each must exist and hold a valid network with its FoamStep. */
+std::vector<foam::TimeSeriesWriter::Frame> CheckSeries(const std::string& dir)
+{
+  std::vector<foam::TimeSeriesWriter::Frame> frames;
+  std::string err;
+  EXPECT_TRUE(foam::TimeSeriesWriter::ReadIndex(dir + "/foam.pvd", frames, &err)) << err;
+  std::set<std::string> listed{ "foam.pvd" };
+  for (const auto& f : frames)
+  {
+    listed.insert(f.file);
+    vtkSmartPointer<vtkPolyData> pd = foam::ReadPolyDataFile(dir + "/" + f.file, &err);
+    EXPECT_TRUE(pd) << f.file << ": " << err;
+    if (!pd)
+    {
+      continue;
+    }
+    foam::Mesh m;
+    EXPECT_TRUE(foam::PolyDataToMesh(pd, m, &err)) << err;
+    EXPECT_TRUE(foam::Validate(m).Ok()) << f.file;
+    EXPECT_EQ(pd->GetFieldData()->GetArray("FoamStep")->GetComponent(0, 0), f.step);
+    EXPECT_EQ(pd->GetFieldData()->GetArray("FoamTime")->GetComponent(0, 0), f.time);
+  }
+  // Nothing else in the folder: no stray temporary files, no unlisted frames.
+  const std::string listing = Temp("series-listing.txt");
+  EXPECT_EQ(std::system(("ls -A '" + dir + "' > '" + listing + "'").c_str()), 0);
+  std::istringstream in(Slurp(listing));
+  std::set<std::string> present;
+  for (std::string line; std::getline(in, line);)
+  {
+    present.insert(line);
+  }
+  std::remove(listing.c_str());
+  EXPECT_EQ(present, listed);
+  return frames;
+}
+
+foam::Mesh FrameMesh(const std::string& file)
+{
+  foam::Mesh m;
+  std::string err;
+  EXPECT_TRUE(foam::ReadNetworkFile(file, m, &err)) << err;
+  return m;
+}
+} // namespace
+
+TEST(FoamApp, SimulateWritesAParaViewSeries)
+{
+  const std::string dir = Temp("sim-series");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const Result r = Foam("simulate --cells 80 --seed 4 --steps 30 --every 4 -o '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("simulated steps 0 to 30"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("step 30: "), std::string::npos) << r.err; // the progress line
+  const auto frames = CheckSeries(dir);
+  std::vector<int> steps;
+  for (const auto& f : frames)
+  {
+    steps.push_back(f.step);
+  }
+  EXPECT_EQ(steps, (std::vector<int>{ 0, 4, 8, 12, 16, 20, 24, 28, 30 }));
+  const std::string pvd = Slurp(dir + "/foam.pvd");
+  EXPECT_NE(pvd.find("file=\"foam_000028.vtp\""), std::string::npos) << pvd;
+  vtkSmartPointer<vtkPolyData> last = foam::ReadPolyDataFile(dir + "/foam_000030.vtp", nullptr);
+  ASSERT_TRUE(last);
+  for (const char* name : { "FoamGamma", "FoamKappa", "FoamDt", "FoamTDist", "FoamTArea",
+         "FoamStepT1", "FoamStepT2", "FoamRelaxConverged", "FoamRelaxMaxAreaError" })
+  {
+    EXPECT_NE(last->GetFieldData()->GetAbstractArray(name), nullptr) << name;
+  }
+  EXPECT_EQ(last->GetFieldData()->GetArray("FoamRelaxConverged")->GetComponent(0, 0), 1.0);
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
+TEST(FoamApp, SimulateResumedOrInterruptedRunsMatchAStraightRun)
+{
+  const std::string straight = Temp("sim-straight"), resumed = Temp("sim-resumed"),
+                    fromFrame = Temp("sim-from-frame"), killed = Temp("sim-killed");
+  ASSERT_EQ(std::system(("rm -rf '" + straight + "' '" + resumed + "' '" + fromFrame + "' '" +
+                          killed + "'").c_str()), 0);
+  const std::string common = " -q --cells 150 --seed 2 --gas diffusion --kappa 60 ";
+  ASSERT_EQ(Foam("simulate" + common + "--steps 40 -o '" + straight + "'").code, 0);
+  const foam::Mesh end = FrameMesh(straight + "/foam_000040.vtp");
+  std::string why;
+  {
+    SCOPED_TRACE("stopped at step 15, resumed");
+    ASSERT_EQ(Foam("simulate" + common + "--steps 15 -o '" + resumed + "'").code, 0);
+    ASSERT_EQ(Foam("simulate" + common + "--steps 40 --resume -o '" + resumed + "'").code, 0);
+    CheckSeries(resumed);
+    EXPECT_TRUE(foam::SameNetwork(FrameMesh(resumed + "/foam_000040.vtp"), end, &why)) << why;
+  }
+  {
+    SCOPED_TRACE("started from a saved frame");
+    ASSERT_EQ(Foam("simulate" + common + "--steps 40 -i '" + straight + "/foam_000023.vtp' -o '" +
+                fromFrame + "'").code, 0);
+    EXPECT_TRUE(foam::SameNetwork(FrameMesh(fromFrame + "/foam_000040.vtp"), end, &why)) << why;
+  }
+  {
+    SCOPED_TRACE("killed part way, resumed");
+    const std::string cmd = std::string("'") + FOAM_EXECUTABLE + "' simulate" + common +
+      "--steps 40 -o '" + killed + "' & pid=$!; sleep 1.2; kill -TERM $pid; wait $pid; exit 0";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    const auto frames = CheckSeries(killed); // complete frames only, and the index lists them
+    std::cout << "killed after " << frames.size() << " frames\n";
+    ASSERT_EQ(Foam("simulate" + common + "--steps 40 --resume -o '" + killed + "'").code, 0);
+    CheckSeries(killed);
+    EXPECT_TRUE(foam::SameNetwork(FrameMesh(killed + "/foam_000040.vtp"), end, &why)) << why;
+  }
+  EXPECT_EQ(std::system(("rm -rf '" + straight + "' '" + resumed + "' '" + fromFrame + "' '" +
+                          killed + "'").c_str()), 0);
+}
+
+TEST(FoamApp, SimulateBadOptions)
+{
+  const std::string dir = Temp("sim-bad");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const std::string data = FOAMVTK_DATA_DIR;
+  for (const std::string& args : std::vector<std::string>{ "--gamma -1", "--t-dist 0", "--t-area -1", "--kappa nan",
+         "--dt 0", "--gas osmosis", "--every 0", "--steps -2", "--cells 1", "--boundary torus",
+         "-i /nonexistent.vtp", "-i " + data + "/Reader/bad-squares.vtp", "--resume",
+         "--max-iterations 0", "--frobnicate" })
+  {
+    const Result r = Foam("simulate --cells 20 " + args + " -o '" + dir + "'");
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(Lines(r.err), 1) << args << ": " << r.err;
+    EXPECT_FALSE(Exists(dir)) << args << ": no output may be left";
+  }
+  const Result h = Foam("simulate --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("--t-area"), std::string::npos);
 }

@@ -1,0 +1,360 @@
+// foam simulate: coarsen a foam in time and write a .vtp time series with a .pvd index.
+#include "FoamCommand.h"
+
+#include "FoamCoarsening.h"
+#include "FoamGenerators.h"
+#include "FoamNetworkFile.h"
+#include "FoamNewton.h"
+#include "FoamPolyData.h"
+#include "FoamText.h"
+#include "FoamTimeSeries.h"
+#include "FoamValidate.h"
+
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+namespace foam
+{
+namespace app
+{
+
+namespace
+{
+double Number(vtkPolyData* pd, const char* name, double fallback)
+{
+  vtkDataArray* a = pd ? pd->GetFieldData()->GetArray(name) : nullptr;
+  return a && a->GetNumberOfTuples() == 1 ? a->GetTuple1(0) : fallback;
+}
+
+/** The frame: the network, the parameters, the step's report and counts as field data. */
+vtkSmartPointer<vtkPolyData> Frame(const Mesh& mesh, const CoarseningOptions& o, int step,
+  double time, const StepReport& r, long long t1Total, long long t2Total)
+{
+  vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(mesh);
+  vtkFieldData* fd = pd->GetFieldData();
+  auto number = [&](const char* name, double value) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->InsertNextValue(value);
+    fd->AddArray(a);
+  };
+  vtkNew<vtkStringArray> gas;
+  gas->SetName("FoamGasModel");
+  gas->InsertNextValue(GasModelName(o.gas));
+  fd->AddArray(gas);
+  number("FoamTime", time);
+  number("FoamStep", step);
+  number("FoamGamma", o.equilibrium.gamma);
+  number("FoamKappa", o.kappa);
+  number("FoamDt", o.dt);
+  number("FoamTDist", o.equilibrium.t1Distance);
+  number("FoamTArea", o.t2Area);
+  number("FoamStepT1", r.T1());
+  number("FoamStepT2", r.T2());
+  number("FoamStepLenses", r.lenses);
+  number("FoamStepCollapses", r.collapses);
+  number("FoamStepRefused", r.refused + r.equilibrium.t1Refused);
+  number("FoamTotalT1", static_cast<double>(t1Total));
+  number("FoamTotalT2", static_cast<double>(t2Total));
+  const EquilibriumReport& e = r.equilibrium;
+  number("FoamRelaxConverged", e.converged ? 1.0 : 0.0);
+  number("FoamRelaxIterations", e.sweeps);
+  number("FoamRelaxSeconds", e.seconds);
+  number("FoamRelaxMaxAreaError", e.maxAreaError);
+  number("FoamRelaxMeanAreaError", e.meanAreaError);
+  number("FoamRelaxMaxAngleErrorDegrees", e.maxAngleError);
+  number("FoamRelaxMeanAngleErrorDegrees", e.meanAngleError);
+  number("FoamRelaxEnergy", e.energy);
+  return pd;
+}
+
+std::string Duration(double s)
+{
+  if (!std::isfinite(s) || s < 0)
+  {
+    return "?";
+  }
+  char buf[64];
+  if (s < 120)
+  {
+    std::snprintf(buf, sizeof buf, "%.0f s", s);
+  }
+  else if (s < 7200)
+  {
+    std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+  }
+  else
+  {
+    std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  }
+  return buf;
+}
+} // namespace
+
+int SimulateCommand(int argc, char** argv)
+{
+  po::options_description opts("Options");
+  opts.add_options()
+    ("output,o", po::value<std::string>()->default_value("output")->value_name("DIR"),
+     "folder of the series (NAME_000000.vtp ... and NAME.pvd)")
+    ("name", po::value<std::string>()->default_value("foam")->value_name("NAME"), "series name")
+    ("input,i", po::value<std::string>()->value_name("IN.vtp"),
+     "start from this network (ours, e.g. any saved frame, or plain polygons) instead of a random one")
+    ("resume", "continue the series in DIR from its last frame")
+    ("cells,n", po::value<long long>()->default_value(1000)->value_name("N"), "random start: cells")
+    ("boundary", po::value<std::string>()->default_value("free")->value_name("B"),
+     "random start: free | periodic")
+    ("seed,s", po::value<long long>()->default_value(1)->value_name("S"), "random start: seed")
+    ("lloyd", po::value<int>()->default_value(0)->value_name("K"), "random start: Lloyd iterations")
+    ("polydispersity", po::value<double>()->default_value(0.0)->value_name("CV"),
+     "random start: spread of the target areas")
+    ("gas", po::value<std::string>()->default_value("imposed")->value_name("MODEL"),
+     "imposed (the paper's eq. 14, von Neumann's law on the target areas) | diffusion (flux "
+     "through each film from the pressure difference and the arc length)")
+    ("gamma", po::value<double>()->default_value(0.00025)->value_name("G"), "film tension")
+    ("kappa", po::value<double>()->default_value(100.0)->value_name("K"), "diffusion constant")
+    ("dt", po::value<double>()->default_value(1.0)->value_name("DT"), "time step")
+    ("t-dist", po::value<double>()->default_value(0.05)->value_name("D"),
+     "T1: films shorter than D flip")
+    ("t-area", po::value<double>()->default_value(0.05)->value_name("A"),
+     "T2: two- and three-sided cells with target area at most A vanish")
+    ("ghost-pressure", po::value<double>()->value_name("P"), "pressure of the atmosphere (free)")
+    ("area-tolerance", po::value<double>()->default_value(1e-9)->value_name("T"),
+     "largest relative area error of each equilibrium")
+    ("angle-tolerance", po::value<double>()->default_value(1e-7)->value_name("T"),
+     "largest angle error (radians) of each equilibrium")
+    ("max-iterations", po::value<int>()->default_value(100)->value_name("N"),
+     "Newton iterations per step")
+    ("steps", po::value<int>()->default_value(0)->value_name("N"),
+     "stop after step N (0: run until two cells are left, or three on a torus)")
+    ("every", po::value<int>()->default_value(1)->value_name("K"), "write every K-th step")
+    ("quiet,q", "no progress line and no summary");
+  po::variables_map vm;
+  if (!ParseOptions("simulate", "[-o DIR] [OPTIONS]", opts, argc, argv, vm))
+  {
+    return 0;
+  }
+  CoarseningOptions o;
+  if (!ParseGasModel(vm["gas"].as<std::string>(), o.gas))
+  {
+    throw UsageError{ "unknown --gas '" + vm["gas"].as<std::string>() + "' (imposed or diffusion)" };
+  }
+  o.equilibrium.gamma = vm["gamma"].as<double>();
+  o.kappa = vm["kappa"].as<double>();
+  o.dt = vm["dt"].as<double>();
+  o.equilibrium.t1Distance = vm["t-dist"].as<double>();
+  o.t2Area = vm["t-area"].as<double>();
+  o.equilibrium.areaTolerance = vm["area-tolerance"].as<double>();
+  o.equilibrium.angleTolerance = vm["angle-tolerance"].as<double>();
+  o.maxIterations = vm["max-iterations"].as<int>();
+  const std::string why = CheckCoarseningOptions(o);
+  if (!why.empty())
+  {
+    throw UsageError{ why };
+  }
+  const int maxSteps = vm["steps"].as<int>();
+  const int every = vm["every"].as<int>();
+  if (maxSteps < 0)
+  {
+    throw UsageError{ "--steps must not be negative" };
+  }
+  if (every < 1)
+  {
+    throw UsageError{ "--every must be at least 1" };
+  }
+  const bool resume = vm.count("resume") > 0;
+  if (resume && vm.count("input"))
+  {
+    throw UsageError{ "--resume continues the series in DIR; it takes no --input" };
+  }
+  const bool quiet = vm.count("quiet") > 0;
+
+  // The start: the last frame (resume), a file, or a random foam.
+  Mesh mesh;
+  std::string error;
+  int step = 0;
+  double time = 0.0;
+  TimeSeriesWriter series;
+  const std::string dir = vm["output"].as<std::string>();
+  const std::string name = vm["name"].as<std::string>();
+  std::string startFile;
+  if (resume)
+  {
+    std::vector<TimeSeriesWriter::Frame> frames;
+    if (!TimeSeriesWriter::ReadIndex(dir + "/" + name + ".pvd", frames, &error))
+    {
+      throw UsageError{ "cannot resume: " + error };
+    }
+    if (frames.empty())
+    {
+      throw UsageError{ "cannot resume: " + dir + "/" + name + ".pvd lists no frame" };
+    }
+    startFile = dir + "/" + frames.back().file;
+  }
+  else if (vm.count("input"))
+  {
+    startFile = vm["input"].as<std::string>();
+  }
+  if (!startFile.empty())
+  {
+    vtkSmartPointer<vtkPolyData> pd = ReadPolyDataFile(startFile, &error);
+    if (!pd || !PolyDataToMesh(pd, mesh, &error))
+    {
+      throw UsageError{ error };
+    }
+    step = static_cast<int>(Number(pd, "FoamStep", 0.0));
+    time = Number(pd, "FoamTime", 0.0);
+  }
+  else
+  {
+    GeneratorOptions g;
+    g.cells = vm["cells"].as<long long>();
+    g.seed = static_cast<std::uint64_t>(vm["seed"].as<long long>());
+    g.lloyd = vm["lloyd"].as<int>();
+    g.polydispersity = vm["polydispersity"].as<double>();
+    const std::string b = vm["boundary"].as<std::string>();
+    if (b != "free" && b != "periodic")
+    {
+      throw UsageError{ "unknown --boundary '" + b + "' (free or periodic)" };
+    }
+    g.boundary = b == "free" ? Boundary::Free : Boundary::Periodic;
+    if (!CheckGeneratorOptions(g, &error) || !GenerateNetwork(g, mesh, &error))
+    {
+      throw UsageError{ error };
+    }
+    mesh.CanonicalizeStoredHalfEdges(); // as if read from the file foam generate writes
+  }
+  if (vm.count("ghost-pressure"))
+  {
+    const double pg = vm["ghost-pressure"].as<double>();
+    if (!std::isfinite(pg))
+    {
+      throw UsageError{ "--ghost-pressure must be finite" };
+    }
+    if (mesh.ghost == None)
+    {
+      throw UsageError{ "--ghost-pressure applies to free networks only (this one is periodic)" };
+    }
+    mesh.cells[mesh.ghost].pressure = pg;
+  }
+  const std::string solvable = CheckSolvable(mesh, o.equilibrium);
+  if (!solvable.empty())
+  {
+    throw UsageError{ "the start network cannot be relaxed: " + solvable };
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&]() {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  long long t1Total = 0, t2Total = 0;
+  const Index startCells = mesh.NumberOfCells();
+  StepReport last;
+  if (!resume && startFile.empty())
+  {
+    last.equilibrium = RelaxNewton(mesh, o.equilibrium, 4 * o.maxIterations);
+    t1Total += last.T1();
+  }
+  else
+  {
+    last.equilibrium = Measure(mesh, o.equilibrium);
+    if (!last.equilibrium.converged)
+    {
+      last.equilibrium = RelaxNewton(mesh, o.equilibrium, 4 * o.maxIterations);
+    }
+  }
+  if (!last.equilibrium.converged)
+  {
+    throw UsageError{ "the start network does not reach equilibrium: " +
+      (last.equilibrium.failure.empty() ? last.equilibrium.ToString() : last.equilibrium.failure) };
+  }
+  mesh.CanonicalizeStoredHalfEdges();
+  // Only now, with a start that is an equilibrium, does anything go to disk.
+  if (!series.Open(dir, name, resume, &error))
+  {
+    throw UsageError{ error };
+  }
+  if (resume && !series.TruncateAfter(step, &error))
+  {
+    throw UsageError{ error };
+  }
+  if (!resume && !series.WriteFrame(Frame(mesh, o, step, time, last, t1Total, t2Total), step, time, &error))
+  {
+    throw UsageError{ error };
+  }
+  int status = 0;
+  std::string ended;
+  const int firstStep = step;
+  double stepSeconds = 0.0;
+  while (!CoarseningEnded(mesh, &ended) && (maxSteps == 0 || step < maxSteps))
+  {
+    const Index before = mesh.NumberOfCells();
+    last = CoarseningStep(mesh, o);
+    ++step;
+    time += o.dt;
+    t1Total += last.T1();
+    t2Total += last.T2();
+    stepSeconds = elapsed() / (step - firstStep);
+    const ValidationReport v = Validate(mesh);
+    if (!v.Ok())
+    {
+      throw UsageError{ Cat("step ", step, " left an invalid network (not written): ", v.Summary()) };
+    }
+    const bool failed = !last.equilibrium.converged;
+    const bool done = CoarseningEnded(mesh) || (maxSteps > 0 && step >= maxSteps);
+    if (step % every == 0 || failed || done)
+    {
+      if (!series.WriteFrame(Frame(mesh, o, step, time, last, t1Total, t2Total), step, time, &error))
+      {
+        throw UsageError{ error };
+      }
+    }
+    if (!quiet)
+    {
+      // Steps left: from --steps, or from the rate at which cells go.
+      double left = NAN;
+      if (maxSteps > 0)
+      {
+        left = (maxSteps - step) * stepSeconds;
+      }
+      else if (mesh.NumberOfCells() < startCells)
+      {
+        const double gone = double(startCells - mesh.NumberOfCells()) / (step - firstStep);
+        left = (mesh.NumberOfCells() - 2) / gone * stepSeconds * 0.5; // later steps are smaller
+      }
+      std::cerr << "\rstep " << step << ": " << mesh.NumberOfCells() << " cells (" << (before - mesh.NumberOfCells())
+                << " gone), T1 " << last.T1() << ", T2 " << last.T2() << ", area error "
+                << last.equilibrium.maxAreaError << ", angle error " << last.equilibrium.maxAngleError
+                << " deg, " << last.equilibrium.sweeps << " it, " << stepSeconds
+                << " s/step, left ~" << Duration(left) << "      " << std::flush;
+    }
+    if (failed)
+    {
+      std::cerr << (quiet ? "" : "\n") << "foam simulate: step " << step
+                << " did not reach equilibrium (its state is the last frame): "
+                << last.equilibrium.failure << "\n";
+      status = 3;
+      break;
+    }
+  }
+  if (!quiet)
+  {
+    std::cerr << "\n";
+    std::cout << "simulated steps " << firstStep << " to " << step << " in " << Duration(elapsed())
+              << ": " << startCells << " -> " << mesh.NumberOfCells() << " cells, " << t1Total
+              << " T1 and " << t2Total << " T2 events; "
+              << (ended.empty() ? "stopped at the step limit" : ended) << ".\n"
+              << "wrote " << series.Frames().size() << " frames and " << series.IndexPath()
+              << " (open the .pvd in ParaView: File > Open, Apply, then play)\n";
+  }
+  return status;
+}
+
+} // namespace app
+} // namespace foam

@@ -1,0 +1,182 @@
+#include "FoamTimeSeries.h"
+
+#include "FoamNetworkFile.h"
+#include "FoamText.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace foam
+{
+
+namespace
+{
+bool Fail(std::string* error, const std::string& msg)
+{
+  if (error)
+  {
+    *error = msg;
+  }
+  return false;
+}
+
+bool Exists(const std::string& path)
+{
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+/** The value of attribute `name` in an XML start tag, or empty. */
+std::string Attribute(const std::string& tag, const std::string& name)
+{
+  const std::string key = name + "=\"";
+  const auto at = tag.find(key);
+  if (at == std::string::npos)
+  {
+    return std::string();
+  }
+  const auto start = at + key.size();
+  const auto end = tag.find('"', start);
+  return end == std::string::npos ? std::string() : tag.substr(start, end - start);
+}
+} // namespace
+
+bool TimeSeriesWriter::ReadIndex(const std::string& pvd, std::vector<Frame>& frames, std::string* error)
+{
+  std::ifstream in(pvd);
+  if (!in)
+  {
+    return Fail(error, Cat("cannot read ", pvd));
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  if (s.find("<VTKFile") == std::string::npos || s.find("type=\"Collection\"") == std::string::npos)
+  {
+    return Fail(error, Cat(pvd, " is not a ParaView collection (.pvd) file"));
+  }
+  frames.clear();
+  for (auto at = s.find("<DataSet"); at != std::string::npos; at = s.find("<DataSet", at + 1))
+  {
+    const auto end = s.find('>', at);
+    if (end == std::string::npos)
+    {
+      return Fail(error, Cat(pvd, ": a DataSet entry is cut off"));
+    }
+    const std::string tag = s.substr(at, end - at);
+    Frame f;
+    f.file = Attribute(tag, "file");
+    const std::string t = Attribute(tag, "timestep");
+    const std::string step = Attribute(tag, "step");
+    if (f.file.empty() || t.empty())
+    {
+      return Fail(error, Cat(pvd, ": a DataSet entry has no file or timestep"));
+    }
+    try
+    {
+      f.time = std::stod(t);
+      f.step = step.empty() ? static_cast<int>(frames.size()) : std::stoi(step);
+    }
+    catch (const std::exception&)
+    {
+      return Fail(error, Cat(pvd, ": a DataSet entry has a bad timestep '", t, "'"));
+    }
+    frames.push_back(f);
+  }
+  return true;
+}
+
+bool TimeSeriesWriter::Open(
+  const std::string& folder, const std::string& name, bool resume, std::string* error)
+{
+  if (name.empty() || name.find('/') != std::string::npos)
+  {
+    return Fail(error, Cat("the series name '", name, "' must be a plain file name"));
+  }
+  this->Folder = folder.empty() ? "." : folder;
+  this->Name = name;
+  this->List.clear();
+  if (!Exists(this->Folder) && ::mkdir(this->Folder.c_str(), 0777) != 0)
+  {
+    return Fail(error, Cat("cannot create the folder ", this->Folder));
+  }
+  if (::access(this->Folder.c_str(), W_OK) != 0)
+  {
+    return Fail(error, Cat("the folder ", this->Folder, " is not writable"));
+  }
+  const std::string pvd = this->IndexPath();
+  std::vector<Frame> old;
+  if (Exists(pvd) && !ReadIndex(pvd, old, error))
+  {
+    return false;
+  }
+  if (resume)
+  {
+    if (old.empty())
+    {
+      return Fail(error, Cat("there is no series to resume in ", pvd));
+    }
+    for (const Frame& f : old)
+    {
+      if (Exists(this->Folder + "/" + f.file))
+      {
+        this->List.push_back(f);
+      }
+    }
+    return this->WriteIndex(error);
+  }
+  for (const Frame& f : old)
+  {
+    std::remove((this->Folder + "/" + f.file).c_str());
+  }
+  return this->WriteIndex(error);
+}
+
+bool TimeSeriesWriter::WriteFrame(vtkPolyData* data, int step, double time, std::string* error)
+{
+  std::ostringstream file;
+  file << this->Name << "_" << std::setw(6) << std::setfill('0') << step << ".vtp";
+  Frame f{ step, time, file.str() };
+  if (!WritePolyDataFile(data, this->Folder + "/" + f.file, error))
+  {
+    return false;
+  }
+  while (!this->List.empty() && this->List.back().step >= step)
+  {
+    this->List.pop_back();
+  }
+  this->List.push_back(f);
+  return this->WriteIndex(error);
+}
+
+bool TimeSeriesWriter::TruncateAfter(int step, std::string* error)
+{
+  while (!this->List.empty() && this->List.back().step > step)
+  {
+    std::remove(this->Path(this->List.back()).c_str());
+    this->List.pop_back();
+  }
+  return this->WriteIndex(error);
+}
+
+bool TimeSeriesWriter::WriteIndex(std::string* error)
+{
+  std::ostringstream s;
+  s << "<?xml version=\"1.0\"?>\n"
+       "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+       "  <Collection>\n";
+  s << std::setprecision(17);
+  for (const Frame& f : this->List)
+  {
+    s << "    <DataSet timestep=\"" << f.time << "\" step=\"" << f.step
+      << "\" group=\"\" part=\"0\" file=\"" << f.file << "\"/>\n";
+  }
+  s << "  </Collection>\n</VTKFile>\n";
+  return WriteTextFile(this->IndexPath(), s.str(), error);
+}
+
+} // namespace foam
