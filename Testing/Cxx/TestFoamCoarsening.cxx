@@ -171,7 +171,7 @@ TEST(FoamCoarsening, ARunEndsWithADoubleBubble)
 {
   Mesh m = RelaxedFoam(Boundary::Free, 12, 3);
   CoarseningOptions o;
-  o.kappa = 400.0;
+  o.kappa = 100.0;
   int steps = 0;
   std::string why;
   for (; steps < 2000 && !CoarseningEnded(m, &why); ++steps)
