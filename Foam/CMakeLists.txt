@@ -29,6 +29,7 @@ endif()
 # Foam::VTK: the thin VTK layer (vtkPolyData conversion, .vtp files).
 add_library(FoamVTKLayer
   VTK/FoamPolyData.cxx
+  VTK/FoamFrame.cxx
   VTK/FoamNetworkFile.cxx
   VTK/FoamTimeSeries.cxx
   VTK/vtkFoamGenerator.cxx)

@@ -2,6 +2,7 @@
 #include "FoamCommand.h"
 
 #include "FoamCoarsening.h"
+#include "FoamFrame.h"
 #include "FoamGenerators.h"
 #include "FoamNetworkFile.h"
 #include "FoamNewton.h"
@@ -31,48 +32,6 @@ double Number(vtkPolyData* pd, const char* name, double fallback)
 {
   vtkDataArray* a = pd ? pd->GetFieldData()->GetArray(name) : nullptr;
   return a && a->GetNumberOfTuples() == 1 ? a->GetTuple1(0) : fallback;
-}
-
-/** The frame: the network, the parameters, the step's report and counts as field data. */
-vtkSmartPointer<vtkPolyData> Frame(const Mesh& mesh, const CoarseningOptions& o, int step,
-  double time, const StepReport& r, long long t1Total, long long t2Total)
-{
-  vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(mesh);
-  vtkFieldData* fd = pd->GetFieldData();
-  auto number = [&](const char* name, double value) {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->InsertNextValue(value);
-    fd->AddArray(a);
-  };
-  vtkNew<vtkStringArray> gas;
-  gas->SetName("FoamGasModel");
-  gas->InsertNextValue(GasModelName(o.gas));
-  fd->AddArray(gas);
-  number("FoamTime", time);
-  number("FoamStep", step);
-  number("FoamGamma", o.equilibrium.gamma);
-  number("FoamKappa", o.kappa);
-  number("FoamDt", o.dt);
-  number("FoamTDist", o.equilibrium.t1Distance);
-  number("FoamTArea", o.t2Area);
-  number("FoamStepT1", r.T1());
-  number("FoamStepT2", r.T2());
-  number("FoamStepLenses", r.lenses);
-  number("FoamStepCollapses", r.collapses);
-  number("FoamStepRefused", r.refused + r.equilibrium.t1Refused);
-  number("FoamTotalT1", static_cast<double>(t1Total));
-  number("FoamTotalT2", static_cast<double>(t2Total));
-  const EquilibriumReport& e = r.equilibrium;
-  number("FoamRelaxConverged", e.converged ? 1.0 : 0.0);
-  number("FoamRelaxIterations", e.sweeps);
-  number("FoamRelaxSeconds", e.seconds);
-  number("FoamRelaxMaxAreaError", e.maxAreaError);
-  number("FoamRelaxMeanAreaError", e.meanAreaError);
-  number("FoamRelaxMaxAngleErrorDegrees", e.maxAngleError);
-  number("FoamRelaxMeanAngleErrorDegrees", e.meanAngleError);
-  number("FoamRelaxEnergy", e.energy);
-  return pd;
 }
 
 std::string Duration(double s)
@@ -229,7 +188,6 @@ int SimulateCommand(int argc, char** argv)
     {
       throw UsageError{ error };
     }
-    mesh.CanonicalizeStoredHalfEdges(); // as if read from the file foam generate writes
   }
   if (vm.count("ghost-pressure"))
   {
@@ -256,25 +214,16 @@ int SimulateCommand(int argc, char** argv)
   long long t1Total = 0, t2Total = 0;
   const Index startCells = mesh.NumberOfCells();
   StepReport last;
+  last.equilibrium = PrepareStart(mesh, o);
   if (!resume && startFile.empty())
   {
-    last.equilibrium = RelaxNewton(mesh, o.equilibrium, 4 * o.maxIterations);
     t1Total += last.T1();
-  }
-  else
-  {
-    last.equilibrium = Measure(mesh, o.equilibrium);
-    if (!last.equilibrium.converged)
-    {
-      last.equilibrium = RelaxNewton(mesh, o.equilibrium, 4 * o.maxIterations);
-    }
   }
   if (!last.equilibrium.converged)
   {
     throw UsageError{ "the start network does not reach equilibrium: " +
       (last.equilibrium.failure.empty() ? last.equilibrium.ToString() : last.equilibrium.failure) };
   }
-  mesh.CanonicalizeStoredHalfEdges();
   // Only now, with a start that is an equilibrium, does anything go to disk.
   if (!series.Open(dir, name, resume, &error))
   {
@@ -284,7 +233,7 @@ int SimulateCommand(int argc, char** argv)
   {
     throw UsageError{ error };
   }
-  if (!resume && !series.WriteFrame(Frame(mesh, o, step, time, last, t1Total, t2Total), step, time, &error))
+  if (!resume && !series.WriteFrame(FramePolyData(mesh, o, FrameInfo{ step, time, last, t1Total, t2Total }), step, time, &error))
   {
     throw UsageError{ error };
   }
@@ -310,7 +259,7 @@ int SimulateCommand(int argc, char** argv)
     const bool done = CoarseningEnded(mesh) || (maxSteps > 0 && step >= maxSteps);
     if (step % every == 0 || failed || done)
     {
-      if (!series.WriteFrame(Frame(mesh, o, step, time, last, t1Total, t2Total), step, time, &error))
+      if (!series.WriteFrame(FramePolyData(mesh, o, FrameInfo{ step, time, last, t1Total, t2Total }), step, time, &error))
       {
         throw UsageError{ error };
       }

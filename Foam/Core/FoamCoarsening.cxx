@@ -101,6 +101,24 @@ bool CoarseningEnded(const Mesh& m, std::string* why)
   return ended;
 }
 
+EquilibriumReport PrepareStart(Mesh& m, const CoarseningOptions& o)
+{
+  m.CanonicalizeStoredHalfEdges();
+  EquilibriumReport r = Measure(m, o.equilibrium);
+  r.failure = CheckSolvable(m, o.equilibrium);
+  if (!r.failure.empty())
+  {
+    r.converged = false;
+    return r;
+  }
+  if (!r.converged)
+  {
+    r = RelaxNewton(m, o.equilibrium, 4 * o.maxIterations);
+    m.CanonicalizeStoredHalfEdges();
+  }
+  return r;
+}
+
 StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
 {
   const auto t0 = std::chrono::steady_clock::now();

@@ -76,6 +76,14 @@ double TargetChange(const Mesh& mesh, Index f, const CoarseningOptions& options)
 bool CoarseningEnded(const Mesh& mesh, std::string* why = nullptr);
 
 /**
+ * Makes a network ready to be the start of a run: relaxes it (with 4 x maxIterations) unless it
+ * already is an equilibrium to the tolerances, and canonicalizes its stored half-edges (so that
+ * the run from memory and the run from the file it is written to are the same). Returns the
+ * report of the state reached; not converged means it cannot start a run.
+ */
+EquilibriumReport PrepareStart(Mesh& mesh, const CoarseningOptions& options);
+
+/**
  * One step (see above). Returns the report; report.equilibrium.converged says whether the step
  * reached equilibrium (report.equilibrium.failure says why not). The mesh is valid afterwards.
  */

@@ -57,6 +57,27 @@ vtkSmartPointer<A> NewArray(const char* name, int components, vtkIdType tuples)
 }
 } // namespace
 
+int ArcSegments(double theta, double chord, const PolyDataOptions& options)
+{
+  const double maxAngle = options.MaxSampleAngle > 0.0 ? options.MaxSampleAngle : Pi / 36.0;
+  const double maxDeviation =
+    options.MaxSampleDeviation > 0.0 ? options.MaxSampleDeviation : 1e-4;
+  const double t = std::abs(theta);
+  if (t < 1e-12)
+  {
+    return 1; // straight to rounding: its segment is below 1e-13 of the chord squared
+  }
+  // n pieces: each turns by 2t/n and strays r (1 - cos(t/n)) = 2 r sin^2(t/2n) from its chord.
+  const double r = chord / (2.0 * std::sin(t));
+  double n = std::ceil(2.0 * t / maxAngle - 1e-12);
+  const double halfLimit = 2.0 * std::asin(std::min(1.0, std::sqrt(maxDeviation / (2.0 * r))));
+  if (halfLimit > 0.0)
+  {
+    n = std::max(n, std::ceil(t / halfLimit - 1e-12));
+  }
+  return static_cast<int>(std::min(std::max(n, 1.0), 100000.0));
+}
+
 vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions& options)
 {
   const bool periodic = m.IsPeriodic();
@@ -76,25 +97,7 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
       addPoint(m.junctions[v].pos, true);
     }
   }
-  const double maxAngle = options.MaxSampleAngle > 0.0 ? options.MaxSampleAngle : Pi / 36.0;
-  const double maxDeviation =
-    options.MaxSampleDeviation > 0.0 ? options.MaxSampleDeviation : 1e-4;
-  auto segments = [&](double theta, double chord) {
-    const double t = std::abs(theta);
-    if (t < 1e-12)
-    {
-      return 1; // straight to rounding: its segment is below 1e-13 of the chord squared
-    }
-    // n pieces: each turns by 2t/n and strays r (1 - cos(t/n)) = 2 r sin^2(t/2n) from its chord.
-    const double r = chord / (2.0 * std::sin(t));
-    double n = std::ceil(2.0 * t / maxAngle - 1e-12);
-    const double halfLimit = 2.0 * std::asin(std::min(1.0, std::sqrt(maxDeviation / (2.0 * r))));
-    if (halfLimit > 0.0)
-    {
-      n = std::max(n, std::ceil(t / halfLimit - 1e-12));
-    }
-    return static_cast<int>(std::min(std::max(n, 1.0), 100000.0));
-  };
+  auto segments = [&](double theta, double chord) { return ArcSegments(theta, chord, options); };
 
   const Index nc = m.NumberOfCells();
   vtkNew<vtkCellArray> polys;
@@ -103,6 +106,8 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
   auto area = NewArray<vtkDoubleArray>("Area", 1, nc);
   auto target = NewArray<vtkDoubleArray>("TargetArea", 1, nc);
   auto pressure = NewArray<vtkDoubleArray>("Pressure", 1, nc);
+  auto perimeter = NewArray<vtkDoubleArray>("Perimeter", 1, nc);
+  auto onBoundary = NewArray<vtkUnsignedCharArray>("Boundary", 1, nc);
 
   std::vector<Index> cycle;
   std::vector<Vec2> pos;
@@ -209,6 +214,13 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
     area->SetValue(cellOut, CellArea(m, f));
     target->SetValue(cellOut, c.targetArea);
     pressure->SetValue(cellOut, c.pressure);
+    perimeter->SetValue(cellOut, CellPerimeter(m, f));
+    bool onGhost = false;
+    for (Index he : cycle)
+    {
+      onGhost = onGhost || m.IsGhost(m.Face(Mesh::Twin(he)));
+    }
+    onBoundary->SetValue(cellOut, onGhost ? 1 : 0);
     ++cellOut;
   }
 
@@ -226,6 +238,8 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
   pd->GetCellData()->AddArray(area);
   pd->GetCellData()->AddArray(target);
   pd->GetCellData()->AddArray(pressure);
+  pd->GetCellData()->AddArray(perimeter);
+  pd->GetCellData()->AddArray(onBoundary);
 
   // The exact network.
   vtkFieldData* fd = pd->GetFieldData();

@@ -9,7 +9,8 @@
  * from its arc (so the polygons' areas are within (2/3) * MaxSampleDeviation * perimeter of the
  * exact cell areas). Periodic cells that cross the rectangle's edge are drawn unwrapped, whole,
  * each placed so that the mean of its junctions lies inside the rectangle.
- *  - cell data: BubbleId, Sides, Area, TargetArea, Pressure
+ *  - cell data: BubbleId, Sides, Area, TargetArea, Pressure, Perimeter (arc lengths), Boundary
+ *    (1 when the cell touches the ghost)
  *  - point data: Junction (1 at a junction, 0 at a point that samples a curved film)
  *  - field data, the exact network (so that reading back gives an identical network):
  *    FoamFormatVersion, FoamBoundary (0 free, 1 periodic), FoamPeriod, FoamGhostPressure,
@@ -46,6 +47,9 @@ struct PolyDataOptions
   double MaxSampleAngle = 3.14159265358979323846 / 36.0; ///< turning between samples (5 degrees)
   double MaxSampleDeviation = 1e-4; ///< largest distance of a sample chord from its arc
 };
+
+/** Number of straight pieces a film of bulge theta and chord length gets (see above). */
+int ArcSegments(double theta, double chord, const PolyDataOptions& options = {});
 
 /** The network as a polygon mesh with its arrays (see the file comment). */
 vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& mesh, const PolyDataOptions& options = {});

@@ -1,0 +1,52 @@
+/**
+ * @file FoamFrame.h
+ * @brief A frame of a coarsening run as VTK data: the foam with its run's field data, and the
+ * films as polylines.
+ */
+#ifndef FoamFrame_h
+#define FoamFrame_h
+
+#include "FoamCoarsening.h"
+#include "FoamPolyData.h"
+
+#include <vtkSmartPointer.h>
+
+class vtkPolyData;
+
+namespace foam
+{
+
+/** Where a frame is in its run and what its step did. */
+struct FrameInfo
+{
+  int step = 0;
+  double time = 0.0;
+  StepReport report;       ///< the step that led to this frame (for step 0: the start's solve)
+  long long t1Total = 0;   ///< T1 flips since the start of the run
+  long long t2Total = 0;   ///< removals since the start of the run
+};
+
+/**
+ * Adds the run's field data: FoamTime, FoamStep, FoamGasModel, FoamGamma, FoamKappa, FoamDt,
+ * FoamTDist, FoamTArea, FoamStepT1, FoamStepT2, FoamStepLenses, FoamStepCollapses,
+ * FoamStepRefused, FoamTotalT1, FoamTotalT2 and the solver report FoamRelax*.
+ */
+void AddFrameFieldData(vtkPolyData* data, const CoarseningOptions& options, const FrameInfo& frame);
+
+/** The foam (MeshToPolyData) with the frame's field data. */
+vtkSmartPointer<vtkPolyData> FramePolyData(
+  const Mesh& mesh, const CoarseningOptions& options, const FrameInfo& frame);
+
+/**
+ * The films as polylines, one per film, sampled along the arc as MeshToPolyData samples it
+ * (periodic films unwrapped from their start junction), with cell data Curvature (signed:
+ * 2 sin(theta) / L, positive when the film bulges out of its first cell, which then has the
+ * higher pressure at equilibrium), Length (arc length) and BubbleIds (2 components: the cell on
+ * the left of the film's direction and the one on its right; the ghost is -1), and point data
+ * Junction.
+ */
+vtkSmartPointer<vtkPolyData> FilmsPolyData(const Mesh& mesh, const PolyDataOptions& options = {});
+
+} // namespace foam
+
+#endif
