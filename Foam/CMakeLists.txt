@@ -32,7 +32,8 @@ add_library(FoamVTKLayer
   VTK/FoamFrame.cxx
   VTK/FoamNetworkFile.cxx
   VTK/FoamTimeSeries.cxx
-  VTK/vtkFoamGenerator.cxx)
+  VTK/vtkFoamGenerator.cxx
+  VTK/vtkFoamSource.cxx)
 add_library(FoamVTK::VTK ALIAS FoamVTKLayer)
 set_target_properties(FoamVTKLayer PROPERTIES EXPORT_NAME VTK OUTPUT_NAME foamvtk_vtk)
 target_include_directories(FoamVTKLayer PUBLIC

@@ -15,7 +15,8 @@ gtest_discover_tests(FoamCoreTests DISCOVERY_TIMEOUT 60)
 
 add_executable(FoamVTKTests
   Cxx/TestFoamPolyData.cxx
-  Cxx/TestvtkFoamGenerator.cxx)
+  Cxx/TestvtkFoamGenerator.cxx
+  Cxx/TestvtkFoamSource.cxx)
 target_link_libraries(FoamVTKTests PRIVATE FoamVTK::VTK FoamVTK::Core GTest::gtest_main
   VTK::IOXML VTK::FiltersCore foamvtk_warnings)
 target_compile_definitions(FoamVTKTests PRIVATE

@@ -3,6 +3,14 @@
 #include "FoamNetworkFile.h"
 #include "FoamText.h"
 
+#include <vtkAlgorithm.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkInformation.h>
+#include <vtkPolyData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -177,6 +185,65 @@ bool TimeSeriesWriter::WriteIndex(std::string* error)
   }
   s << "  </Collection>\n</VTKFile>\n";
   return WriteTextFile(this->IndexPath(), s.str(), error);
+}
+
+bool WriteTimeSeries(vtkAlgorithm* algorithm, int port, const std::string& folder,
+  const std::string& name, int every, std::string* error)
+{
+  if (!algorithm || port < 0 || port >= algorithm->GetNumberOfOutputPorts() || every < 1)
+  {
+    return Fail(error, "WriteTimeSeries: no algorithm, no such output port, or every < 1");
+  }
+  algorithm->UpdateInformation();
+  vtkInformation* info = algorithm->GetOutputInformation(port);
+  std::vector<double> times;
+  if (info->Has(vtkStreamingDemandDrivenPipeline::TIME_STEPS()))
+  {
+    const double* t = info->Get(vtkStreamingDemandDrivenPipeline::TIME_STEPS());
+    times.assign(t, t + info->Length(vtkStreamingDemandDrivenPipeline::TIME_STEPS()));
+  }
+  if (times.empty())
+  {
+    times.push_back(0.0); // not temporal: one frame
+  }
+  TimeSeriesWriter writer;
+  if (!writer.Open(folder, name, false, error))
+  {
+    return false;
+  }
+  int previous = -1;
+  for (std::size_t i = 0; i < times.size(); ++i)
+  {
+    if (i % static_cast<std::size_t>(every) != 0 && i + 1 != times.size())
+    {
+      continue;
+    }
+    if (!algorithm->UpdateTimeStep(times[i]))
+    {
+      return Fail(error, Cat("the pipeline failed at time ", times[i]));
+    }
+    vtkPolyData* out = vtkPolyData::SafeDownCast(algorithm->GetOutputDataObject(port));
+    if (!out)
+    {
+      return Fail(error, "the pipeline's output is not a vtkPolyData");
+    }
+    vtkDataArray* s = out->GetFieldData()->GetArray("FoamStep");
+    const int step = s && s->GetNumberOfTuples() == 1 ? static_cast<int>(s->GetTuple1(0))
+                                                      : static_cast<int>(i);
+    if (step <= previous)
+    {
+      break; // the run ended before this time
+    }
+    const double time = out->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP())
+      ? out->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP())
+      : times[i];
+    if (!writer.WriteFrame(out, step, time, error))
+    {
+      return false;
+    }
+    previous = step;
+  }
+  return true;
 }
 
 } // namespace foam

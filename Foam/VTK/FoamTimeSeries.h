@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+class vtkAlgorithm;
 class vtkPolyData;
 
 namespace foam
@@ -54,6 +55,17 @@ private:
   std::string Name;
   std::vector<Frame> List;
 };
+
+/**
+ * Runs a pipeline over time and writes it as a series: for every `every`-th time of the
+ * TIME_STEPS that the algorithm's output port announces (and the last), UpdateTimeStep, then the
+ * output (which must be a vtkPolyData) is written as a frame. The frame's step is its FoamStep
+ * field data when present (vtkFoamSource), else the index of the time; its time is the output's
+ * DATA_TIME_STEP, else the requested time. Frames whose step repeats the previous one (a run that
+ * ended early) end the series. Returns false with a reason; the frames written stay valid.
+ */
+bool WriteTimeSeries(vtkAlgorithm* algorithm, int port, const std::string& folder,
+  const std::string& name, int every, std::string* error);
 
 } // namespace foam
 
