@@ -9,6 +9,7 @@
 #include "FoamPolyData.h"
 #include "FoamText.h"
 #include "FoamTimeSeries.h"
+#include "FoamTopology.h"
 #include "FoamValidate.h"
 
 #include <vtkDoubleArray.h>
@@ -20,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 namespace foam
 {
@@ -76,7 +78,11 @@ int SimulateCommand(int argc, char** argv)
      "random start: spread of the target areas")
     ("gas", po::value<std::string>()->default_value("imposed")->value_name("MODEL"),
      "imposed (the paper's eq. 14, von Neumann's law on the target areas) | diffusion (flux "
-     "through each film from the pressure difference and the arc length)")
+     "through each film from the pressure difference and the arc length) | none (target areas "
+     "stay; with --collapse)")
+    ("collapse", po::value<std::string>()->value_name("IDS"),
+     "comma-separated BubbleIds to collapse in the first step (T1 flips of their shortest films, "
+     "then T2: the paper's Figure 7)")
     ("gamma", po::value<double>()->default_value(0.00025)->value_name("G"), "film tension")
     ("kappa", po::value<double>()->default_value(100.0)->value_name("K"), "diffusion constant")
     ("dt", po::value<double>()->default_value(1.0)->value_name("DT"), "time step")
@@ -103,7 +109,7 @@ int SimulateCommand(int argc, char** argv)
   CoarseningOptions o;
   if (!ParseGasModel(vm["gas"].as<std::string>(), o.gas))
   {
-    throw UsageError{ "unknown --gas '" + vm["gas"].as<std::string>() + "' (imposed or diffusion)" };
+    throw UsageError{ "unknown --gas '" + vm["gas"].as<std::string>() + "' (imposed, diffusion or none)" };
   }
   o.equilibrium.gamma = vm["gamma"].as<double>();
   o.kappa = vm["kappa"].as<double>();
@@ -117,6 +123,29 @@ int SimulateCommand(int argc, char** argv)
   if (!why.empty())
   {
     throw UsageError{ why };
+  }
+  std::vector<std::int64_t> collapse;
+  if (vm.count("collapse"))
+  {
+    std::stringstream list(vm["collapse"].as<std::string>());
+    for (std::string item; std::getline(list, item, ',');)
+    {
+      std::size_t used = 0;
+      long long id = -1;
+      try
+      {
+        id = std::stoll(item, &used);
+      }
+      catch (const std::exception&)
+      {
+        used = 0;
+      }
+      if (used != item.size() || id < 0)
+      {
+        throw UsageError{ "--collapse takes BubbleIds separated by commas (got '" + item + "')" };
+      }
+      collapse.push_back(id);
+    }
   }
   const int maxSteps = vm["steps"].as<int>();
   const int every = vm["every"].as<int>();
@@ -224,6 +253,13 @@ int SimulateCommand(int argc, char** argv)
     throw UsageError{ "the start network does not reach equilibrium: " +
       (last.equilibrium.failure.empty() ? last.equilibrium.ToString() : last.equilibrium.failure) };
   }
+  for (std::int64_t id : collapse)
+  {
+    if (FindCell(mesh, id) == None)
+    {
+      throw UsageError{ Cat("--collapse: there is no cell with BubbleId ", id) };
+    }
+  }
   // Only now, with a start that is an equilibrium, does anything go to disk.
   if (!series.Open(dir, name, resume, &error))
   {
@@ -244,6 +280,7 @@ int SimulateCommand(int argc, char** argv)
   while (!CoarseningEnded(mesh, &ended) && (maxSteps == 0 || step < maxSteps))
   {
     const Index before = mesh.NumberOfCells();
+    o.collapse = step == firstStep ? collapse : std::vector<std::int64_t>();
     last = CoarseningStep(mesh, o);
     ++step;
     time += o.dt;

@@ -15,7 +15,16 @@ namespace foam
 
 const char* GasModelName(GasModel g)
 {
-  return g == GasModel::Imposed ? "imposed" : "diffusion";
+  switch (g)
+  {
+    case GasModel::Imposed:
+      return "imposed";
+    case GasModel::Diffusion:
+      return "diffusion";
+    case GasModel::NoExchange:
+      return "none";
+  }
+  return "?";
 }
 
 bool ParseGasModel(const std::string& text, GasModel& out)
@@ -28,6 +37,11 @@ bool ParseGasModel(const std::string& text, GasModel& out)
   if (text == "diffusion")
   {
     out = GasModel::Diffusion;
+    return true;
+  }
+  if (text == "none")
+  {
+    out = GasModel::NoExchange;
     return true;
   }
   return false;
@@ -81,6 +95,10 @@ double GasFlux(const Mesh& m, Index f)
 
 double TargetChange(const Mesh& m, Index f, const CoarseningOptions& o)
 {
+  if (o.gas == GasModel::NoExchange)
+  {
+    return 0.0;
+  }
   if (o.gas == GasModel::Imposed)
   {
     return (2.0 * Pi / 3.0) * o.equilibrium.gamma * o.kappa * (m.Sides(f) - 6) * o.dt;
@@ -137,7 +155,18 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
   {
     m.cells[f].targetArea += change[f];
   }
-  // 2. Events, smallest target first, by BubbleId (removals renumber the cells).
+  // 2. Events: the chosen cells, then the small ones, smallest target first.
+  for (std::int64_t id : o.collapse)
+  {
+    if (CoarseningEnded(m))
+    {
+      break;
+    }
+    const CollapseResult c = CollapseCell(m, id, o.equilibrium.t1Length * o.equilibrium.t1Distance);
+    r.collapseFlips += c.t1Flips;
+    (c.result == RemovalRefusal::Done ? r.collapses : r.refused)++;
+  }
+  // Small cells, smallest target first, by BubbleId (removals renumber the cells).
   std::vector<std::pair<double, std::int64_t>> small;
   for (Index f = 0; f < m.NumberOfFaces(); ++f)
   {

@@ -7,7 +7,8 @@
  *     - imposed (the paper's eq. 14): A*_i += (2 pi / 3) gamma kappa (n_i - 6) dt;
  *     - diffusion: A*_i += -kappa dt sum_j (p_i - p_j) s_ij over the films of i (the ghost
  *       included), s_ij the arc length; at an exact equilibrium this is von Neumann's law.
- *  2. Topological events: a cell with two or three sides whose target area is at most T_area is
+ *  2. Topological events: first the cells listed in CoarseningOptions::collapse are collapsed
+ *     (forced); then a cell with two or three sides whose target area is at most T_area is
  *     removed (FoamTopology.h's RemoveCell: T2, or the lens rule); a cell of more sides whose target
  *     has fallen to T_area / 10 or below (it shrank faster than its films could flip) is collapsed
  *     by T1 flips of its shortest films and a final removal. A removed cell's target goes to its
@@ -22,7 +23,9 @@
 
 #include "FoamEquilibrium.h"
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace foam
 {
@@ -30,11 +33,12 @@ namespace foam
 enum class GasModel
 {
   Imposed,  ///< the paper's eq. 14: target areas follow von Neumann's law
-  Diffusion ///< flux through each film from the pressure difference and the arc length
+  Diffusion, ///< flux through each film from the pressure difference and the arc length
+  NoExchange ///< no gas exchange (target areas stay; e.g. forced collapses alone, the paper's Fig. 7)
 };
 
 const char* GasModelName(GasModel g);
-/** Parses "imposed" or "diffusion"; false otherwise. */
+/** Parses "imposed", "diffusion" or "none"; false otherwise. */
 bool ParseGasModel(const std::string& text, GasModel& out);
 
 struct CoarseningOptions
@@ -44,6 +48,9 @@ struct CoarseningOptions
   double dt = 1.0;       ///< time step
   double t2Area = 0.05;  ///< T_area: two- and three-sided cells at or below it vanish
   int maxIterations = 100; ///< Newton iterations per step
+  /** BubbleIds to collapse (CollapseCell) in the step, before the other events (the caller
+   *  clears the list afterwards if it is meant for one step). Unknown ids are counted as refused. */
+  std::vector<std::int64_t> collapse;
   /** gamma, tolerances, T_dist (t1Distance, required > 0) and the time limit of each solve. */
   EquilibriumOptions equilibrium;
   CoarseningOptions() { this->equilibrium.t1Distance = 0.05; }

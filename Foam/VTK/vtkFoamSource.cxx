@@ -88,7 +88,8 @@ int vtkFoamSource::RequestData(
     return 0;
   }
   foam::CoarseningOptions o;
-  o.gas = this->GasModel == DIFFUSION ? foam::GasModel::Diffusion : foam::GasModel::Imposed;
+  o.gas = this->GasModel == DIFFUSION ? foam::GasModel::Diffusion
+    : (this->GasModel == NO_GAS_EXCHANGE ? foam::GasModel::NoExchange : foam::GasModel::Imposed);
   o.equilibrium.gamma = this->Gamma;
   o.kappa = this->Kappa;
   o.dt = this->TimeStep;
@@ -255,7 +256,10 @@ void vtkFoamSource::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Seed: " << this->Seed << "\n";
   os << indent << "LloydIterations: " << this->LloydIterations << "\n";
   os << indent << "Polydispersity: " << this->Polydispersity << "\n";
-  os << indent << "GasModel: " << (this->GasModel == DIFFUSION ? "diffusion" : "imposed") << "\n";
+  os << indent << "GasModel: "
+     << foam::GasModelName(this->GasModel == DIFFUSION ? foam::GasModel::Diffusion
+           : (this->GasModel == NO_GAS_EXCHANGE ? foam::GasModel::NoExchange : foam::GasModel::Imposed))
+     << "\n";
   os << indent << "Gamma: " << this->Gamma << "\n";
   os << indent << "Kappa: " << this->Kappa << "\n";
   os << indent << "TimeStep: " << this->TimeStep << "\n";

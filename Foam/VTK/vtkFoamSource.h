@@ -6,7 +6,7 @@
  * (NumberOfCells, Boundary, Seed, LloydIterations, Polydispersity, as vtkFoamGenerator) or, when
  * FileName is set, the network of a .vtp file (ours, e.g. a saved frame, or plain polygons), brought
  * to equilibrium. From there it runs the coarsening of foam::CoarseningStep (FoamCoarsening.h):
- * gas exchange (GasModel IMPOSED or DIFFUSION), T1/T2 events, equilibrium.
+ * gas exchange (GasModel IMPOSED, DIFFUSION or NO_GAS_EXCHANGE), T1/T2 events, equilibrium.
  *
  * It announces TIME_STEPS 0, dt, ..., NumberOfSteps * dt (and TIME_RANGE) and answers a request
  * for time t with the frame of step round(t / dt), computed forward from the nearest frame it has
@@ -51,7 +51,8 @@ public:
   enum GasModelType
   {
     IMPOSED = 0,
-    DIFFUSION
+    DIFFUSION,
+    NO_GAS_EXCHANGE
   };
 
   ///@{
@@ -75,8 +76,8 @@ public:
   ///@}
 
   ///@{
-  /** Gas exchange: IMPOSED (the paper's eq. 14) or DIFFUSION (default IMPOSED). */
-  vtkSetClampMacro(GasModel, int, IMPOSED, DIFFUSION);
+  /** Gas exchange: IMPOSED (the paper's eq. 14), DIFFUSION or NO_GAS_EXCHANGE (default IMPOSED). */
+  vtkSetClampMacro(GasModel, int, IMPOSED, NO_GAS_EXCHANGE);
   vtkGetMacro(GasModel, int);
   ///@}
 

@@ -466,3 +466,42 @@ TEST(FoamApp, SimulateBadOptions)
   EXPECT_EQ(h.code, 0);
   EXPECT_NE(h.out.find("--t-area"), std::string::npos);
 }
+
+TEST(FoamApp, SimulateForcedCollapseWithoutGasExchange)
+{
+  // The paper's Figure 7: chosen cells of any side number collapse, nothing else changes.
+  const std::string dir = Temp("sim-collapse");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const Result r =
+    Foam("simulate -q --cells 60 --seed 4 --gas none --collapse 5,17,30 --steps 2 -o '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  CheckSeries(dir);
+  auto ids = [](const foam::Mesh& m) {
+    std::set<std::int64_t> s;
+    for (foam::Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (!m.IsGhost(f))
+      {
+        s.insert(m.cells[f].id);
+      }
+    }
+    return s;
+  };
+  const foam::Mesh start = FrameMesh(dir + "/foam_000000.vtp");
+  const foam::Mesh one = FrameMesh(dir + "/foam_000001.vtp");
+  const foam::Mesh two = FrameMesh(dir + "/foam_000002.vtp");
+  std::set<std::int64_t> expected = ids(start);
+  for (std::int64_t id : { 5, 17, 30 })
+  {
+    ASSERT_EQ(expected.erase(id), 1u);
+  }
+  EXPECT_EQ(ids(one), expected);
+  EXPECT_EQ(ids(two), expected); // no gas exchange: nothing more goes
+  vtkSmartPointer<vtkPolyData> pd = foam::ReadPolyDataFile(dir + "/foam_000001.vtp", nullptr);
+  EXPECT_EQ(pd->GetFieldData()->GetArray("FoamStepT2")->GetComponent(0, 0), 3.0); // removals
+  const Result bad = Foam("simulate -q --cells 60 --gas none --collapse 5,99999 -o '" + dir + "-bad'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(Lines(bad.err), 1) << bad.err;
+  EXPECT_FALSE(Exists(dir + "-bad"));
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
