@@ -79,7 +79,17 @@ bool TimeSeriesWriter::ReadIndex(const std::string& pvd, std::vector<Frame>& fra
     Frame f;
     f.file = Attribute(tag, "file");
     const std::string t = Attribute(tag, "timestep");
-    const std::string step = Attribute(tag, "step");
+    // The step is the number in the file name (NAME_000123.vtp), else the entry's position.
+    std::string step;
+    const auto us = f.file.rfind('_'), dot = f.file.rfind(".vtp");
+    if (us != std::string::npos && dot != std::string::npos && dot > us + 1)
+    {
+      step = f.file.substr(us + 1, dot - us - 1);
+      if (step.find_first_not_of("0123456789") != std::string::npos)
+      {
+        step.clear();
+      }
+    }
     if (f.file.empty() || t.empty())
     {
       return Fail(error, Cat(pvd, ": a DataSet entry has no file or timestep"));
@@ -180,8 +190,8 @@ bool TimeSeriesWriter::WriteIndex(std::string* error)
   s << std::setprecision(17);
   for (const Frame& f : this->List)
   {
-    s << "    <DataSet timestep=\"" << f.time << "\" step=\"" << f.step
-      << "\" group=\"\" part=\"0\" file=\"" << f.file << "\"/>\n";
+    s << "    <DataSet timestep=\"" << f.time << "\" group=\"\" part=\"0\" file=\"" << f.file
+      << "\"/>\n";
   }
   s << "  </Collection>\n</VTKFile>\n";
   return WriteTextFile(this->IndexPath(), s.str(), error);

@@ -397,7 +397,7 @@ TEST(FoamApp, SimulateWritesAParaViewSeries)
   }
   EXPECT_EQ(steps, (std::vector<int>{ 0, 4, 8, 12, 16, 20, 24, 28, 30 }));
   const std::string pvd = Slurp(dir + "/foam.pvd");
-  EXPECT_NE(pvd.find("file=\"foam_000028.vtp\""), std::string::npos) << pvd;
+  EXPECT_NE(pvd.find("<DataSet timestep=\"28\" group=\"\" part=\"0\" file=\"foam_000028.vtp\"/>"), std::string::npos) << pvd;
   vtkSmartPointer<vtkPolyData> last = foam::ReadPolyDataFile(dir + "/foam_000030.vtp", nullptr);
   ASSERT_TRUE(last);
   for (const char* name : { "FoamGamma", "FoamKappa", "FoamDt", "FoamTDist", "FoamTArea",
