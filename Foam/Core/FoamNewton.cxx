@@ -321,19 +321,34 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       simple[f] = !m.IsGhost(f) && std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi;
     }
     bool accepted = false;
+    // The damped matrix keeps one pattern for every lambda: analyse it once per iteration.
+    Eigen::SparseMatrix<double> A = JtJ;
+    std::vector<double> diagonal(n);
+    for (int i = 0; i < n; ++i)
+    {
+      diagonal[i] = JtJ.coeff(i, i);
+      A.coeffRef(i, i) = diagonal[i];
+    }
+    A.makeCompressed();
+    std::vector<double*> diagonalOf(n);
+    for (int i = 0; i < n; ++i)
+    {
+      diagonalOf[i] = &A.coeffRef(i, i);
+    }
+#ifdef FOAMVTK_HAVE_CHOLMOD
+    // SuiteSparse's supernodal Cholesky: far faster than the simplicial one at 10^4 cells.
+    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ldlt;
+#else
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+#endif
+    ldlt.analyzePattern(A);
     for (int tries = 0; tries < 12 && !accepted; ++tries)
     {
-      Eigen::SparseMatrix<double> A = JtJ;
       for (int i = 0; i < n; ++i)
       {
-        A.coeffRef(i, i) += lambda * (1.0 + JtJ.coeff(i, i));
+        *diagonalOf[i] = diagonal[i] + lambda * (1.0 + diagonal[i]);
       }
-#ifdef FOAMVTK_HAVE_CHOLMOD
-      // SuiteSparse's supernodal Cholesky: far faster than the simplicial one at 10^4 cells.
-      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ldlt(A);
-#else
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
-#endif
+      ldlt.factorize(A);
       if (ldlt.info() != Eigen::Success)
       {
         lambda *= 10.0;
