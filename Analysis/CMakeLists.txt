@@ -1,2 +1,31 @@
-# Analysis filters (side statistics, Aboav-Weaire, Lewis, von Neumann, scaling state) arrive with
-# their own issue; nothing is built here yet.
+# FoamVTK::AnalysisCore: the VTK-free statistics (side numbers, Aboav-Weaire, Lewis, von Neumann,
+# scaling state); FoamVTK::Analysis: the vtkFoam* filters and tables over it.
+add_library(FoamAnalysisCore
+  Core/FoamCellNetwork.cxx
+  Core/FoamStatistics.cxx)
+add_library(FoamVTK::AnalysisCore ALIAS FoamAnalysisCore)
+set_target_properties(FoamAnalysisCore PROPERTIES EXPORT_NAME AnalysisCore OUTPUT_NAME foamvtk_analysis_core)
+target_include_directories(FoamAnalysisCore PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK>)
+target_link_libraries(FoamAnalysisCore PUBLIC FoamCore PRIVATE $<BUILD_INTERFACE:foamvtk_warnings>)
+
+add_library(FoamAnalysis
+  VTK/FoamCellNetworkVTK.cxx
+  VTK/FoamStatisticsTables.cxx
+  VTK/vtkFoamCoarseningStatistics.cxx
+  VTK/vtkFoamNetworkStatistics.cxx)
+add_library(FoamVTK::Analysis ALIAS FoamAnalysis)
+set_target_properties(FoamAnalysis PROPERTIES EXPORT_NAME Analysis OUTPUT_NAME foamvtk_analysis)
+target_include_directories(FoamAnalysis PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/VTK>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK>)
+target_link_libraries(FoamAnalysis
+  PUBLIC FoamAnalysisCore FoamVTKLayer VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel
+  PRIVATE VTK::FiltersCore $<BUILD_INTERFACE:foamvtk_warnings>)
+
+install(TARGETS FoamAnalysisCore FoamAnalysis EXPORT FoamVTKTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+file(GLOB _analysis_headers Core/*.h VTK/*.h)
+install(FILES ${_analysis_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK)

@@ -33,6 +33,7 @@ add_library(FoamVTKLayer
   VTK/FoamNetworkFile.cxx
   VTK/FoamTimeSeries.cxx
   VTK/vtkFoamGenerator.cxx
+  VTK/vtkFoamSeriesReader.cxx
   VTK/vtkFoamSource.cxx)
 add_library(FoamVTK::VTK ALIAS FoamVTKLayer)
 set_target_properties(FoamVTKLayer PROPERTIES EXPORT_NAME VTK OUTPUT_NAME foamvtk_vtk)

@@ -47,6 +47,7 @@ bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,
   const std::string& path, std::string* error);
 int RelaxCommand(int argc, char** argv);
 int SimulateCommand(int argc, char** argv);
+int AnalyzeCommand(int argc, char** argv);
 
 } // namespace app
 } // namespace foam

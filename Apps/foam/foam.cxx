@@ -1,4 +1,4 @@
-// foam: generate, relax and simulate (later also analyse) two-dimensional dry foams.
+// foam: generate, relax, simulate and analyse two-dimensional dry foams.
 #include "FoamCommand.h"
 #include "FoamNetworkFile.h"
 
@@ -68,7 +68,9 @@ void Usage(std::ostream& out)
          "             or rebuild one from a polygon network (.vtp)\n"
          "  relax      bring a network to equilibrium (Plateau, Laplace-Young, target areas)\n"
          "  simulate   coarsen a foam in time (gas exchange, T1, T2, equilibrium) and write a\n"
-         "             .vtp time series with a .pvd index for ParaView\n\n"
+         "             .vtp time series with a .pvd index for ParaView\n"
+         "  analyze    statistics of a frame or a series: p(n), mu2, Aboav-Weaire, Lewis, von\n"
+         "             Neumann, the scaling state; CSV tables, a summary and plots\n\n"
          "Run 'foam COMMAND --help' for the options of a command.\n";
 }
 }
@@ -100,6 +102,10 @@ int main(int argc, char** argv)
     if (cmd == "simulate")
     {
       return foam::app::SimulateCommand(argc - 1, argv + 1);
+    }
+    if (cmd == "analyze" || cmd == "analyse")
+    {
+      return foam::app::AnalyzeCommand(argc - 1, argv + 1);
     }
   }
   catch (const foam::app::UsageError& e)

@@ -1,0 +1,198 @@
+#include "FoamCellNetworkVTK.h"
+
+#include "FoamPolyData.h"
+#include "FoamText.h"
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCleanPolyData.h>
+#include <vtkDataArray.h>
+#include <vtkIdList.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
+#include <cmath>
+#include <unordered_map>
+
+namespace foam
+{
+
+namespace
+{
+bool Fail(std::string* error, const std::string& msg)
+{
+  if (error)
+  {
+    *error = msg;
+  }
+  return false;
+}
+} // namespace
+
+bool NetworkFromPolyData(vtkPolyData* input, CellNetwork& out, std::string* error)
+{
+  out = CellNetwork();
+  if (!input)
+  {
+    return Fail(error, "no input data");
+  }
+  if (HasFoamNetwork(input))
+  {
+    Mesh m;
+    if (!PolyDataToMesh(input, m, error))
+    {
+      return false;
+    }
+    out = NetworkFromMesh(m);
+    return true;
+  }
+  if (input->GetNumberOfPolys() == 0)
+  {
+    return Fail(error, "the data has no polygons");
+  }
+  vtkNew<vtkCleanPolyData> clean;
+  clean->SetInputData(input);
+  clean->PointMergingOn();
+  clean->SetTolerance(0.0);
+  clean->ConvertLinesToPointsOff();
+  clean->ConvertPolysToLinesOff();
+  clean->ConvertStripsToPolysOff();
+  clean->Update();
+  vtkPolyData* pd = clean->GetOutput();
+  vtkCellArray* polys = pd->GetPolys();
+  const vtkIdType nc = polys->GetNumberOfCells();
+  vtkDataArray* junction = pd->GetPointData()->GetArray("Junction");
+  vtkDataArray* ids = pd->GetCellData()->GetArray("BubbleId");
+  // Edge -> the polygons that use it.
+  std::unordered_map<std::uint64_t, std::vector<Index>> edges;
+  auto key = [](vtkIdType a, vtkIdType b) {
+    if (a > b)
+    {
+      std::swap(a, b);
+    }
+    return (static_cast<std::uint64_t>(a) << 32) ^ static_cast<std::uint64_t>(b);
+  };
+  std::vector<std::vector<vtkIdType>> cycles(nc);
+  vtkNew<vtkIdList> list;
+  polys->InitTraversal();
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    polys->GetNextCell(list);
+    auto& cyc = cycles[c];
+    for (vtkIdType k = 0; k < list->GetNumberOfIds(); ++k)
+    {
+      const vtkIdType p = list->GetId(k);
+      if (cyc.empty() || cyc.back() != p)
+      {
+        cyc.push_back(p);
+      }
+    }
+    while (cyc.size() > 1 && cyc.front() == cyc.back())
+    {
+      cyc.pop_back();
+    }
+    if (cyc.size() < 3)
+    {
+      return Fail(error, Cat("polygon ", c, " has fewer than three distinct points"));
+    }
+    for (std::size_t k = 0; k < cyc.size(); ++k)
+    {
+      auto& users = edges[key(cyc[k], cyc[(k + 1) % cyc.size()])];
+      users.push_back(static_cast<Index>(c));
+      if (users.size() > 2)
+      {
+        return Fail(error, Cat("the edge between points ", cyc[k], " and ", cyc[(k + 1) % cyc.size()],
+          " is shared by more than two polygons: not a cell network"));
+      }
+    }
+  }
+  out.neighbours.resize(nc);
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    const auto& cyc = cycles[c];
+    const std::size_t n = cyc.size();
+    std::vector<Index> across(n);
+    double area = 0.0, perimeter = 0.0;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const auto& users = edges[key(cyc[k], cyc[(k + 1) % n])];
+      Index other = CellNetwork::Outside;
+      for (Index u : users)
+      {
+        if (u != c)
+        {
+          other = u;
+        }
+      }
+      if (users.size() == 2 && other == CellNetwork::Outside)
+      {
+        return Fail(error, Cat("polygon ", c, " uses the edge between points ", cyc[k], " and ",
+          cyc[(k + 1) % n], " twice"));
+      }
+      across[k] = other;
+      double p[3], q[3];
+      pd->GetPoint(cyc[k], p);
+      pd->GetPoint(cyc[(k + 1) % n], q);
+      area += 0.5 * (p[0] * q[1] - q[0] * p[1]);
+      perimeter += std::hypot(q[0] - p[0], q[1] - p[1]);
+    }
+    out.area.push_back(std::abs(area));
+    out.perimeter.push_back(perimeter);
+    out.id.push_back(ids ? static_cast<std::int64_t>(ids->GetTuple1(c)) : static_cast<std::int64_t>(c));
+    // Sides: from junction to junction, or runs of edges with the same neighbour.
+    std::vector<Index>& sides = out.neighbours[c];
+    if (junction)
+    {
+      std::size_t first = n;
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        if (junction->GetTuple1(cyc[k]) != 0.0)
+        {
+          first = k;
+          break;
+        }
+      }
+      if (first == n)
+      {
+        return Fail(error, Cat("polygon ", c, " has no point marked as a junction"));
+      }
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        const std::size_t k = (first + i) % n;
+        if (junction->GetTuple1(cyc[k]) != 0.0)
+        {
+          sides.push_back(across[k]);
+        }
+      }
+    }
+    else
+    {
+      std::size_t first = 0;
+      while (first < n && across[first] == across[(first + n - 1) % n])
+      {
+        ++first;
+      }
+      if (first == n)
+      {
+        sides.push_back(across[0]); // one neighbour all around (a cell inside another)
+      }
+      else
+      {
+        for (std::size_t i = 0; i < n; ++i)
+        {
+          const std::size_t k = (first + i) % n;
+          if (across[k] != across[(k + n - 1) % n])
+          {
+            sides.push_back(across[k]);
+          }
+        }
+      }
+    }
+  }
+  return true;
+}
+
+} // namespace foam

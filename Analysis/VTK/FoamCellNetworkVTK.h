@@ -1,0 +1,30 @@
+/**
+ * @file FoamCellNetworkVTK.h
+ * @brief A CellNetwork from any vtkPolyData of polygons.
+ *
+ * Our own files (the Foam* field arrays) give their exact network (FoamPolyData.h), with pressures,
+ * and a periodic foam has no boundary cells. Any other polygon network (vtkVoronoi2D, a segmented
+ * photograph) is read from its shared edges: exactly coincident points are merged, each edge must
+ * be shared by at most two polygons, an unshared edge is on the outside. Where point data
+ * `Junction` exists, the edges between two junctions are one side; otherwise a side is a run of
+ * consecutive edges shared with the same neighbour (so a sampled curved film still counts once).
+ * Areas are the polygons' areas, perimeters their lengths; `BubbleId` cell data gives the ids.
+ */
+#ifndef FoamCellNetworkVTK_h
+#define FoamCellNetworkVTK_h
+
+#include "FoamCellNetwork.h"
+
+#include <string>
+
+class vtkPolyData;
+
+namespace foam
+{
+
+/** False with a one-line reason when the data is no cell network. */
+bool NetworkFromPolyData(vtkPolyData* data, CellNetwork& out, std::string* error);
+
+} // namespace foam
+
+#endif

@@ -1,0 +1,243 @@
+#include "FoamStatisticsTables.h"
+
+#include "FoamNetworkFile.h"
+
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
+#include <vtkTypeInt64Array.h>
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+namespace foam
+{
+
+namespace
+{
+vtkDoubleArray* Column(vtkTable* t, const char* name)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  t->AddColumn(a);
+  return a;
+}
+} // namespace
+
+vtkSmartPointer<vtkTable> SidesTable(const NetworkStatistics& s)
+{
+  auto t = vtkSmartPointer<vtkTable>::New();
+  const char* names[] = { "n", "cells", "p", "p_error", "m", "m_error", "n_m", "area_ratio",
+    "area_ratio_error", "perimeter_ratio", "perimeter_ratio_error" };
+  std::vector<vtkDoubleArray*> c;
+  for (const char* n : names)
+  {
+    c.push_back(Column(t, n));
+  }
+  for (const SideClass& k : s.classes)
+  {
+    const double v[] = { double(k.n), double(k.count), k.p, k.pError, k.m, k.mError, k.n * k.m,
+      k.areaRatio, k.areaRatioError, k.perimeterRatio, k.perimeterRatioError };
+    for (std::size_t i = 0; i < c.size(); ++i)
+    {
+      c[i]->InsertNextValue(v[i]);
+    }
+  }
+  return t;
+}
+
+vtkSmartPointer<vtkTable> NewSummaryTable()
+{
+  auto t = vtkSmartPointer<vtkTable>::New();
+  vtkNew<vtkStringArray> q;
+  q->SetName("quantity");
+  t->AddColumn(q);
+  Column(t, "value");
+  Column(t, "error");
+  vtkNew<vtkTypeInt64Array> cells;
+  cells->SetName("cells");
+  t->AddColumn(cells);
+  vtkNew<vtkStringArray> note;
+  note->SetName("note");
+  t->AddColumn(note);
+  return t;
+}
+
+void AddSummaryRow(vtkTable* t, const std::string& quantity, double value, double error,
+  long long cells, const std::string& note)
+{
+  vtkStringArray::SafeDownCast(t->GetColumnByName("quantity"))->InsertNextValue(quantity);
+  vtkDoubleArray::SafeDownCast(t->GetColumnByName("value"))->InsertNextValue(value);
+  vtkDoubleArray::SafeDownCast(t->GetColumnByName("error"))->InsertNextValue(error);
+  vtkTypeInt64Array::SafeDownCast(t->GetColumnByName("cells"))->InsertNextValue(cells);
+  vtkStringArray::SafeDownCast(t->GetColumnByName("note"))->InsertNextValue(note);
+}
+
+void AddNetworkSummary(vtkTable* t, const NetworkStatistics& s)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  AddSummaryRow(t, "cells_used", double(s.used), 0.0, s.used, "cells in the statistics");
+  AddSummaryRow(t, "cells_excluded", double(s.excluded), 0.0, s.excluded,
+    "boundary cells left out (touching the ghost or an unshared edge)");
+  AddSummaryRow(t, "mean_sides", s.meanSides, nan, s.used, "<n>");
+  AddSummaryRow(t, "mu2", s.mu2, nan, s.used, "<n^2> - <n>^2");
+  const SideClass* six = s.Find(6);
+  AddSummaryRow(t, "hexagon_fraction", s.hexagons, six ? six->pError : 0.0, s.used, "p(6)");
+  AddSummaryRow(t, "aboav_a", s.a, s.aError, s.aboav.points,
+    "m(n) = 6 - a + (6a + mu2)/n; a = 6 - slope of n m(n) against n (least squares over cells)");
+  AddSummaryRow(t, "aboav_alpha", s.a / 6.0, s.aError / 6.0, s.aboav.points, "alpha = a / 6");
+  AddSummaryRow(t, "aboav_slope", s.aboav.slope, s.aboav.slopeError, s.aboav.points, "6 - a");
+  AddSummaryRow(t, "aboav_intercept", s.aboav.intercept, s.aboav.interceptError, s.aboav.points,
+    "fitted intercept of n m(n)");
+  AddSummaryRow(t, "aboav_intercept_expected", s.expectedIntercept, nan, s.aboav.points, "6a + mu2");
+  AddSummaryRow(t, "weaire_sum_rule", s.sumRule, nan, s.used,
+    "sum p(n) n m(n) - (36 + mu2); 0 for periodic networks");
+  AddSummaryRow(t, "lewis_slope", s.lewis.slope, s.lewis.slopeError, s.lewis.points,
+    "A_n/<A> = slope n + intercept");
+  AddSummaryRow(t, "lewis_intercept", s.lewis.intercept, s.lewis.interceptError, s.lewis.points, "");
+  AddSummaryRow(t, "lewis_n0", 6.0 - 1.0 / s.lewis.slope, s.lewis.slopeError / (s.lewis.slope * s.lewis.slope),
+    s.lewis.points, "A_n/<A> = 1 + (n - 6)/(6 - n0) read from the slope");
+  AddSummaryRow(t, "desch_slope", s.desch.slope, s.desch.slopeError, s.desch.points,
+    "P_n/<P> = slope n + intercept");
+  AddSummaryRow(t, "desch_intercept", s.desch.intercept, s.desch.interceptError, s.desch.points, "");
+  AddSummaryRow(t, "mean_area", s.meanArea, nan, s.used, "over the cells used");
+  AddSummaryRow(t, "mean_perimeter", s.meanPerimeter, nan, s.used, "over the cells used");
+}
+
+void AddVonNeumannSummary(vtkTable* t, const InstantaneousVonNeumann& v)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  AddSummaryRow(t, "vonneumann_law", v.law, nan, v.cells,
+    "(2 pi/3) gamma kappa, the paper's gamma (p_i - p_j = 2 gamma/r)");
+  AddSummaryRow(t, "vonneumann_instant_slope", v.fit.slope, v.fit.slopeError, v.fit.points,
+    "-kappa sum_j (p_i - p_j) s_ij against n - 6, this frame");
+  AddSummaryRow(t, "vonneumann_instant_max_deviation", v.maxDeviation, nan, v.cells,
+    "max |rate - law (n - 6)| / law");
+  AddSummaryRow(t, "vonneumann_instant_mean_deviation", v.meanDeviation, nan, v.cells, "");
+}
+
+void AddSeriesSummary(vtkTable* t, const SeriesStatistics& s)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  AddSummaryRow(t, "frames", double(s.rows.size()), 0.0, 0, "");
+  AddSummaryRow(t, "mean_area_rate", s.meanAreaFit.slope, s.meanAreaFit.slopeError,
+    s.meanAreaFit.points, "d<A>/dt from the linear fit of <A>(t) (all cells)");
+  AddSummaryRow(t, "mean_area_intercept", s.meanAreaFit.intercept, s.meanAreaFit.interceptError,
+    s.meanAreaFit.points, "");
+  AddSummaryRow(t, "vonneumann_slope", s.rateFit.slope, s.rateFit.slopeError, s.samples,
+    "dA/dt between frames (cells whose side number did not change) against n - 6");
+  AddSummaryRow(t, "vonneumann_intercept", s.rateFit.intercept, s.rateFit.interceptError, s.samples, "");
+  AddSummaryRow(t, "vonneumann_expected_slope", s.expectedSlope > 0 ? s.expectedSlope : nan, nan,
+    s.samples, "(2 pi/3) gamma kappa from the field data");
+}
+
+vtkSmartPointer<vtkTable> ScalingTable(const SeriesStatistics& s)
+{
+  auto t = vtkSmartPointer<vtkTable>::New();
+  std::vector<std::string> names = { "time", "step", "cells", "used", "mean_area", "mu2" };
+  for (int n = 3; n <= 10; ++n)
+  {
+    names.push_back("p" + std::to_string(n));
+  }
+  names.push_back("T1");
+  names.push_back("T2");
+  std::vector<vtkDoubleArray*> c;
+  for (const auto& n : names)
+  {
+    c.push_back(Column(t, n.c_str()));
+  }
+  for (const ScalingRow& r : s.rows)
+  {
+    std::vector<double> v = { r.time, double(r.step), double(r.cells), double(r.used), r.meanArea, r.mu2 };
+    for (int n = 3; n <= 10; ++n)
+    {
+      const auto it = r.p.find(n);
+      v.push_back(it == r.p.end() ? 0.0 : it->second);
+    }
+    v.push_back(r.t1);
+    v.push_back(r.t2);
+    for (std::size_t i = 0; i < c.size(); ++i)
+    {
+      c[i]->InsertNextValue(v[i]);
+    }
+  }
+  return t;
+}
+
+vtkSmartPointer<vtkTable> VonNeumannTable(const SeriesStatistics& s)
+{
+  auto t = vtkSmartPointer<vtkTable>::New();
+  vtkDoubleArray* n = Column(t, "n");
+  vtkDoubleArray* samples = Column(t, "samples");
+  vtkDoubleArray* rate = Column(t, "rate");
+  vtkDoubleArray* error = Column(t, "rate_error");
+  vtkDoubleArray* law = Column(t, "law");
+  for (const VonNeumannBin& b : s.bins)
+  {
+    n->InsertNextValue(b.n);
+    samples->InsertNextValue(double(b.samples));
+    rate->InsertNextValue(b.meanRate);
+    error->InsertNextValue(b.rateError);
+    law->InsertNextValue(s.expectedSlope > 0 ? s.expectedSlope * (b.n - 6)
+                                             : std::numeric_limits<double>::quiet_NaN());
+  }
+  return t;
+}
+
+bool WriteTableCSV(vtkTable* t, const std::string& path, std::string* error)
+{
+  std::ostringstream out;
+  out << std::setprecision(17);
+  const vtkIdType nc = t->GetNumberOfColumns();
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    out << (c ? "," : "") << t->GetColumnName(c);
+  }
+  out << "\n";
+  for (vtkIdType r = 0; r < t->GetNumberOfRows(); ++r)
+  {
+    for (vtkIdType c = 0; c < nc; ++c)
+    {
+      out << (c ? "," : "");
+      vtkAbstractArray* a = t->GetColumn(c);
+      if (auto* s = vtkStringArray::SafeDownCast(a))
+      {
+        std::string v = s->GetValue(r);
+        const bool quote = v.find_first_of(",\"") != std::string::npos;
+        if (quote)
+        {
+          std::string q = "\"";
+          for (char ch : v)
+          {
+            q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+          }
+          v = q + "\"";
+        }
+        out << v;
+      }
+      else if (auto* d = vtkDataArray::SafeDownCast(a))
+      {
+        const double v = d->GetTuple1(r);
+        if (std::isnan(v))
+        {
+          out << "nan";
+        }
+        else if (v == std::floor(v) && std::abs(v) < 1e15)
+        {
+          out << static_cast<long long>(v);
+        }
+        else
+        {
+          out << v;
+        }
+      }
+    }
+    out << "\n";
+  }
+  return WriteTextFile(path, out.str(), error);
+}
+
+} // namespace foam

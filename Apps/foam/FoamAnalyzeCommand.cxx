@@ -1,0 +1,381 @@
+// foam analyze: the statistics of a foam (one .vtp frame, or a .pvd series), as CSV tables, a
+// short summary and plots (gnuplot).
+#include "FoamCommand.h"
+
+#include "FoamCellNetworkVTK.h"
+#include "FoamNetworkFile.h"
+#include "FoamStatisticsTables.h"
+#include "FoamText.h"
+#include "FoamTimeSeries.h"
+#include "vtkFoamCoarseningStatistics.h"
+#include "vtkFoamNetworkStatistics.h"
+#include "vtkFoamSeriesReader.h"
+
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
+
+#include <cmath>
+#include <iomanip>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace foam
+{
+namespace app
+{
+
+namespace
+{
+bool EndsWith(const std::string& s, const std::string& end)
+{
+  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+std::map<std::string, std::pair<double, double>> Numbers(vtkTable* summary)
+{
+  std::map<std::string, std::pair<double, double>> m;
+  auto* q = vtkStringArray::SafeDownCast(summary->GetColumnByName("quantity"));
+  auto* v = vtkDataArray::SafeDownCast(summary->GetColumnByName("value"));
+  auto* e = vtkDataArray::SafeDownCast(summary->GetColumnByName("error"));
+  for (vtkIdType r = 0; q && r < summary->GetNumberOfRows(); ++r)
+  {
+    m[q->GetValue(r)] = { v->GetTuple1(r), e->GetTuple1(r) };
+  }
+  return m;
+}
+
+/** Appends the rows of b to a (same columns). */
+void Append(vtkTable* a, vtkTable* b)
+{
+  for (vtkIdType r = 0; r < b->GetNumberOfRows(); ++r)
+  {
+    a->InsertNextRow(b->GetRow(r));
+  }
+}
+
+std::string Number(double v, double e)
+{
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  if (std::isfinite(e) && e > 0.0)
+  {
+    s << " +- " << std::setprecision(2) << e;
+  }
+  return s.str();
+}
+
+std::string Quote(const std::string& s)
+{
+  std::string q = "'";
+  for (char c : s)
+  {
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  }
+  return q + "'";
+}
+
+/** Draws the plots with gnuplot; returns what was skipped (empty when all went well). */
+std::string Plot(const std::string& dir, const std::string& plots, bool series,
+  const std::map<std::string, std::pair<double, double>>& n)
+{
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
+  {
+    return "gnuplot is not installed (Debian: gnuplot-nox): plots skipped, the CSV tables are written";
+  }
+  if (::access(plots.c_str(), F_OK) != 0 && ::mkdir(plots.c_str(), 0777) != 0)
+  {
+    return "cannot create the plot folder " + plots + ": plots skipped";
+  }
+  auto get = [&](const char* k) {
+    const auto it = n.find(k);
+    return it == n.end() ? std::nan("") : it->second.first;
+  };
+  if (!(get("cells_used") > 0))
+  {
+    return "no cell in the statistics: plots skipped";
+  }
+  std::ostringstream g;
+  g.precision(17);
+  g << "set terminal pngcairo size 800,600 enhanced font 'sans,12'\n"
+       "set datafile separator ','\nset grid\nset key top left\n";
+  const std::string sides = Quote(dir + "/sides.csv");
+  g << "set output " << Quote(plots + "/pn.png") << "\n"
+    << "set title 'Side-number distribution'\nset xlabel 'n'\nset ylabel 'p(n)'\n"
+    << "set style fill solid 0.5\nset boxwidth 0.6\nset xrange [1.5:*]\n"
+    << "$hm << EOD\n3,0.0112\n4,0.1068\n5,0.2594\n6,0.2945\n7,0.1989\n8,0.0902\n9,0.0295\n10,0.0074\nEOD\n"
+    << "set key top right\n"
+    << "plot " << sides << " every ::1 using 1:3 with boxes title 'p(n)', '' every ::1 using 1:3:4 "
+    << "with yerrorbars lc rgb 'black' pt 0 notitle, $hm using 1:2 with points pt 7 lc rgb 'red' "
+    << "title 'Poisson-Voronoi (Hinde and Miles 1980)'\n";
+  g << "unset style\nset autoscale x\nset key top left\n";
+  g << "set output " << Quote(plots + "/aboav.png") << "\n"
+    << "set title sprintf('Aboav-Weaire: a = %.4g, alpha = a/6 = %.4g', " << get("aboav_a") << ", "
+    << get("aboav_alpha") << ")\nset xlabel 'n'\nset ylabel 'n m(n)'\n"
+    << "plot " << sides << " every ::1 using 1:7:($1*$6) with yerrorbars pt 7 title 'n m(n)', "
+    << get("aboav_slope") << "*x + " << get("aboav_intercept") << " title 'least squares over cells'\n";
+  g << "set output " << Quote(plots + "/lewis.png") << "\n"
+    << "set title 'Lewis and Desch'\nset xlabel 'n'\nset ylabel 'ratio to the mean'\n"
+    << "plot " << sides << " every ::1 using 1:8:9 with yerrorbars pt 7 title '<A_n>/<A>', "
+    << get("lewis_slope") << "*x + " << get("lewis_intercept") << " title 'Lewis fit', "
+    << sides << " every ::1 using 1:10:11 with yerrorbars pt 5 title '<P_n>/<P>', "
+    << get("desch_slope") << "*x + " << get("desch_intercept") << " title 'Desch fit'\n";
+  if (series)
+  {
+    const std::string vn = Quote(dir + "/vonneumann.csv"), sc = Quote(dir + "/scaling.csv");
+    g << "set output " << Quote(plots + "/vonneumann.png") << "\n"
+      << "set title 'von Neumann: dA/dt of cells whose side number did not change'\n"
+      << "set xlabel 'n - 6'\nset ylabel 'dA/dt'\n"
+      << "plot " << vn << " every ::1 using ($1-6):3:4 with yerrorbars pt 7 title 'measured', "
+      << get("vonneumann_slope") << "*x + " << get("vonneumann_intercept") << " title 'fit'";
+    if (std::isfinite(get("vonneumann_expected_slope")))
+    {
+      g << ", " << get("vonneumann_expected_slope") << "*x dt 2 title '(2 pi/3) gamma kappa (n - 6)'";
+    }
+    g << "\n";
+    g << "set output " << Quote(plots + "/area.png") << "\n"
+      << "set title 'Mean cell area'\nset xlabel 't'\nset ylabel '<A>'\n"
+      << "plot " << sc << " every ::1 using 1:5 with linespoints pt 7 ps 0.5 title '<A>(t)', "
+      << get("mean_area_rate") << "*x + " << get("mean_area_intercept") << " title 'linear fit'\n";
+  }
+  const std::string script = plots + "/plots.gp";
+  std::string error;
+  if (!WriteTextFile(script, g.str(), &error))
+  {
+    return error + ": plots skipped";
+  }
+  if (std::system(("gnuplot " + Quote(script) + " > /dev/null 2>&1").c_str()) != 0)
+  {
+    return "gnuplot failed on " + script + ": some plots may be missing";
+  }
+  return std::string();
+}
+} // namespace
+
+int AnalyzeCommand(int argc, char** argv)
+{
+  po::options_description opts("Options");
+  opts.add_options()
+    ("input,i", po::value<std::string>()->value_name("FILE"), "FILE.vtp (a frame) or FILE.pvd (a series)")
+    ("output,o", po::value<std::string>()->value_name("DIR"), "folder for the tables (required)")
+    ("include-boundary", "keep the boundary cells (touching the ghost or an unshared edge)")
+    ("plots", po::value<std::string>()->value_name("DIR"), "draw the plots (gnuplot) into DIR")
+    ("gamma", po::value<double>()->value_name("G"), "gamma for the von Neumann law (default: from the file)")
+    ("kappa", po::value<double>()->value_name("K"), "kappa for the von Neumann law (default: from the file)")
+    ("step", po::value<int>()->value_name("S"),
+     "series: the frame of step S for the network numbers (default: the last frame with at "
+     "least 50 cells in the statistics)")
+    ("quiet,q", "print nothing but errors");
+  po::positional_options_description positional;
+  positional.add("input", 1);
+  po::variables_map vm;
+  if (!ParseOptions("analyze", "FILE.vtp|FILE.pvd -o DIR [--include-boundary] [--plots DIR]", opts,
+        argc, argv, vm, &positional))
+  {
+    return 0;
+  }
+  if (!vm.count("input"))
+  {
+    throw UsageError{ "no input (foam analyze FILE.vtp|FILE.pvd -o DIR)" };
+  }
+  if (!vm.count("output"))
+  {
+    throw UsageError{ "the option '--output' (-o DIR) is required" };
+  }
+  const std::string input = vm["input"].as<std::string>();
+  const std::string dir = vm["output"].as<std::string>();
+  const bool series = EndsWith(input, ".pvd");
+  if (!series && !EndsWith(input, ".vtp"))
+  {
+    throw UsageError{ "the input must be a .vtp frame or a .pvd series (got '" + input + "')" };
+  }
+  for (const char* k : { "gamma", "kappa" })
+  {
+    if (vm.count(k) && !(vm[k].as<double>() > 0.0 && std::isfinite(vm[k].as<double>())))
+    {
+      throw UsageError{ Cat("--", k, " must be positive and finite") };
+    }
+  }
+  const bool boundary = vm.count("include-boundary") > 0;
+
+  // The frame whose network statistics are reported: the file, or the series' last frame.
+  vtkSmartPointer<vtkPolyData> frame;
+  int frameStep = -1;
+  std::string error;
+  vtkNew<vtkFoamSeriesReader> reader;
+  vtkNew<vtkFoamCoarseningStatistics> coarsening;
+  if (series)
+  {
+    reader->SetFileName(input.c_str());
+    std::vector<TimeSeriesWriter::Frame> frames;
+    if (!TimeSeriesWriter::ReadIndex(input, frames, &error))
+    {
+      throw UsageError{ error };
+    }
+    if (frames.empty())
+    {
+      throw UsageError{ input + " lists no frame" };
+    }
+    const std::string folder = input.rfind('/') == std::string::npos ? "." : input.substr(0, input.rfind('/'));
+    // The frame of the network numbers: --step, else the last with at least 50 cells in the
+    // statistics (else the one with the most).
+    long long best = -1;
+    for (std::size_t i = frames.size(); i-- > 0;)
+    {
+      if (vm.count("step") && frames[i].step != vm["step"].as<int>())
+      {
+        continue;
+      }
+      vtkSmartPointer<vtkPolyData> pd = ReadPolyDataFile(folder + "/" + frames[i].file, &error);
+      CellNetwork net;
+      if (!pd || !NetworkFromPolyData(pd, net, &error))
+      {
+        throw UsageError{ frames[i].file + ": " + error };
+      }
+      long long used = 0;
+      for (Index c = 0; c < net.Cells(); ++c)
+      {
+        used += boundary || !net.IsBoundary(c);
+      }
+      if (used > best)
+      {
+        best = used;
+        frame = pd;
+        frameStep = frames[i].step;
+      }
+      if (used >= 50 || vm.count("step"))
+      {
+        break;
+      }
+    }
+    if (!frame)
+    {
+      throw UsageError{ Cat("the series has no frame of step ", vm["step"].as<int>()) };
+    }
+  }
+  else
+  {
+    frame = ReadPolyDataFile(input, &error);
+  }
+  if (!frame)
+  {
+    throw UsageError{ error };
+  }
+  CellNetwork check;
+  if (!NetworkFromPolyData(frame, check, &error))
+  {
+    throw UsageError{ error };
+  }
+  vtkNew<vtkFoamNetworkStatistics> stats;
+  stats->SetInputData(frame);
+  stats->SetIncludeBoundary(boundary);
+  if (vm.count("gamma"))
+  {
+    stats->SetGamma(vm["gamma"].as<double>());
+  }
+  if (vm.count("kappa"))
+  {
+    stats->SetKappa(vm["kappa"].as<double>());
+  }
+  stats->Update();
+  vtkTable* sidesTable = vtkTable::SafeDownCast(stats->GetOutputDataObject(0));
+  vtkSmartPointer<vtkTable> summary = vtkSmartPointer<vtkTable>::New();
+  summary->DeepCopy(vtkTable::SafeDownCast(stats->GetOutputDataObject(1)));
+  if (series)
+  {
+    coarsening->SetInputConnection(reader->GetOutputPort());
+    coarsening->SetIncludeBoundary(boundary);
+    coarsening->Update();
+    if (vtkTable::SafeDownCast(coarsening->GetOutputDataObject(0))->GetNumberOfRows() == 0)
+    {
+      throw UsageError{ "the series " + input + " could not be read frame by frame" };
+    }
+    Append(summary, vtkTable::SafeDownCast(coarsening->GetOutputDataObject(2)));
+  }
+  // Everything is computed: now the files.
+  if (::access(dir.c_str(), F_OK) != 0 && ::mkdir(dir.c_str(), 0777) != 0)
+  {
+    throw UsageError{ "cannot create the folder " + dir };
+  }
+  auto write = [&](vtkTable* t, const char* name) {
+    if (!WriteTableCSV(t, dir + "/" + name, &error))
+    {
+      throw UsageError{ error };
+    }
+  };
+  write(sidesTable, "sides.csv");
+  write(summary, "summary.csv");
+  if (series)
+  {
+    write(vtkTable::SafeDownCast(coarsening->GetOutputDataObject(0)), "scaling.csv");
+    write(vtkTable::SafeDownCast(coarsening->GetOutputDataObject(1)), "vonneumann.csv");
+  }
+  const auto n = Numbers(summary);
+  auto get = [&](const char* k) {
+    const auto it = n.find(k);
+    return it == n.end() ? std::make_pair(std::nan(""), std::nan("")) : it->second;
+  };
+  std::ostringstream text;
+  text << (series ? "series " : "frame ") << input
+       << (series ? Cat(" (network numbers: its frame of step ", frameStep, ")") : std::string()) << "\n"
+       << "cells used " << get("cells_used").first << ", boundary cells left out "
+       << get("cells_excluded").first << (boundary ? " (--include-boundary: kept)" : "") << "\n"
+       << "<n> = " << Number(get("mean_sides").first, 0) << ", mu2 = " << Number(get("mu2").first, 0)
+       << ", p(6) = " << Number(get("hexagon_fraction").first, get("hexagon_fraction").second) << "\n"
+       << "Aboav-Weaire (m(n) = 6 - a + (6a + mu2)/n): a = " << Number(get("aboav_a").first, get("aboav_a").second)
+       << " (alpha = a/6 = " << Number(get("aboav_alpha").first, get("aboav_alpha").second)
+       << "); intercept " << Number(get("aboav_intercept").first, get("aboav_intercept").second)
+       << " against 6a + mu2 = " << Number(get("aboav_intercept_expected").first, 0) << "\n"
+       << "Weaire's sum rule: sum p(n) n m(n) - (36 + mu2) = " << get("weaire_sum_rule").first << "\n"
+       << "Lewis: <A_n>/<A> = " << Number(get("lewis_slope").first, get("lewis_slope").second) << " n + "
+       << Number(get("lewis_intercept").first, get("lewis_intercept").second) << "\n"
+       << "Desch: <P_n>/<P> = " << Number(get("desch_slope").first, get("desch_slope").second) << " n + "
+       << Number(get("desch_intercept").first, get("desch_intercept").second) << "\n";
+  if (n.count("vonneumann_law"))
+  {
+    text << "von Neumann (this frame, from pressures and arc lengths): slope "
+         << Number(get("vonneumann_instant_slope").first, get("vonneumann_instant_slope").second)
+         << " against (2 pi/3) gamma kappa = " << Number(get("vonneumann_law").first, 0)
+         << "; largest deviation " << get("vonneumann_instant_max_deviation").first << " of the law\n";
+  }
+  if (series)
+  {
+    text << "frames " << get("frames").first << "; d<A>/dt = "
+         << Number(get("mean_area_rate").first, get("mean_area_rate").second) << "\n"
+         << "von Neumann (between frames, " << n.at("vonneumann_slope").second << " error): slope "
+         << Number(get("vonneumann_slope").first, get("vonneumann_slope").second) << " against "
+         << Number(get("vonneumann_expected_slope").first, 0) << " expected\n";
+  }
+  std::string skipped;
+  if (vm.count("plots"))
+  {
+    skipped = Plot(dir, vm["plots"].as<std::string>(), series, n);
+    text << (skipped.empty() ? "plots in " + vm["plots"].as<std::string>() : skipped) << "\n";
+  }
+  if (!WriteTextFile(dir + "/summary.txt", text.str(), &error))
+  {
+    throw UsageError{ error };
+  }
+  if (!vm.count("quiet"))
+  {
+    std::cout << text.str() << "tables in " << dir << " (sides.csv, summary.csv"
+              << (series ? ", scaling.csv, vonneumann.csv" : "") << ", summary.txt)\n";
+  }
+  if (!skipped.empty())
+  {
+    std::cerr << "foam analyze: " << skipped << "\n";
+  }
+  return 0;
+}
+
+} // namespace app
+} // namespace foam
