@@ -24,6 +24,12 @@ target_compile_definitions(FoamVTKTests PRIVATE
 vtk_module_autoinit(TARGETS FoamVTKTests MODULES VTK::IOXML VTK::CommonDataModel)
 gtest_discover_tests(FoamVTKTests DISCOVERY_TIMEOUT 60)
 
+add_executable(FoamAnalysisTests Cxx/TestFoamAnalysis.cxx)
+target_link_libraries(FoamAnalysisTests PRIVATE FoamVTK::Analysis FoamVTK::VTK FoamVTK::Core
+  GTest::gtest_main VTK::IOXML VTK::FiltersCore foamvtk_warnings)
+vtk_module_autoinit(TARGETS FoamAnalysisTests MODULES VTK::IOXML VTK::CommonDataModel)
+gtest_discover_tests(FoamAnalysisTests DISCOVERY_TIMEOUT 60)
+
 if(FOAMVTK_BUILD_APPS)
   add_executable(FoamAppTests Cxx/TestFoamApp.cxx)
   target_link_libraries(FoamAppTests PRIVATE FoamVTK::VTK FoamVTK::Core GTest::gtest_main

@@ -1,5 +1,6 @@
 #include "FoamStatistics.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace foam
@@ -253,7 +254,12 @@ bool SeriesAccumulator::Add(const SeriesFrame& f)
       continue;
     }
     const int n = net.Sides(c);
-    now[net.id[c]] = { n, net.area[c] };
+    Previous p{ n, net.area[c], {} };
+    for (Index j : net.neighbours[c])
+    {
+      p.neighbours.push_back(j == CellNetwork::Outside ? -1 : net.id[j]);
+    }
+    std::sort(p.neighbours.begin(), p.neighbours.end());
     if (this->HaveLast)
     {
       const auto it = this->Last.find(net.id[c]);
@@ -263,8 +269,14 @@ bool SeriesAccumulator::Add(const SeriesFrame& f)
         this->SampleX.push_back(n - 6);
         this->SampleY.push_back(rate);
         this->Rates[n].push_back(rate);
+        if (it->second.neighbours == p.neighbours)
+        {
+          this->SameX.push_back(n - 6);
+          this->SameY.push_back(rate);
+        }
       }
     }
+    now[net.id[c]] = std::move(p);
   }
   this->Last = std::move(now);
   this->LastTime = f.time;
@@ -292,6 +304,7 @@ SeriesStatistics SeriesAccumulator::Result() const
     s.bins.push_back(b);
   }
   s.rateFit = FitLine(this->SampleX, this->SampleY);
+  s.sameNeighboursFit = FitLine(this->SameX, this->SameY);
   s.expectedSlope = this->Expected;
   s.samples = static_cast<long long>(this->SampleX.size());
   return s;

@@ -126,6 +126,9 @@ struct SeriesStatistics
   LinearFit meanAreaFit;   ///< <A>(t)
   std::vector<VonNeumannBin> bins;
   LinearFit rateFit;       ///< dA/dt of each sample against n - 6
+  /** The same over the samples whose neighbours (by BubbleId) did not change either: free of
+   *  the gas a vanished neighbour left behind, so it meets the law to the solver's tolerance. */
+  LinearFit sameNeighboursFit;
   double expectedSlope = -1.0; ///< (2 pi / 3) gamma kappa from the frames (-1: unknown)
   long long samples = 0;   ///< cell intervals used (same side number at both ends, both used)
 };
@@ -147,13 +150,14 @@ private:
   {
     int sides;
     double area;
+    std::vector<std::int64_t> neighbours; ///< sorted BubbleIds (-1: outside)
   };
   StatisticsOptions Options;
   std::vector<ScalingRow> Rows;
   std::map<std::int64_t, Previous> Last;
   double LastTime = 0.0;
   bool HaveLast = false;
-  std::vector<double> SampleX, SampleY;
+  std::vector<double> SampleX, SampleY, SameX, SameY;
   std::map<int, std::vector<double>> Rates;
   double Expected = -1.0;
 };

@@ -130,6 +130,9 @@ void AddSeriesSummary(vtkTable* t, const SeriesStatistics& s)
   AddSummaryRow(t, "vonneumann_slope", s.rateFit.slope, s.rateFit.slopeError, s.samples,
     "dA/dt between frames (cells whose side number did not change) against n - 6");
   AddSummaryRow(t, "vonneumann_intercept", s.rateFit.intercept, s.rateFit.interceptError, s.samples, "");
+  AddSummaryRow(t, "vonneumann_slope_same_neighbours", s.sameNeighboursFit.slope,
+    s.sameNeighboursFit.slopeError, s.sameNeighboursFit.points,
+    "the same over the cells whose neighbours did not change either (no gas from a vanished one)");
   AddSummaryRow(t, "vonneumann_expected_slope", s.expectedSlope > 0 ? s.expectedSlope : nan, nan,
     s.samples, "(2 pi/3) gamma kappa from the field data");
 }

@@ -1,0 +1,323 @@
+// Analysis: exact values on hand-made networks, the sum rule, Poisson-Voronoi statistics, and the
+// VTK filters (one frame, and a series from vtkFoamSource and from a .pvd).
+#include "FoamCellNetworkVTK.h"
+#include "FoamGenerators.h"
+#include "FoamNetworkFile.h"
+#include "FoamPolyData.h"
+#include "FoamStatistics.h"
+#include "FoamStatisticsTables.h"
+#include "FoamTimeSeries.h"
+#include "FoamTopology.h"
+#include "vtkFoamCoarseningStatistics.h"
+#include "vtkFoamNetworkStatistics.h"
+#include "vtkFoamSeriesReader.h"
+#include "vtkFoamSource.h"
+
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <unistd.h>
+
+using namespace foam;
+
+namespace
+{
+Mesh Generate(NetworkKind kind, Boundary b, long long cells, std::uint64_t seed = 1)
+{
+  GeneratorOptions g;
+  g.kind = kind;
+  g.boundary = b;
+  g.cells = cells;
+  g.seed = seed;
+  Mesh m;
+  std::string err;
+  EXPECT_TRUE(GenerateNetwork(g, m, &err)) << err;
+  return m;
+}
+
+std::map<std::string, double> Summary(vtkTable* t)
+{
+  std::map<std::string, double> m;
+  auto* q = vtkStringArray::SafeDownCast(t->GetColumnByName("quantity"));
+  auto* v = vtkDataArray::SafeDownCast(t->GetColumnByName("value"));
+  for (vtkIdType r = 0; r < t->GetNumberOfRows(); ++r)
+  {
+    m[q->GetValue(r)] = v->GetTuple1(r);
+  }
+  return m;
+}
+
+/** A grid of nx x ny unit squares as plain polygons (shared points, no Foam arrays). */
+vtkSmartPointer<vtkPolyData> Squares(int nx, int ny)
+{
+  vtkNew<vtkPoints> points;
+  for (int j = 0; j <= ny; ++j)
+  {
+    for (int i = 0; i <= nx; ++i)
+    {
+      points->InsertNextPoint(i, j, 0.0);
+    }
+  }
+  vtkNew<vtkCellArray> polys;
+  for (int j = 0; j < ny; ++j)
+  {
+    for (int i = 0; i < nx; ++i)
+    {
+      const vtkIdType a = j * (nx + 1) + i;
+      const vtkIdType ids[4] = { a, a + 1, a + nx + 2, a + nx + 1 };
+      polys->InsertNextCell(4, ids);
+    }
+  }
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->SetPoints(points);
+  pd->SetPolys(polys);
+  return pd;
+}
+} // namespace
+
+TEST(FoamAnalysis, HoneycombIsAllHexagons)
+{
+  const Mesh m = Generate(NetworkKind::Honeycomb, Boundary::Periodic, 64);
+  const NetworkStatistics s = ComputeStatistics(NetworkFromMesh(m));
+  EXPECT_EQ(s.used, 64);
+  EXPECT_EQ(s.excluded, 0); // periodic: no boundary cells
+  ASSERT_EQ(s.classes.size(), 1u);
+  EXPECT_EQ(s.classes[0].n, 6);
+  EXPECT_DOUBLE_EQ(s.classes[0].p, 1.0);
+  EXPECT_DOUBLE_EQ(s.mu2, 0.0);
+  EXPECT_DOUBLE_EQ(s.meanSides, 6.0);
+  EXPECT_DOUBLE_EQ(s.classes[0].m, 6.0);
+  EXPECT_NEAR(s.classes[0].areaRatio, 1.0, 1e-12);
+  EXPECT_NEAR(s.classes[0].perimeterRatio, 1.0, 1e-12);
+  EXPECT_NEAR(s.sumRule, 0.0, 1e-12);
+  EXPECT_FALSE(s.aboav.valid); // one side number: no line to fit
+}
+
+TEST(FoamAnalysis, OneT1InAHoneycombGivesTheCountedNeighbourhoods)
+{
+  // P and Q lose a side (pentagons), R and S gain one (heptagons). A pentagon's neighbours are
+  // R, S and three hexagons: m(5) = (7 + 7 + 18) / 5; a heptagon's are P, Q, the other heptagon
+  // and four hexagons: m(7) = (5 + 5 + 7 + 24) / 7.
+  Mesh m = Generate(NetworkKind::Honeycomb, Boundary::Periodic, 144);
+  ASSERT_EQ(T1Flip(m, 0, 0.3), T1Refusal::Done);
+  const NetworkStatistics s = ComputeStatistics(NetworkFromMesh(m));
+  ASSERT_NE(s.Find(5), nullptr);
+  ASSERT_NE(s.Find(7), nullptr);
+  EXPECT_EQ(s.Find(5)->count, 2);
+  EXPECT_EQ(s.Find(7)->count, 2);
+  EXPECT_DOUBLE_EQ(s.Find(5)->p, 2.0 / 144);
+  EXPECT_DOUBLE_EQ(s.Find(5)->m, 32.0 / 5);
+  EXPECT_DOUBLE_EQ(s.Find(7)->m, 41.0 / 7);
+  EXPECT_DOUBLE_EQ(s.meanSides, 6.0);          // Euler on the torus
+  EXPECT_NEAR(s.mu2, 4.0 / 144, 1e-15);        // four cells one side away from 6
+  EXPECT_NEAR(s.sumRule, 0.0, 1e-12);          // Weaire's sum rule, exactly
+}
+
+TEST(FoamAnalysis, SquaresWithKnownAreasPerimetersAndNeighbours)
+{
+  CellNetwork net;
+  std::string err;
+  ASSERT_TRUE(NetworkFromPolyData(Squares(3, 3), net, &err)) << err;
+  ASSERT_EQ(net.Cells(), 9);
+  NetworkStatistics s = ComputeStatistics(net);
+  // Only the centre is inside: four sides, each shared with an edge square of four sides.
+  EXPECT_EQ(s.used, 1);
+  EXPECT_EQ(s.excluded, 8);
+  ASSERT_EQ(s.classes.size(), 1u);
+  EXPECT_EQ(s.classes[0].n, 4);
+  EXPECT_DOUBLE_EQ(s.classes[0].m, 4.0);
+  EXPECT_DOUBLE_EQ(s.meanArea, 1.0);
+  EXPECT_DOUBLE_EQ(s.meanPerimeter, 4.0);
+  // With the boundary: corners have three sides (two neighbours and the outside), edges four.
+  StatisticsOptions all;
+  all.includeBoundary = true;
+  s = ComputeStatistics(net, all);
+  EXPECT_EQ(s.used, 9);
+  EXPECT_DOUBLE_EQ(s.Find(3)->p, 4.0 / 9);
+  EXPECT_DOUBLE_EQ(s.Find(4)->p, 5.0 / 9);
+  EXPECT_DOUBLE_EQ(s.Find(3)->m, 4.0);             // a corner's two neighbours are edge squares
+  EXPECT_DOUBLE_EQ(s.Find(4)->m, (4 * (3 + 3 + 4) / 3.0 + 4.0) / 5); // edges: 2 corners + centre
+  EXPECT_DOUBLE_EQ(s.Find(4)->areaRatio, 1.0);
+}
+
+TEST(FoamAnalysis, JunctionsMakeSampledFilmsOneSide)
+{
+  // Our relaxed frame without its exact network (plain polygons + Junction) gives the same
+  // side numbers and neighbours as the exact network.
+  Mesh m = Generate(NetworkKind::Voronoi, Boundary::Free, 150, 2);
+  for (double& t : m.bulges)
+  {
+    t = 0.2; // curved films: several samples each
+  }
+  vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+  const CellNetwork exact = NetworkFromMesh(m);
+  vtkNew<vtkPolyData> plain;
+  plain->ShallowCopy(pd);
+  plain->SetFieldData(vtkNew<vtkFieldData>());
+  CellNetwork fromPolygons;
+  std::string err;
+  ASSERT_TRUE(NetworkFromPolyData(plain, fromPolygons, &err)) << err;
+  ASSERT_EQ(fromPolygons.Cells(), exact.Cells());
+  for (Index c = 0; c < exact.Cells(); ++c)
+  {
+    EXPECT_EQ(fromPolygons.Sides(c), exact.Sides(c)) << c;
+    EXPECT_EQ(fromPolygons.IsBoundary(c), exact.IsBoundary(c)) << c;
+    EXPECT_NEAR(fromPolygons.area[c] / exact.area[c], 1.0, 1e-3) << c;
+  }
+  const NetworkStatistics a = ComputeStatistics(exact), b = ComputeStatistics(fromPolygons);
+  EXPECT_EQ(a.used, b.used);
+  EXPECT_DOUBLE_EQ(a.mu2, b.mu2);
+  EXPECT_NEAR(a.a, b.a, 1e-12);
+  // Without Junction: runs of edges with the same neighbour still make one side.
+  plain->GetPointData()->RemoveArray("Junction");
+  ASSERT_TRUE(NetworkFromPolyData(plain, fromPolygons, &err)) << err;
+  for (Index c = 0; c < exact.Cells(); ++c)
+  {
+    if (!exact.IsBoundary(c))
+    {
+      EXPECT_EQ(fromPolygons.Sides(c), exact.Sides(c)) << c;
+    }
+  }
+}
+
+TEST(FoamAnalysis, SumRuleAndMeanSixOnPeriodicNetworks)
+{
+  for (std::uint64_t seed : { 1, 2, 3 })
+  {
+    const NetworkStatistics s =
+      ComputeStatistics(NetworkFromMesh(Generate(NetworkKind::Voronoi, Boundary::Periodic, 2000, seed)));
+    EXPECT_EQ(s.excluded, 0);
+    EXPECT_NEAR(s.meanSides, 6.0, 1e-12);
+    EXPECT_NEAR(s.sumRule, 0.0, 1e-9);
+  }
+}
+
+TEST(FoamAnalysis, PoissonVoronoiMatchesHindeAndMiles)
+{
+  const long long N = 40000;
+  const NetworkStatistics s =
+    ComputeStatistics(NetworkFromMesh(Generate(NetworkKind::Voronoi, Boundary::Periodic, N, 9)));
+  const double hm[] = { 0.0112, 0.1068, 0.2594, 0.2945, 0.1989, 0.0902, 0.0295, 0.0074 };
+  for (int n = 3; n <= 10; ++n)
+  {
+    const SideClass* k = s.Find(n);
+    ASSERT_NE(k, nullptr) << n;
+    const double p = hm[n - 3];
+    const double sigma = std::sqrt(p * (1 - p) / N);
+    EXPECT_NEAR(k->p, p, 4 * sigma) << "p(" << n << ")";
+  }
+  // mu2 = 1.781; its standard error at this N is about 0.01 (side numbers of neighbours are
+  // correlated, so allow 5 of it).
+  EXPECT_NEAR(s.mu2, 1.781, 0.05);
+  // Aboav-Weaire for Poisson-Voronoi: a is about 0.7 (alpha about 0.12) in the literature.
+  EXPECT_GT(s.a, 0.5);
+  EXPECT_LT(s.a, 0.9);
+}
+
+TEST(FoamAnalysis, NetworkFilterTablesAndErrors)
+{
+  const Mesh m = Generate(NetworkKind::Voronoi, Boundary::Free, 300, 4);
+  vtkNew<vtkFoamNetworkStatistics> f;
+  f->SetInputData(MeshToPolyData(m));
+  f->Update();
+  vtkTable* sides = vtkTable::SafeDownCast(f->GetOutputDataObject(0));
+  const auto sum = Summary(vtkTable::SafeDownCast(f->GetOutputDataObject(1)));
+  const NetworkStatistics s = ComputeStatistics(NetworkFromMesh(m));
+  EXPECT_EQ(sides->GetNumberOfRows(), static_cast<vtkIdType>(s.classes.size()));
+  EXPECT_EQ(sum.at("cells_used"), s.used);
+  EXPECT_EQ(sum.at("cells_excluded"), s.excluded);
+  EXPECT_GT(s.excluded, 0);
+  EXPECT_DOUBLE_EQ(sum.at("mu2"), s.mu2);
+  EXPECT_DOUBLE_EQ(sum.at("aboav_alpha"), s.a / 6);
+  vtkPolyData* cells = vtkPolyData::SafeDownCast(f->GetOutputDataObject(2));
+  ASSERT_NE(cells->GetCellData()->GetArray("Sides"), nullptr);
+  ASSERT_NE(cells->GetCellData()->GetArray("BoundaryCell"), nullptr);
+  // Include the boundary: more cells.
+  f->IncludeBoundaryOn();
+  f->Update();
+  EXPECT_EQ(Summary(vtkTable::SafeDownCast(f->GetOutputDataObject(1))).at("cells_used"), 300);
+  // A non-network: one edge shared by three polygons.
+  vtkSmartPointer<vtkPolyData> bad = Squares(2, 1);
+  const vtkIdType extra[4] = { 1, 4, 7, 8 };
+  bad->GetPoints()->InsertNextPoint(1.5, 3.0, 0.0);
+  bad->GetPoints()->InsertNextPoint(0.5, 3.0, 0.0);
+  bad->GetPolys()->InsertNextCell(4, extra);
+  CellNetwork net;
+  std::string err;
+  const vtkIdType tri[3] = { 1, 4, 6 };
+  bad->GetPolys()->InsertNextCell(3, tri);
+  EXPECT_FALSE(NetworkFromPolyData(bad, net, &err));
+  EXPECT_NE(err.find("more than two polygons"), std::string::npos) << err;
+}
+
+TEST(FoamAnalysis, SeriesFromTheSourceAndFromAPvd)
+{
+  vtkNew<vtkFoamSource> source;
+  source->SetNumberOfCells(120);
+  source->SetSeed(4);
+  source->SetGasModel(vtkFoamSource::DIFFUSION);
+  source->SetKappa(60.0);
+  source->SetNumberOfSteps(15);
+  vtkNew<vtkFoamCoarseningStatistics> series;
+  series->SetInputConnection(source->GetOutputPort(0));
+  series->Update();
+  vtkTable* scaling = vtkTable::SafeDownCast(series->GetOutputDataObject(0));
+  vtkTable* vn = vtkTable::SafeDownCast(series->GetOutputDataObject(1));
+  const auto sum = Summary(vtkTable::SafeDownCast(series->GetOutputDataObject(2)));
+  ASSERT_EQ(scaling->GetNumberOfRows(), 16);
+  EXPECT_EQ(scaling->GetValueByName(0, "cells").ToDouble(), 120);
+  EXPECT_LT(scaling->GetValueByName(15, "cells").ToDouble(), 120);
+  EXPECT_GT(vn->GetNumberOfRows(), 3);
+  const double law = 2 * 3.14159265358979323846 / 3 * 0.00025 * 60.0;
+  EXPECT_NEAR(sum.at("vonneumann_expected_slope"), law, 1e-15);
+  // Diffusion at equilibrium is von Neumann's law: over the cells whose neighbours did not
+  // change, the fitted slope agrees to the solver's tolerance; over all cells of unchanged side
+  // number the gas a vanished neighbour left behind adds scatter.
+  EXPECT_NEAR(sum.at("vonneumann_slope_same_neighbours") / law, 1.0, 1e-6);
+  EXPECT_NEAR(sum.at("vonneumann_slope") / law, 1.0, 0.05);
+  EXPECT_GT(sum.at("mean_area_rate"), 0.0);
+  // T1/T2 per step come from the frames' field data.
+  double t2 = 0.0;
+  for (vtkIdType r = 1; r < scaling->GetNumberOfRows(); ++r)
+  {
+    t2 += scaling->GetValueByName(r, "T2").ToDouble();
+  }
+  EXPECT_EQ(t2, 120 - scaling->GetValueByName(15, "cells").ToDouble());
+
+  // The same series written as a .pvd and read back gives the same tables.
+  const std::string dir = testing::TempDir() + "foamanalysis-" + std::to_string(::getpid());
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  std::string err;
+  ASSERT_TRUE(WriteTimeSeries(source, 0, dir, "run", 1, &err)) << err;
+  vtkNew<vtkFoamSeriesReader> reader;
+  reader->SetFileName((dir + "/run.pvd").c_str());
+  vtkNew<vtkFoamCoarseningStatistics> again;
+  again->SetInputConnection(reader->GetOutputPort());
+  again->Update();
+  vtkTable* scaling2 = vtkTable::SafeDownCast(again->GetOutputDataObject(0));
+  ASSERT_EQ(scaling2->GetNumberOfRows(), scaling->GetNumberOfRows());
+  for (vtkIdType r = 0; r < scaling->GetNumberOfRows(); ++r)
+  {
+    for (const char* c : { "time", "cells", "mean_area", "mu2", "T1", "T2" })
+    {
+      EXPECT_EQ(scaling2->GetValueByName(r, c).ToDouble(), scaling->GetValueByName(r, c).ToDouble())
+        << c << " at row " << r;
+    }
+  }
+  EXPECT_EQ(Summary(vtkTable::SafeDownCast(again->GetOutputDataObject(2))).at("vonneumann_slope"),
+    sum.at("vonneumann_slope"));
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
