@@ -222,9 +222,12 @@ TEST(FoamAnalysis, PoissonVoronoiMatchesHindeAndMiles)
   // mu2 = 1.781; its standard error at this N is about 0.01 (side numbers of neighbours are
   // correlated, so allow 5 of it).
   EXPECT_NEAR(s.mu2, 1.781, 0.05);
-  // Aboav-Weaire for Poisson-Voronoi: a is about 0.7 (alpha about 0.12) in the literature.
-  EXPECT_GT(s.a, 0.5);
-  EXPECT_LT(s.a, 0.9);
+  // Aboav-Weaire for Poisson-Voronoi: a is about 0.6-0.7 (alpha about 0.1) in the literature.
+  EXPECT_GT(s.a, 0.55);
+  EXPECT_LT(s.a, 0.75);
+  // On a periodic network the least-squares intercept over cells is 6a + mu2 exactly (the mean
+  // of n m_i is <n^2> = 36 + mu2 by the sum rule, the mean of n is 6).
+  EXPECT_NEAR(s.aboav.intercept, s.expectedIntercept, 1e-9);
 }
 
 TEST(FoamAnalysis, NetworkFilterTablesAndErrors)
