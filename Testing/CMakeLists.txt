@@ -35,7 +35,8 @@ if(FOAMVTK_BUILD_APPS)
   target_link_libraries(FoamAppTests PRIVATE FoamVTK::VTK FoamVTK::Core GTest::gtest_main
     foamvtk_warnings)
   target_compile_definitions(FoamAppTests PRIVATE
-    FOAM_EXECUTABLE="$<TARGET_FILE:foam>" FOAMVTK_DATA_DIR="${FOAMVTK_DATA_DIR}")
+    FOAM_EXECUTABLE="$<TARGET_FILE:foam>" FOAMVTK_DATA_DIR="${FOAMVTK_DATA_DIR}"
+    FOAMVTK_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(FoamAppTests foam)
   gtest_discover_tests(FoamAppTests DISCOVERY_TIMEOUT 60)
 endif()

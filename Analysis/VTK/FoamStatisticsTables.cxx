@@ -76,9 +76,25 @@ void AddSummaryRow(vtkTable* t, const std::string& quantity, double value, doubl
   vtkStringArray::SafeDownCast(t->GetColumnByName("note"))->InsertNextValue(note);
 }
 
-void AddNetworkSummary(vtkTable* t, const NetworkStatistics& s)
+void AddNetworkSummary(vtkTable* t, const NetworkStatistics& input)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  // A fit with fewer than two side numbers says nothing: NaN, not numbers.
+  NetworkStatistics s = input;
+  for (LinearFit* f : { &s.aboav, &s.lewis, &s.desch })
+  {
+    if (!f->valid)
+    {
+      f->slope = f->intercept = f->slopeError = f->interceptError = nan;
+    }
+  }
+  if (!s.aboav.valid)
+  {
+    s.a = s.aError = s.expectedIntercept = nan;
+  }
+  const double n0 = s.lewis.valid && s.lewis.slope != 0.0 ? 6.0 - 1.0 / s.lewis.slope : nan;
+  const double n0Error = s.lewis.valid && s.lewis.slope != 0.0
+    ? s.lewis.slopeError / (s.lewis.slope * s.lewis.slope) : nan;
   AddSummaryRow(t, "cells_used", double(s.used), 0.0, s.used, "cells in the statistics");
   AddSummaryRow(t, "cells_excluded", double(s.excluded), 0.0, s.excluded,
     "boundary cells left out (touching the ghost or an unshared edge)");
@@ -98,8 +114,8 @@ void AddNetworkSummary(vtkTable* t, const NetworkStatistics& s)
   AddSummaryRow(t, "lewis_slope", s.lewis.slope, s.lewis.slopeError, s.lewis.points,
     "A_n/<A> = slope n + intercept");
   AddSummaryRow(t, "lewis_intercept", s.lewis.intercept, s.lewis.interceptError, s.lewis.points, "");
-  AddSummaryRow(t, "lewis_n0", 6.0 - 1.0 / s.lewis.slope, s.lewis.slopeError / (s.lewis.slope * s.lewis.slope),
-    s.lewis.points, "A_n/<A> = 1 + (n - 6)/(6 - n0) read from the slope");
+  AddSummaryRow(t, "lewis_n0", n0, n0Error, s.lewis.points,
+    "A_n/<A> = 1 + (n - 6)/(6 - n0) read from the slope");
   AddSummaryRow(t, "desch_slope", s.desch.slope, s.desch.slopeError, s.desch.points,
     "P_n/<P> = slope n + intercept");
   AddSummaryRow(t, "desch_intercept", s.desch.intercept, s.desch.interceptError, s.desch.points, "");
@@ -107,9 +123,14 @@ void AddNetworkSummary(vtkTable* t, const NetworkStatistics& s)
   AddSummaryRow(t, "mean_perimeter", s.meanPerimeter, nan, s.used, "over the cells used");
 }
 
-void AddVonNeumannSummary(vtkTable* t, const InstantaneousVonNeumann& v)
+void AddVonNeumannSummary(vtkTable* t, const InstantaneousVonNeumann& input)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  InstantaneousVonNeumann v = input;
+  if (!v.fit.valid)
+  {
+    v.fit.slope = v.fit.intercept = v.fit.slopeError = v.fit.interceptError = nan;
+  }
   AddSummaryRow(t, "vonneumann_law", v.law, nan, v.cells,
     "(2 pi/3) gamma kappa, the paper's gamma (p_i - p_j = 2 gamma/r)");
   AddSummaryRow(t, "vonneumann_instant_slope", v.fit.slope, v.fit.slopeError, v.fit.points,
@@ -119,9 +140,17 @@ void AddVonNeumannSummary(vtkTable* t, const InstantaneousVonNeumann& v)
   AddSummaryRow(t, "vonneumann_instant_mean_deviation", v.meanDeviation, nan, v.cells, "");
 }
 
-void AddSeriesSummary(vtkTable* t, const SeriesStatistics& s)
+void AddSeriesSummary(vtkTable* t, const SeriesStatistics& input)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  SeriesStatistics s = input;
+  for (LinearFit* f : { &s.meanAreaFit, &s.rateFit, &s.sameNeighboursFit })
+  {
+    if (!f->valid)
+    {
+      f->slope = f->intercept = f->slopeError = f->interceptError = nan;
+    }
+  }
   AddSummaryRow(t, "frames", double(s.rows.size()), 0.0, 0, "");
   AddSummaryRow(t, "mean_area_rate", s.meanAreaFit.slope, s.meanAreaFit.slopeError,
     s.meanAreaFit.points, "d<A>/dt from the linear fit of <A>(t) (all cells)");

@@ -62,6 +62,49 @@ void Append(vtkTable* a, vtkTable* b)
   }
 }
 
+/** Every number of the tables as key,value lines (the form Data/Analysis compares). */
+void Flatten(vtkTable* t, const std::string& prefix, const char* rowKey, std::ostringstream& out)
+{
+  out << std::setprecision(17);
+  auto* quantity = vtkStringArray::SafeDownCast(t->GetColumnByName("quantity"));
+  for (vtkIdType r = 0; r < t->GetNumberOfRows(); ++r)
+  {
+    std::string row;
+    if (quantity)
+    {
+      row = quantity->GetValue(r);
+    }
+    else if (rowKey)
+    {
+      row = Cat(rowKey, t->GetValueByName(r, rowKey).ToString());
+    }
+    else
+    {
+      row = Cat("row", r);
+    }
+    for (vtkIdType c = 0; c < t->GetNumberOfColumns(); ++c)
+    {
+      auto* a = vtkDataArray::SafeDownCast(t->GetColumn(c));
+      const std::string name = t->GetColumnName(c);
+      if (!a || (rowKey && name == rowKey))
+      {
+        continue;
+      }
+      const double v = a->GetTuple1(r);
+      out << prefix << "." << row << "." << name << ",";
+      if (std::isnan(v))
+      {
+        out << "nan";
+      }
+      else
+      {
+        out << v;
+      }
+      out << "\n";
+    }
+  }
+}
+
 std::string Number(double v, double e)
 {
   std::ostringstream s;
@@ -312,6 +355,20 @@ int AnalyzeCommand(int argc, char** argv)
       throw UsageError{ error };
     }
   };
+  std::ostringstream numbers;
+  numbers << "key,value\n";
+  Flatten(sidesTable, "sides", "n", numbers);
+  Flatten(summary, "summary", nullptr, numbers);
+  if (series)
+  {
+    vtkTable* scaling = vtkTable::SafeDownCast(coarsening->GetOutputDataObject(0));
+    Flatten(scaling, "scaling", "step", numbers);
+    Flatten(vtkTable::SafeDownCast(coarsening->GetOutputDataObject(1)), "vonneumann", "n", numbers);
+  }
+  if (!WriteTextFile(dir + "/numbers.csv", numbers.str(), &error))
+  {
+    throw UsageError{ error };
+  }
   write(sidesTable, "sides.csv");
   write(summary, "summary.csv");
   if (series)
@@ -367,7 +424,7 @@ int AnalyzeCommand(int argc, char** argv)
   }
   if (!vm.count("quiet"))
   {
-    std::cout << text.str() << "tables in " << dir << " (sides.csv, summary.csv"
+    std::cout << text.str() << "tables in " << dir << " (sides.csv, summary.csv, numbers.csv"
               << (series ? ", scaling.csv, vonneumann.csv" : "") << ", summary.txt)\n";
   }
   if (!skipped.empty())

@@ -14,7 +14,10 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cctype>
+#include <cmath>
 #include <cstdlib>
+#include <map>
 #include <fstream>
 #include <iostream>
 #include <set>
@@ -504,4 +507,179 @@ TEST(FoamApp, SimulateForcedCollapseWithoutGasExchange)
   EXPECT_EQ(Lines(bad.err), 1) << bad.err;
   EXPECT_FALSE(Exists(dir + "-bad"));
   EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
+// ---- foam analyze: data-driven regression on Data/Analysis ------------------------------------
+
+namespace
+{
+struct AnalysisCase
+{
+  std::string name, input, options;
+};
+
+void PrintTo(const AnalysisCase& c, std::ostream* os)
+{
+  *os << c.name;
+}
+
+std::vector<AnalysisCase> AnalysisCases()
+{
+  std::vector<AnalysisCase> cases;
+  std::istringstream in(Slurp(std::string(FOAMVTK_DATA_DIR) + "/Analysis/cases.tsv"));
+  for (std::string line; std::getline(in, line);)
+  {
+    if (line.empty() || line[0] == '#')
+    {
+      continue;
+    }
+    std::istringstream fields(line);
+    AnalysisCase c;
+    std::getline(fields, c.name, '\t');
+    std::getline(fields, c.input, '\t');
+    std::getline(fields, c.options);
+    cases.push_back(c);
+  }
+  return cases;
+}
+
+std::map<std::string, std::vector<std::string>> ReadCSV(const std::string& text)
+{
+  std::map<std::string, std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line); // header
+  while (std::getline(in, line))
+  {
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');)
+    {
+      cells.push_back(f);
+    }
+    if (!cells.empty())
+    {
+      rows[cells[0]] = std::vector<std::string>(cells.begin() + 1, cells.end());
+    }
+  }
+  return rows;
+}
+
+class FoamAnalysisData : public ::testing::TestWithParam<AnalysisCase>
+{
+};
+} // namespace
+
+TEST_P(FoamAnalysisData, EveryNumberAsExpected)
+{
+  const AnalysisCase& c = GetParam();
+  const std::string data = std::string(FOAMVTK_DATA_DIR) + "/Analysis/";
+  const std::string dir = Temp("analysis-" + c.name);
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const Result r = Foam("analyze -q '" + data + c.input + "' -o '" + dir + "' " + c.options);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto got = ReadCSV(Slurp(dir + "/numbers.csv"));
+  const auto expected = ReadCSV(Slurp(data + c.name + ".expected.csv"));
+  ASSERT_FALSE(expected.empty()) << "no " << data << c.name << ".expected.csv";
+  std::string problems;
+  int bad = 0;
+  for (const auto& [key, e] : expected)
+  {
+    const auto it = got.find(key);
+    if (it == got.end())
+    {
+      problems += "  " + key + ": missing\n";
+      ++bad;
+      continue;
+    }
+    const std::string& g = it->second.at(0);
+    const bool ok = (e.at(0) == "nan" && g == "nan") ||
+      (e.at(0) != "nan" && g != "nan" &&
+        std::abs(std::stod(g) - std::stod(e.at(0))) <= std::stod(e.at(1)));
+    if (!ok)
+    {
+      problems += "  " + key + ": got " + g + ", expected " + e.at(0) + " +- " + e.at(1) + "\n";
+      ++bad;
+    }
+  }
+  for (const auto& [key, g] : got)
+  {
+    if (!expected.count(key))
+    {
+      problems += "  " + key + ": not in the expectation (got " + g.at(0) + ")\n";
+      ++bad;
+    }
+  }
+  if (bad)
+  {
+    const std::string out = std::string(FOAMVTK_TEST_OUTPUT_DIR) + "/" + c.name + ".got.csv";
+    std::ofstream(out) << Slurp(dir + "/numbers.csv");
+    ADD_FAILURE() << bad << " numbers differ for " << c.name << " (what it got: " << out
+                  << "; to accept new numbers: bash scripts/regenerate-analysis-expectations.sh)\n"
+                  << problems.substr(0, 4000);
+  }
+  // The honeycomb's physics, beside the regression: p(6) = 1 and mu2 = 0.
+  if (c.name == "honeycomb")
+  {
+    EXPECT_EQ(got.at("sides.n6.p").at(0), "1");
+    EXPECT_EQ(got.at("summary.mu2.value").at(0), "0");
+  }
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Data, FoamAnalysisData, ::testing::ValuesIn(AnalysisCases()),
+  [](const ::testing::TestParamInfo<AnalysisCase>& p) {
+    std::string n = p.param.name;
+    for (char& ch : n)
+    {
+      ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+    }
+    return n;
+  });
+
+TEST(FoamApp, AnalyzeWritesTablesPlotsAndRefusesBadInput)
+{
+  const std::string data = std::string(FOAMVTK_DATA_DIR) + "/Analysis/";
+  const std::string dir = Temp("analyze");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const Result r = Foam("analyze '" + data + "series/series.pvd' -o '" + dir + "' --plots '" + dir + "/plots'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("Aboav-Weaire"), std::string::npos) << r.out;
+  for (const char* f : { "sides.csv", "summary.csv", "scaling.csv", "vonneumann.csv", "summary.txt", "numbers.csv" })
+  {
+    EXPECT_TRUE(Exists(dir + "/" + f)) << f;
+  }
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0)
+  {
+    for (const char* f : { "pn.png", "aboav.png", "lewis.png", "vonneumann.png", "area.png" })
+    {
+      const std::string png = Slurp(dir + "/plots/" + f);
+      EXPECT_GT(png.size(), 1000u) << f;
+      EXPECT_EQ(png.substr(1, 3), "PNG") << f;
+    }
+  }
+  else
+  {
+    EXPECT_NE(r.err.find("plots skipped"), std::string::npos) << r.err;
+  }
+  // Without gnuplot on the PATH: the tables still come, and a clear message.
+  const std::string dir2 = Temp("analyze-nognuplot");
+  const Result n = Foam("analyze '" + data + "honeycomb.vtp' -o '" + dir2 + "' --plots '" + dir2 + "/p'");
+  ASSERT_EQ(n.code, 0) << n.err;
+  const std::string cmd = "PATH=/nonexistent '" + std::string(FOAM_EXECUTABLE) + "' analyze -q '" + data +
+    "honeycomb.vtp' -o '" + dir2 + "b' --plots '" + dir2 + "b/p' 2> '" + dir2 + ".err'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(Exists(dir2 + "b/sides.csv"));
+  EXPECT_NE(Slurp(dir2 + ".err").find("gnuplot"), std::string::npos) << Slurp(dir2 + ".err");
+  // Bad input: one line, non-zero, no output folder.
+  const std::string bad = Temp("analyze-bad");
+  for (const std::string& args : std::vector<std::string>{ "/nonexistent.vtp", data + "../Reader/bad-truncated.vtp",
+         data + "cases.tsv", "--gamma -1 " + data + "honeycomb.vtp", "" })
+  {
+    const Result b = Foam("analyze " + args + " -o '" + bad + "'");
+    EXPECT_EQ(b.code, 2) << args;
+    EXPECT_EQ(Lines(b.err), 1) << args << ": " << b.err;
+    EXPECT_FALSE(Exists(bad)) << args;
+  }
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "' '" + dir2 + "' '" + dir2 + "b' '" + dir2 + ".err'").c_str()), 0);
 }
