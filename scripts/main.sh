@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job: set up and build (scripts/setup.sh), generate the default foams, and run the
-# default coarsening of a random 1000-cell free foam to completion, into output/.
+# The main job: set up and build (scripts/setup.sh), generate the default foams, run the default
+# coarsening of a random 1000-cell free foam to completion and analyse it, into output/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -12,6 +12,7 @@ build/bin/foam relax output/foam-free.vtp -o output/foam-free-relaxed.vtp
 # About a minute on one core: 1000 cells down to a double bubble in about 700 steps.
 build/bin/foam simulate --cells 1000 --seed 1 --boundary free --gas imposed --every 5 \
   -o output/coarsening --name foam
+build/bin/foam analyze output/coarsening/foam.pvd -o output/analysis --plots output/analysis/plots
 cat <<'MSG'
 
 Outputs (VTK XML PolyData, one polygon per bubble):
@@ -22,4 +23,8 @@ Outputs (VTK XML PolyData, one polygon per bubble):
                                 5th step (foam_000000.vtp ...): open the .pvd in ParaView
                                 (File > Open, Apply, then the play button) and colour by
                                 Pressure, Sides or Area.
+  output/analysis/              statistics of that run: sides.csv (p(n), m(n), Lewis), summary.csv
+                                and summary.txt (mu2, Aboav-Weaire a and alpha, sum rule, fits),
+                                scaling.csv (N, <A>, mu2, p(n), T1/T2 per frame), vonneumann.csv,
+                                and plots/ (p(n), Aboav-Weaire, Lewis, von Neumann, <A>(t)).
 MSG

@@ -6,6 +6,7 @@
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkDataObject.h>
+#include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
@@ -93,6 +94,20 @@ int vtkFoamNetworkStatistics::RequestData(
     }
     cells->GetCellData()->AddArray(n);
     cells->GetCellData()->AddArray(b);
+    if (net.hasPressures && gamma > 0.0 && kappa > 0.0)
+    {
+      // Cell by cell: -kappa sum_j (p_i - p_j) s_ij beside (2 pi/3) gamma kappa (n - 6).
+      vtkNew<vtkDoubleArray> rate, law;
+      rate->SetName("VonNeumannRate");
+      law->SetName("VonNeumannLaw");
+      for (foam::Index c = 0; c < net.Cells(); ++c)
+      {
+        rate->InsertNextValue(-kappa * net.flux[c]);
+        law->InsertNextValue(2.0 * 3.14159265358979323846 / 3.0 * gamma * kappa * (net.Sides(c) - 6));
+      }
+      cells->GetCellData()->AddArray(rate);
+      cells->GetCellData()->AddArray(law);
+    }
   }
   this->UpdateProgress(1.0);
   return 1;

@@ -13,7 +13,8 @@
  * intercept beside 6a + mu2, Weaire's sum rule, the Lewis and Desch fits, and for our own
  * relaxed frames the instantaneous von Neumann check (gamma and kappa from FoamGamma/FoamKappa
  * field data, or set here). Port 2: the input with cell data `Sides` (side numbers of the
- * network) and `BoundaryCell`.
+ * network) and `BoundaryCell`, and for those frames `VonNeumannRate` (-kappa sum_j (p_i - p_j)
+ * s_ij) beside `VonNeumannLaw` ((2 pi/3) gamma kappa (n - 6)), cell by cell.
  */
 #ifndef vtkFoamNetworkStatistics_h
 #define vtkFoamNetworkStatistics_h

@@ -281,6 +281,22 @@ TEST(FoamAnalysis, SeriesFromTheSourceAndFromAPvd)
   vtkTable* vn = vtkTable::SafeDownCast(series->GetOutputDataObject(1));
   const auto sum = Summary(vtkTable::SafeDownCast(series->GetOutputDataObject(2)));
   ASSERT_EQ(scaling->GetNumberOfRows(), 16);
+  // One frame, cell by cell: the rate from pressures and arc lengths is the law.
+  source->UpdateTimeStep(7.0);
+  vtkNew<vtkPolyData> frame;
+  frame->DeepCopy(source->GetOutput(0));
+  vtkNew<vtkFoamNetworkStatistics> one;
+  one->SetInputData(frame);
+  one->Update();
+  vtkPolyData* cells = vtkPolyData::SafeDownCast(one->GetOutputDataObject(2));
+  vtkDataArray* rate = cells->GetCellData()->GetArray("VonNeumannRate");
+  vtkDataArray* lawOf = cells->GetCellData()->GetArray("VonNeumannLaw");
+  ASSERT_TRUE(rate && lawOf);
+  for (vtkIdType c = 0; c < rate->GetNumberOfTuples(); ++c)
+  {
+    EXPECT_NEAR(rate->GetTuple1(c), lawOf->GetTuple1(c), 1e-7) << c;
+  }
+  EXPECT_LT(Summary(vtkTable::SafeDownCast(one->GetOutputDataObject(1))).at("vonneumann_instant_max_deviation"), 1e-5);
   EXPECT_EQ(scaling->GetValueByName(0, "cells").ToDouble(), 120);
   EXPECT_LT(scaling->GetValueByName(15, "cells").ToDouble(), 120);
   EXPECT_GT(vn->GetNumberOfRows(), 3);
