@@ -1,7 +1,13 @@
 // Generates a small foam through the installed FoamVTK libraries and reads it back.
+#include <FoamCellNetworkVTK.h>
 #include <FoamGenerators.h>
+#include <FoamPolyData.h>
+#include <FoamStatistics.h>
+#include <vtkFoamSource.h>
 #include <FoamNetworkFile.h>
 #include <FoamValidate.h>
+
+#include <vtkPolyData.h>
 
 #include <iostream>
 
@@ -22,7 +28,24 @@ int main(int argc, char** argv)
     std::cerr << "consumer: " << err << "\n";
     return 1;
   }
+  foam::CellNetwork net;
+  if (!foam::NetworkFromPolyData(foam::MeshToPolyData(back), net, &err))
+  {
+    std::cerr << "consumer: " << err << "\n";
+    return 1;
+  }
+  const foam::NetworkStatistics s = foam::ComputeStatistics(net);
+  vtkFoamSource* source = vtkFoamSource::New();
+  source->SetNumberOfCells(20);
+  source->SetNumberOfSteps(2);
+  source->UpdateTimeStep(2.0);
+  const vtkIdType frameCells = source->GetOutput(0)->GetNumberOfCells();
+  source->Delete();
   std::cout << "consumer: " << back.NumberOfCells() << " cells, " << foam::Validate(back).Summary()
-            << "\n";
+            << ", mu2 " << s.mu2 << ", a coarsening frame of " << frameCells << " cells\n";
+  if (frameCells <= 0)
+  {
+    return 1;
+  }
   return 0;
 }
