@@ -438,10 +438,14 @@ TEST(FoamApp, SimulateResumedOrInterruptedRunsMatchAStraightRun)
   {
     SCOPED_TRACE("killed part way, resumed");
     const std::string cmd = std::string("'") + FOAM_EXECUTABLE + "' simulate" + common +
-      "--steps 40 -o '" + killed + "' & pid=$!; sleep 1.2; kill -TERM $pid; wait $pid; exit 0";
+      "--steps 40 -o '" + killed + "' & pid=$!; for i in $(seq 1 600); do n=$(grep -c '<DataSet' '" +
+      killed + "/foam.pvd' 2>/dev/null); [ \"${n:-0}\" -ge 3 ] && break; sleep 0.05; done; "
+      "kill -TERM $pid; wait $pid; exit 0"; // killed once three frames are on disk, whatever the load
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     const auto frames = CheckSeries(killed); // complete frames only, and the index lists them
     std::cout << "killed after " << frames.size() << " frames\n";
+    EXPECT_GE(frames.size(), 3u);
+    EXPECT_LT(frames.size(), 41u) << "the run ended before it was killed";
     ASSERT_EQ(Foam("simulate" + common + "--steps 40 --resume -o '" + killed + "'").code, 0);
     CheckSeries(killed);
     EXPECT_TRUE(foam::SameNetwork(FrameMesh(killed + "/foam_000040.vtp"), end, &why)) << why;
