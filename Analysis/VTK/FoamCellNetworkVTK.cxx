@@ -56,7 +56,9 @@ bool NetworkFromPolyData(vtkPolyData* input, CellNetwork& out, std::string* erro
   vtkNew<vtkCleanPolyData> clean;
   clean->SetInputData(input);
   clean->PointMergingOn();
-  clean->SetTolerance(0.0);
+  // Programs that write each polygon with its own points (vtkVoronoi2D does) place a shared
+  // corner twice with rounding differences: merge points closer than 1e-10 of the diagonal.
+  clean->SetTolerance(1e-10);
   clean->ConvertLinesToPointsOff();
   clean->ConvertPolysToLinesOff();
   clean->ConvertStripsToPolysOff();

@@ -4,7 +4,8 @@
  *
  * Our own files (the Foam* field arrays) give their exact network (FoamPolyData.h), with pressures,
  * and a periodic foam has no boundary cells. Any other polygon network (vtkVoronoi2D, a segmented
- * photograph) is read from its shared edges: exactly coincident points are merged, each edge must
+ * photograph) is read from its shared edges: points closer than 1e-10 of the bounding box's
+ * diagonal are merged (vtkVoronoi2D writes every tile with its own points), each edge must
  * be shared by at most two polygons, an unshared edge is on the outside. Where point data
  * `Junction` exists, the edges between two junctions are one side; otherwise a side is a run of
  * consecutive edges shared with the same neighbour (so a sampled curved film still counts once).

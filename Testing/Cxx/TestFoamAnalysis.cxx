@@ -23,12 +23,14 @@
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
 #include <vtkTable.h>
+#include <vtkVoronoi2D.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <random>
 #include <unistd.h>
 
 using namespace foam;
@@ -339,4 +341,31 @@ TEST(FoamAnalysis, SeriesFromTheSourceAndFromAPvd)
   EXPECT_EQ(Summary(vtkTable::SafeDownCast(again->GetOutputDataObject(2))).at("vonneumann_slope"),
     sum.at("vonneumann_slope"));
   EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
+TEST(FoamAnalysis, ReadsTheOutputOfVtkVoronoi2D)
+{
+  // vtkVoronoi2D writes every tile with its own points; the reader merges the shared corners.
+  vtkNew<vtkPoints> sites;
+  std::mt19937_64 random(3);
+  std::uniform_real_distribution<double> u(0.0, 60.0);
+  for (int i = 0; i < 3600; ++i)
+  {
+    sites->InsertNextPoint(u(random), u(random), 0.0);
+  }
+  vtkNew<vtkPolyData> input;
+  input->SetPoints(sites);
+  vtkNew<vtkVoronoi2D> voronoi;
+  voronoi->SetInputData(input);
+  voronoi->Update();
+  ASSERT_EQ(voronoi->GetOutput()->GetNumberOfPolys(), 3600);
+  CellNetwork net;
+  std::string err;
+  ASSERT_TRUE(NetworkFromPolyData(voronoi->GetOutput(), net, &err)) << err;
+  const NetworkStatistics s = ComputeStatistics(net);
+  EXPECT_GT(s.excluded, 100);  // the tiles on the hull
+  EXPECT_LT(s.excluded, 400);
+  EXPECT_NEAR(s.meanSides, 6.0, 0.1); // inside cells of a planar tessellation
+  EXPECT_NEAR(s.mu2, 1.781, 0.2);
+  EXPECT_NEAR(s.Find(6)->p, 0.2945, 5 * s.Find(6)->pError);
 }
