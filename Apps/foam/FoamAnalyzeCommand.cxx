@@ -408,9 +408,12 @@ int AnalyzeCommand(int argc, char** argv)
   {
     text << "frames " << get("frames").first << "; d<A>/dt = "
          << Number(get("mean_area_rate").first, get("mean_area_rate").second) << "\n"
-         << "von Neumann (between frames, " << n.at("vonneumann_slope").second << " error): slope "
-         << Number(get("vonneumann_slope").first, get("vonneumann_slope").second) << " against "
-         << Number(get("vonneumann_expected_slope").first, 0) << " expected\n";
+         << "von Neumann between frames, dA/dt against n - 6: slope "
+         << Number(get("vonneumann_slope").first, get("vonneumann_slope").second)
+         << " (cells whose side number did not change), "
+         << Number(get("vonneumann_slope_same_neighbours").first, get("vonneumann_slope_same_neighbours").second)
+         << " (whose neighbours did not change either); expected "
+         << Number(get("vonneumann_expected_slope").first, 0) << "\n";
   }
   std::string skipped;
   if (vm.count("plots"))
