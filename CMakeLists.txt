@@ -23,7 +23,7 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore CommonDataModel CommonExecutionModel FiltersCore IOXML)
+  CommonCore CommonDataModel CommonExecutionModel FiltersCore IOXML IOXMLParser)
 if(FOAMVTK_BUILD_APPS)
   find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
 endif()
@@ -35,6 +35,7 @@ target_compile_options(foamvtk_warnings INTERFACE
 
 add_subdirectory(Foam)
 add_subdirectory(Analysis)
+add_subdirectory(Render)
 if(FOAMVTK_BUILD_APPS)
   add_subdirectory(Apps)
 endif()

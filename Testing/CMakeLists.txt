@@ -30,6 +30,11 @@ target_link_libraries(FoamAnalysisTests PRIVATE FoamVTK::Analysis FoamVTK::VTK F
 vtk_module_autoinit(TARGETS FoamAnalysisTests MODULES VTK::IOXML VTK::CommonDataModel)
 gtest_discover_tests(FoamAnalysisTests DISCOVERY_TIMEOUT 60)
 
+add_executable(FoamRenderTests Cxx/TestFoamRender.cxx)
+target_link_libraries(FoamRenderTests PRIVATE FoamVTK::Render FoamVTK::Core PkgConfig::FOAMVTK_CAIRO
+  VTK::IOXMLParser GTest::gtest_main foamvtk_warnings)
+gtest_discover_tests(FoamRenderTests DISCOVERY_TIMEOUT 60)
+
 if(FOAMVTK_BUILD_APPS)
   add_executable(FoamAppTests Cxx/TestFoamApp.cxx)
   target_link_libraries(FoamAppTests PRIVATE FoamVTK::VTK FoamVTK::Core GTest::gtest_main

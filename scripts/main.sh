@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: set up and build (scripts/setup.sh), generate the default foams, run the default
-# coarsening of a random 1000-cell free foam to completion and analyse it, into output/.
+# coarsening of a random 1000-cell free foam to completion, analyse it and draw it, into output/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -13,6 +13,8 @@ build/bin/foam relax output/foam-free.vtp -o output/foam-free-relaxed.vtp
 build/bin/foam simulate --cells 1000 --seed 1 --boundary free --gas imposed --every 5 \
   -o output/coarsening --name foam
 build/bin/foam analyze output/coarsening/foam.pvd -o output/analysis --plots output/analysis/plots
+build/bin/foam render -q output/coarsening/foam.pvd -o output/pictures --format png
+build/bin/foam render output/foam-free-relaxed.vtp -o output/pictures
 cat <<'MSG'
 
 Outputs (VTK XML PolyData, one polygon per bubble):
@@ -27,4 +29,7 @@ Outputs (VTK XML PolyData, one polygon per bubble):
                                 and summary.txt (mu2, Aboav-Weaire a and alpha, sum rule, fits),
                                 scaling.csv (N, <A>, mu2, p(n), T1/T2 per frame), vonneumann.csv,
                                 and plots/ (p(n), Aboav-Weaire, Lewis, von Neumann, <A>(t)).
+  output/pictures/              foam_000000.png ... one picture per frame of the run (coloured
+                                by pressure; ffmpeg -i output/pictures/foam_%06d.png foam.mp4
+                                makes a video), and foam-free-relaxed.png / .svg.
 MSG

@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ libvtk9-dev libcgal-dev libeigen3-dev
-  libboost-program-options-dev libgtest-dev googletest libsuitesparse-dev gnuplot-nox)
+  libboost-program-options-dev libgtest-dev googletest libsuitesparse-dev gnuplot-nox
+  libcairo2-dev pkg-config)
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

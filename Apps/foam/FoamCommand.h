@@ -48,6 +48,7 @@ bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,
 int RelaxCommand(int argc, char** argv);
 int SimulateCommand(int argc, char** argv);
 int AnalyzeCommand(int argc, char** argv);
+int RenderCommand(int argc, char** argv);
 
 } // namespace app
 } // namespace foam

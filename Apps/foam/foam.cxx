@@ -1,4 +1,4 @@
-// foam: generate, relax, simulate and analyse two-dimensional dry foams.
+// foam: generate, relax, simulate, analyse and render two-dimensional dry foams.
 #include "FoamCommand.h"
 #include "FoamNetworkFile.h"
 
@@ -70,7 +70,8 @@ void Usage(std::ostream& out)
          "  simulate   coarsen a foam in time (gas exchange, T1, T2, equilibrium) and write a\n"
          "             .vtp time series with a .pvd index for ParaView\n"
          "  analyze    statistics of a frame or a series: p(n), mu2, Aboav-Weaire, Lewis, von\n"
-         "             Neumann, the scaling state; CSV tables, a summary and plots\n\n"
+         "             Neumann, the scaling state; CSV tables, a summary and plots\n"
+         "  render     pictures of a frame or a series (PNG and SVG; periodic foams as tiles)\n\n"
          "Run 'foam COMMAND --help' for the options of a command.\n";
 }
 }
@@ -106,6 +107,10 @@ int main(int argc, char** argv)
     if (cmd == "analyze" || cmd == "analyse")
     {
       return foam::app::AnalyzeCommand(argc - 1, argv + 1);
+    }
+    if (cmd == "render")
+    {
+      return foam::app::RenderCommand(argc - 1, argv + 1);
     }
   }
   catch (const foam::app::UsageError& e)

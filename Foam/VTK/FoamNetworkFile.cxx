@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <string>
 #include <sys/stat.h>
@@ -237,6 +238,24 @@ vtkSmartPointer<vtkPolyData> ReadPolyDataFile(const std::string& path, std::stri
   auto out = vtkSmartPointer<vtkPolyData>::New();
   out->ShallowCopy(reader->GetOutput());
   return out;
+}
+
+bool WriteFileAtomically(const std::string& path,
+  const std::function<bool(const std::string& temporary)>& write, std::string* error)
+{
+  const std::string tmp = TemporaryName(path);
+  SetPending(tmp);
+  bool ok = write(tmp);
+  if (ok)
+  {
+    ok = std::rename(tmp.c_str(), path.c_str()) == 0;
+  }
+  if (!ok)
+  {
+    std::remove(tmp.c_str());
+  }
+  ClearPending();
+  return ok ? true : Fail(error, Cat("cannot write ", path));
 }
 
 bool WriteTextFile(const std::string& path, const std::string& text, std::string* error)

@@ -14,6 +14,7 @@
 
 #include <vtkSmartPointer.h>
 
+#include <functional>
 #include <string>
 
 class vtkPolyData;
@@ -31,6 +32,13 @@ void RemoveTemporaryFilesOnInterrupt();
 /** Writes any poly data atomically (binary, appended, zlib-compressed). */
 bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* error);
 
+/**
+ * Runs write(temporary) for a temporary name in the same folder and renames the file to path when
+ * it returns true (removes it otherwise, and on SIGINT/SIGTERM/SIGHUP with
+ * RemoveTemporaryFilesOnInterrupt). For files other libraries write (a PNG from Cairo).
+ */
+bool WriteFileAtomically(const std::string& path,
+  const std::function<bool(const std::string& temporary)>& write, std::string* error);
 /** Writes a text file atomically (temporary name in the same folder, then rename). */
 bool WriteTextFile(const std::string& path, const std::string& text, std::string* error);
 /** Reads a .vtp file; nullptr with a one-line reason on failure. */

@@ -687,3 +687,42 @@ TEST(FoamApp, AnalyzeWritesTablesPlotsAndRefusesBadInput)
   }
   EXPECT_EQ(std::system(("rm -rf '" + dir + "' '" + dir2 + "' '" + dir2 + "b' '" + dir2 + ".err'").c_str()), 0);
 }
+
+// ---- foam render ------------------------------------------------------------------------------
+
+TEST(FoamApp, RenderAFrameAndASeries)
+{
+  const std::string data = std::string(FOAMVTK_DATA_DIR) + "/Analysis/";
+  const std::string dir = Temp("render");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  Result r = Foam("render '" + data + "relaxed.vtp' -o '" + dir + "' --color-by Sides --width 300");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(Slurp(dir + "/relaxed.png").substr(1, 3), "PNG");
+  EXPECT_NE(Slurp(dir + "/relaxed.svg").find("<svg"), std::string::npos);
+  // A series: consecutive frame numbers (as video tools want) and the index of steps and times.
+  r = Foam("render -q '" + data + "series/series.pvd' -o '" + dir + "' --name movie --format png");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (int k = 0; k < 7; ++k)
+  {
+    char name[64];
+    std::snprintf(name, sizeof name, "/movie_%06d.png", k);
+    EXPECT_TRUE(Exists(dir + name)) << name;
+  }
+  EXPECT_FALSE(Exists(dir + "/movie_000007.png"));
+  EXPECT_FALSE(Exists(dir + "/movie_000000.svg"));
+  const std::string index = Slurp(dir + "/movie_frames.csv");
+  EXPECT_NE(index.find("6,12,12,movie_000006.png,"), std::string::npos) << index;
+  // Bad input: one line, exit 2, no output.
+  const std::string bad = Temp("render-bad");
+  for (const std::string& args : std::vector<std::string>{ "/nonexistent.vtp",
+         data + "relaxed.vtp --color-by Temperature", data + "relaxed.vtp --width 3",
+         data + "relaxed.vtp --background red", data + "relaxed.vtp --range 2,1",
+         data + "relaxed.vtp --format gif", data + "../Reader/bad-truncated.vtp", data + "cases.tsv" })
+  {
+    const Result b = Foam("render " + args + " -o '" + bad + "'");
+    EXPECT_EQ(b.code, 2) << args;
+    EXPECT_EQ(Lines(b.err), 1) << args << ": " << b.err;
+    EXPECT_FALSE(Exists(bad)) << args;
+  }
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
