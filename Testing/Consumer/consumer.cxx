@@ -1,6 +1,7 @@
 // Generates a small foam through the installed FoamVTK libraries and reads it back.
 #include <FoamCellNetworkVTK.h>
 #include <FoamGenerators.h>
+#include <FoamRender.h>
 #include <FoamPolyData.h>
 #include <FoamStatistics.h>
 #include <vtkFoamSource.h>
@@ -43,8 +44,9 @@ int main(int argc, char** argv)
   source->Delete();
   std::cout << "consumer: " << back.NumberOfCells() << " cells, " << foam::Validate(back).Summary()
             << ", mu2 " << s.mu2 << ", a coarsening frame of " << frameCells << " cells\n";
-  if (frameCells <= 0)
+  if (frameCells <= 0 || !foam::RenderSVG(back, foam::RenderOptions(), std::string(argv[1]) + ".svg", &err))
   {
+    std::cerr << "consumer: " << err << "\n";
     return 1;
   }
   return 0;
