@@ -420,7 +420,11 @@ bool RandomFreeVoronoi(const GeneratorOptions& o, Mesh& out, std::string* error)
       }
       chosen.push_back(sites[i] - Vec2{ S / 2, S / 2 });
     }
-    if (FreeVoronoiCluster(chosen, n, o.ghostPressure, out, &why))
+    // Boundary arcs at most 120 degrees: the area-keeping arcs of the cut can be nearly full
+    // circles, which start the relaxation far from equilibrium (boundary films are gentle arcs
+    // there) and let cells fold over their neighbours on the way (measured: 3 of 20 raw
+    // clusters of 80 and of 300 cells did not relax; none with the cap).
+    if (FreeVoronoiCluster(chosen, n, o.ghostPressure, out, &why, Pi / 3.0))
     {
       return true;
     }

@@ -283,7 +283,34 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
   }
   std::vector<int> flipsOf(m.NumberOfFilms(), 0);
   std::vector<int> shrinks(m.NumberOfFilms(), 0);
-  int flips = 0, refused = 0, flipBacks = 0;
+  int flips = 0, refused = 0, flipBacks = 0, repairs = 0;
+  // A T1 of film e that leaves its four cells simple loops (undone and retried at half and
+  // double length otherwise).
+  auto tryFlip = [&](Index e) {
+    const Index around[4] = { m.Face(2 * e), m.Face(2 * e + 1),
+      m.Face(m.NextAround(m.NextAround(2 * e))), m.Face(m.NextAround(m.NextAround(2 * e + 1))) };
+    for (double scale : { 1.0, 0.5, 2.0 })
+    {
+      const Mesh before = m;
+      if (T1Flip(m, e, scale * o.t1Length * o.t1Distance) != T1Refusal::Done)
+      {
+        return false;
+      }
+      bool simpleCells = true;
+      for (Index f : around)
+      {
+        simpleCells = simpleCells && (m.IsGhost(f) || std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi);
+      }
+      if (simpleCells)
+      {
+        lastLength[e] = scale * o.t1Length * o.t1Distance;
+        shrinks[e] = 0;
+        return true;
+      }
+      m = before; // that flip would tangle the cells: undo it
+    }
+    return false;
+  };
   int it = 0;
   for (; it < maxIterations && !r.converged; ++it)
   {
@@ -421,31 +448,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
           continue;
         }
         bornAt[e] = it;
-        // The cells around the film; the flip must leave each of them a simple loop.
-        const Index around[4] = { m.Face(2 * e), m.Face(2 * e + 1),
-          m.Face(m.NextAround(m.NextAround(2 * e))), m.Face(m.NextAround(m.NextAround(2 * e + 1))) };
-        bool done = false;
-        for (double scale : { 1.0, 0.5, 2.0 })
-        {
-          const Mesh before = m;
-          if (T1Flip(m, e, scale * o.t1Length * o.t1Distance) != T1Refusal::Done)
-          {
-            break;
-          }
-          bool simpleCells = true;
-          for (Index f : around)
-          {
-            simpleCells = simpleCells && (m.IsGhost(f) || std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi);
-          }
-          if (simpleCells)
-          {
-            done = true;
-            lastLength[e] = scale * o.t1Length * o.t1Distance;
-            shrinks[e] = 0;
-            break;
-          }
-          m = before; // that flip would tangle the cells: undo it
-        }
+        const bool done = tryFlip(e);
         if (done)
         {
           ++flips;
@@ -474,6 +477,70 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       r.failure = Cat("time limit reached; ", LargestErrors(m, o));
       ++it;
       break;
+    }
+    if (!accepted && o.t1Distance > 0.0 && repairs < 20)
+    {
+      // Stuck (films crossing, a cell folded over its neighbours): repair the junction with the
+      // largest angle error by flipping its shortest film that may flip, or else by
+      // straightening its films, and go on.
+      Index worstJunction = None;
+      double worstAngle = -1.0;
+      for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+      {
+        double a[3];
+        JunctionAngles(m, v, a);
+        for (double x : a)
+        {
+          const double d = std::isfinite(x) ? std::abs(x - TwoPiOverThree) : 1e300;
+          if (d > worstAngle)
+          {
+            worstAngle = d;
+            worstJunction = v;
+          }
+        }
+      }
+      std::vector<std::pair<double, Index>> films;
+      Index h = m.junctions[worstJunction].halfEdge;
+      for (int k = 0; k < 3; ++k)
+      {
+        const Vec2 c = m.Chord(h);
+        films.emplace_back(std::hypot(c.x, c.y), Mesh::FilmOf(h));
+        h = m.NextAround(h);
+      }
+      std::sort(films.begin(), films.end());
+      bool repaired = false;
+      for (const auto& [length, e] : films)
+      {
+        (void)length;
+        if (flipsOf[e] < 2 && tryFlip(e))
+        {
+          ++flips;
+          flipBacks += flipsOf[e]++ > 0;
+          bornAt[e] = it;
+          repaired = true;
+          break;
+        }
+      }
+      if (!repaired)
+      {
+        for (const auto& [length, e] : films)
+        {
+          (void)length;
+          repaired = repaired || m.bulges[e] != 0.0;
+          m.bulges[e] = 0.0;
+        }
+      }
+      if (repaired)
+      {
+        ++repairs;
+        res = sys.Residual();
+        lambda = 1e-6;
+        r = Measure(m, o);
+        r.t1Flips = flips;
+        r.t1Refused = refused;
+        r.t1FlipBacks = flipBacks;
+        continue;
+      }
     }
     if (!accepted)
     {

@@ -263,7 +263,7 @@ bool BuildFromCycles(Boundary boundary, double lx, double ly, const std::vector<
 }
 
 bool FreeVoronoiCluster(const std::vector<Vec2>& sites, std::size_t numInside,
-  double ghostPressure, Mesh& out, std::string* error)
+  double ghostPressure, Mesh& out, std::string* error, double maxBulge)
 {
   if (numInside < 2)
   {
@@ -371,7 +371,7 @@ bool FreeVoronoiCluster(const std::vector<Vec2>& sites, std::size_t numInside,
         const double area = PolygonArea(stretch);
         if (std::abs(area) > 1e-14 * L * L)
         {
-          bulge = BulgeForSegmentArea(area, L);
+          bulge = std::clamp(BulgeForSegmentArea(area, L), -maxBulge, maxBulge);
         }
       }
       cyc.push_back({ a, {}, ghostKey--, bulge });

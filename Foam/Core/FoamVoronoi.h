@@ -22,11 +22,12 @@ namespace foam
  * A free cluster: the Voronoi cells of sites[0, numInside); the other sites must surround them
  * (they only shape the boundary cells). Films between an inside and an outside cell border the
  * ghost; the two-valent junctions this cut leaves are merged, each merged run of films becoming
- * one circular arc between its two junctions that keeps the cell's Voronoi area. Cell i of the
- * result is the cell of site i, with id i. Target areas are the areas; pressures the ghost's.
+ * one circular arc between its two junctions that keeps the cell's Voronoi area, up to a bulge of
+ * maxBulge (beyond it the arc is capped and the cell keeps less). Cell i of the result is the
+ * cell of site i, with id i. Target areas are the areas; pressures the ghost's.
  */
 bool FreeVoronoiCluster(const std::vector<Vec2>& sites, std::size_t numInside,
-  double ghostPressure, Mesh& out, std::string* error);
+  double ghostPressure, Mesh& out, std::string* error, double maxBulge = 3.14159265358979323846);
 
 /**
  * A periodic Voronoi network of the sites in the square [0,L)^2, by CGAL's periodic 2D Delaunay

@@ -361,3 +361,29 @@ TEST(FoamNewton, ImpossibleArcsAndCrossingFilmsEndCleanly)
     }
   }
 }
+
+TEST(FoamNewton, RawFreeClustersOfManySeedsRelax)
+{
+  // Before the generator capped its boundary arcs at 120 degrees, 3 of these 20 did not relax
+  // (a boundary cell folded over its neighbours).
+  int failed = 0;
+  std::string which;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed)
+  {
+    GeneratorOptions g;
+    g.cells = 80;
+    g.seed = seed;
+    Mesh m;
+    std::string err;
+    ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+    EquilibriumOptions o;
+    o.t1Distance = 0.05;
+    const EquilibriumReport r = RelaxNewton(m, o, 200);
+    if (!r.converged || !Validate(m).Ok())
+    {
+      ++failed;
+      which += " " + std::to_string(seed) + ": " + r.failure;
+    }
+  }
+  EXPECT_EQ(failed, 0) << which;
+}
