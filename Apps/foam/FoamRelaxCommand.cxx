@@ -36,7 +36,9 @@ void AddSolverOptions(po::options_description& opts)
      "Newton iterations, or Gauss-Seidel sweeps x 100")
     ("t1-distance", po::value<double>()->default_value(0.05)->value_name("D"),
      "films shorter than D flip during relaxation (0: none; Newton only)")
-    ("max-seconds", po::value<double>()->default_value(0.0)->value_name("S"), "time limit (0: none)");
+    ("max-seconds", po::value<double>()->default_value(0.0)->value_name("S"), "time limit (0: none)")
+    ("jacobian", po::value<std::string>()->default_value("closed-form")->value_name("J"),
+     "Newton's Jacobian: closed-form | differences (central differences, for comparison)");
 }
 
 bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool& newton)
@@ -52,6 +54,12 @@ bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool&
   o.angleTolerance = vm["angle-tolerance"].as<double>();
   o.t1Distance = vm["t1-distance"].as<double>();
   o.maxSeconds = vm["max-seconds"].as<double>();
+  const std::string jacobian = vm["jacobian"].as<std::string>();
+  if (jacobian != "closed-form" && jacobian != "differences")
+  {
+    throw UsageError{ "unknown --jacobian '" + jacobian + "' (closed-form or differences)" };
+  }
+  o.analyticJacobian = jacobian == "closed-form";
   const int iterations = vm["max-iterations"].as<int>();
   auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
   if (!positive(o.gamma))

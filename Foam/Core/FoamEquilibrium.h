@@ -45,6 +45,7 @@ struct EquilibriumOptions
   double t1Distance = 0.0;       ///< Newton: films shorter than this flip between steps (0: none)
   double t1Length = 1.5;         ///< length of a new film, in units of t1Distance (> 1)
   int t1Cooldown = 5;            ///< iterations during which a new film may not flip again
+  bool analyticJacobian = true;  ///< Newton: closed-form Jacobian (false: central differences)
 };
 
 /** What a solve did and where it ended. */

@@ -32,6 +32,21 @@ double TwoXMinusSin2X(double x)
 }
 }
 
+double SegmentAreaDerivative(double theta, double chordLength)
+{
+  const double L2 = chordLength * chordLength;
+  if (std::abs(theta) < 1e-3)
+  {
+    // d/dtheta of L^2 (theta/6 + theta^3/45 + theta^5/315 + ...): error below 1e-17 here.
+    const double t2 = theta * theta;
+    return L2 * (1.0 / 6.0 + t2 / 15.0 + t2 * t2 / 63.0);
+  }
+  // S = L^2 g / 8 with g = (2 theta - sin 2 theta) / sin^2 theta;
+  // g' = 4 - 2 cos(theta) (2 theta - sin 2 theta) / sin^3 theta.
+  const double s = std::sin(theta);
+  return L2 * (4.0 - 2.0 * std::cos(theta) * TwoXMinusSin2X(theta) / (s * s * s)) / 8.0;
+}
+
 double SegmentArea(double theta, double chordLength)
 {
   if (theta == 0.0 || chordLength == 0.0)

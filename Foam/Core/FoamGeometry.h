@@ -29,6 +29,9 @@ double BulgeForSegmentArea(double area, double chordLength);
 /** Arc length of a film of bulge theta over a chord of length L (L when theta = 0). */
 double ArcLength(double theta, double chordLength);
 
+/** d SegmentArea / d theta at fixed chord (no cancellation as theta goes to zero). */
+double SegmentAreaDerivative(double theta, double chordLength);
+
 /** Point at arc-length fraction t in [0,1] on the arc from a to b with bulge theta. */
 Vec2 ArcPoint(Vec2 a, Vec2 b, double theta, double t);
 

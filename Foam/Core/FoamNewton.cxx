@@ -202,6 +202,141 @@ public:
   int AreaRow(Index f) const { return this->CellUnknown[f] - 2 * this->M.NumberOfJunctions(); }
   Index CellOf(int unknown) const { return this->AreaCell[unknown - 2 * this->M.NumberOfJunctions()]; }
 
+  /**
+   * The Jacobian in closed form (same rows and columns as the differences): areas by the
+   * shoelace and the segment areas, angles by the directions of the unit tangents (each the
+   * chord's direction turned by minus the bulge), Laplace residuals directly.
+   */
+  void AnalyticJacobian(std::vector<Eigen::Triplet<double>>& t) const
+  {
+    const Mesh& m = this->M;
+    t.clear();
+    auto junctionX = [](Index v) { return 2 * v; };
+    // Areas.
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (m.IsGhost(f))
+      {
+        continue;
+      }
+      const int row = this->AreaRow(f);
+      const double scale = 1.0 / m.cells[f].targetArea;
+      const std::vector<Index> hs = m.FaceHalfEdges(f);
+      const std::size_t n = hs.size();
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        const Index h = hs[k], before = hs[(k + n - 1) % n];
+        const Index v = m.Origin(h);
+        // Shoelace: dA/dx_k = (y_{k+1} - y_{k-1}) / 2, dA/dy_k = (x_{k-1} - x_{k+1}) / 2.
+        const Vec2 c = m.Chord(h), cb = m.Chord(before);
+        t.emplace_back(row, junctionX(v), scale * 0.5 * (c.y + cb.y));
+        t.emplace_back(row, junctionX(v) + 1, -scale * 0.5 * (c.x + cb.x));
+        // The segment of film h: S(beta, L), beta = Bulge(h).
+        const double beta = m.Bulge(h);
+        const double L = std::hypot(c.x, c.y);
+        if (L > 0.0)
+        {
+          const double dSdL = beta != 0.0 ? 2.0 * SegmentArea(beta, L) / L : 0.0;
+          const Vec2 u = (1.0 / L) * c;
+          const Index w = m.Dest(h);
+          t.emplace_back(row, junctionX(w), scale * dSdL * u.x);
+          t.emplace_back(row, junctionX(w) + 1, scale * dSdL * u.y);
+          t.emplace_back(row, junctionX(v), -scale * dSdL * u.x);
+          t.emplace_back(row, junctionX(v) + 1, -scale * dSdL * u.y);
+          const double sign = (h & 1) ? -1.0 : 1.0;
+          t.emplace_back(row, this->FirstBulge + Mesh::FilmOf(h), scale * sign * SegmentAreaDerivative(beta, L));
+        }
+      }
+    }
+    // Angles: a_k = phi_k - phi_{k+1} (+ const), phi = direction of the chord - Bulge(h).
+    for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+    {
+      Index hk[3];
+      Index h = m.junctions[v].halfEdge;
+      for (int k = 0; k < 3; ++k)
+      {
+        hk[k] = h;
+        h = m.NextAround(h);
+      }
+      for (int k = 0; k < 2; ++k)
+      {
+        const int row = this->FirstAngle + 2 * v + k;
+        for (int j = 0; j < 2; ++j)
+        {
+          const Index he = hk[k + j];
+          const double sign = j == 0 ? 1.0 : -1.0; // + d phi_k - d phi_{k+1}
+          const Vec2 c = m.Chord(he);
+          const double L2 = c.x * c.x + c.y * c.y;
+          const Vec2 g{ -c.y / L2, c.x / L2 }; // d(direction)/d(chord)
+          const Index w = m.Dest(he);
+          t.emplace_back(row, junctionX(w), sign * g.x);
+          t.emplace_back(row, junctionX(w) + 1, sign * g.y);
+          t.emplace_back(row, junctionX(v), -sign * g.x);
+          t.emplace_back(row, junctionX(v) + 1, -sign * g.y);
+          const double bulgeSign = (he & 1) ? -1.0 : 1.0;
+          t.emplace_back(row, this->FirstBulge + Mesh::FilmOf(he), -sign * bulgeSign);
+        }
+      }
+    }
+    // Laplace: sin(theta_e) - L (P_left - P_right) / 4, P = p / gamma.
+    for (Index e = 0; e < m.NumberOfFilms(); ++e)
+    {
+      const int row = this->FirstLaplace + e;
+      const Index h = 2 * e;
+      const Vec2 c = m.Chord(h);
+      const double L = std::hypot(c.x, c.y);
+      const Index left = m.Face(h), right = m.Face(h + 1);
+      const double dP = (m.cells[left].pressure - m.cells[right].pressure) / this->Gamma;
+      t.emplace_back(row, this->FirstBulge + e, std::cos(m.bulges[e]));
+      if (!m.IsGhost(left))
+      {
+        t.emplace_back(row, this->CellUnknown[left], -L / 4.0);
+      }
+      if (!m.IsGhost(right))
+      {
+        t.emplace_back(row, this->CellUnknown[right], L / 4.0);
+      }
+      if (L > 0.0)
+      {
+        const Vec2 u = (1.0 / L) * c;
+        const Index a = m.Origin(h), b = m.Dest(h);
+        t.emplace_back(row, junctionX(b), -dP / 4.0 * u.x);
+        t.emplace_back(row, junctionX(b) + 1, -dP / 4.0 * u.y);
+        t.emplace_back(row, junctionX(a), dP / 4.0 * u.x);
+        t.emplace_back(row, junctionX(a) + 1, dP / 4.0 * u.y);
+      }
+    }
+  }
+
+  /** The Jacobian by central differences, each unknown touching only its own rows. */
+  void DifferenceJacobian(std::vector<Eigen::Triplet<double>>& triplets)
+  {
+    triplets.clear();
+    std::vector<int> rows;
+    for (int i = 0; i < this->Size; ++i)
+    {
+      this->Rows(i, rows);
+      const double x = this->Get(i);
+      const double s = this->Step(i);
+      std::vector<double> plus(rows.size());
+      this->Set(i, x + s);
+      for (std::size_t k = 0; k < rows.size(); ++k)
+      {
+        plus[k] = this->Row(rows[k]);
+      }
+      this->Set(i, x - s);
+      for (std::size_t k = 0; k < rows.size(); ++k)
+      {
+        const double d = (plus[k] - this->Row(rows[k])) / (2.0 * s);
+        if (d != 0.0)
+        {
+          triplets.emplace_back(rows[k], i, d);
+        }
+      }
+      this->Set(i, x);
+    }
+  }
+
   /** Where equation r lives, for failure reports. */
   std::string Place(int r) const
   {
@@ -232,6 +367,19 @@ public:
   int Size = 0;
 };
 } // namespace
+
+void NewtonJacobians(Mesh& m, double gamma, Eigen::SparseMatrix<double>& analytic,
+  Eigen::SparseMatrix<double>& differences)
+{
+  GlobalSystem sys(m, gamma);
+  std::vector<Eigen::Triplet<double>> t;
+  sys.AnalyticJacobian(t);
+  analytic.resize(sys.Unknowns(), sys.Unknowns());
+  analytic.setFromTriplets(t.begin(), t.end());
+  sys.DifferenceJacobian(t);
+  differences.resize(sys.Unknowns(), sys.Unknowns());
+  differences.setFromTriplets(t.begin(), t.end());
+}
 
 EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxIterations)
 {
@@ -311,32 +459,24 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
     }
     return false;
   };
+#ifdef FOAMVTK_HAVE_CHOLMOD
+  // SuiteSparse's supernodal Cholesky: far faster than the simplicial one at 10^4 cells.
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ldlt;
+#else
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+#endif
+  Eigen::Index analysed = -1; // nonzeros of the analysed pattern
+  bool patternChanged = true;
   int it = 0;
   for (; it < maxIterations && !r.converged; ++it)
   {
-    // Jacobian by central differences, each unknown touching only its own rows.
-    triplets.clear();
-    for (int i = 0; i < n; ++i)
+    if (o.analyticJacobian)
     {
-      sys.Rows(i, rows);
-      const double x = sys.Get(i);
-      const double s = sys.Step(i);
-      std::vector<double> plus(rows.size());
-      sys.Set(i, x + s);
-      for (std::size_t k = 0; k < rows.size(); ++k)
-      {
-        plus[k] = sys.Row(rows[k]);
-      }
-      sys.Set(i, x - s);
-      for (std::size_t k = 0; k < rows.size(); ++k)
-      {
-        const double d = (plus[k] - sys.Row(rows[k])) / (2.0 * s);
-        if (d != 0.0)
-        {
-          triplets.emplace_back(rows[k], i, d);
-        }
-      }
-      sys.Set(i, x);
+      sys.AnalyticJacobian(triplets);
+    }
+    else
+    {
+      sys.DifferenceJacobian(triplets);
     }
     Eigen::SparseMatrix<double> J(n, n);
     J.setFromTriplets(triplets.begin(), triplets.end());
@@ -362,13 +502,14 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
     {
       diagonalOf[i] = &A.coeffRef(i, i);
     }
-#ifdef FOAMVTK_HAVE_CHOLMOD
-    // SuiteSparse's supernodal Cholesky: far faster than the simplicial one at 10^4 cells.
-    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ldlt;
-#else
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
-#endif
-    ldlt.analyzePattern(A);
+    // The closed-form Jacobian keeps its structural zeros, so its pattern changes only with
+    // the topology; differences drop exact zeros, so their pattern is analysed every time.
+    if (analysed != A.nonZeros() || patternChanged || !o.analyticJacobian)
+    {
+      ldlt.analyzePattern(A); // topology changed (a flip, a repair) or the first iteration
+      analysed = A.nonZeros();
+      patternChanged = false;
+    }
     for (int tries = 0; tries < 12 && !accepted; ++tries)
     {
       for (int i = 0; i < n; ++i)
@@ -462,6 +603,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       }
       if (flipped)
       {
+        patternChanged = true;
         res = sys.Residual();
         lambda = std::max(lambda, 1e-6);
         accepted = true;
@@ -532,6 +674,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       }
       if (repaired)
       {
+        patternChanged = true;
         ++repairs;
         res = sys.Residual();
         lambda = 1e-6;

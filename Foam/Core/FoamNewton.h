@@ -22,11 +22,17 @@
 
 #include "FoamEquilibrium.h"
 
+#include <Eigen/SparseCore>
+
 namespace foam
 {
 
 /** Iterates until the EquilibriumOptions tolerances hold or maxIterations; sweeps = iterations. */
 EquilibriumReport RelaxNewton(Mesh& mesh, const EquilibriumOptions& options, int maxIterations = 100);
+
+/** The Newton system's Jacobian in closed form and by central differences (for tests). */
+void NewtonJacobians(Mesh& mesh, double gamma, Eigen::SparseMatrix<double>& analytic,
+  Eigen::SparseMatrix<double>& differences);
 
 } // namespace foam
 

@@ -13,6 +13,8 @@
 #include <iostream>
 #include <random>
 
+#include <Eigen/Dense>
+
 using namespace foam;
 using foamtest::Problems;
 
@@ -386,4 +388,72 @@ TEST(FoamNewton, RawFreeClustersOfManySeedsRelax)
     }
   }
   EXPECT_EQ(failed, 0) << which;
+}
+
+TEST(FoamNewton, ClosedFormJacobianMatchesDifferences)
+{
+  // On raw and relaxed networks, free and periodic, with curved films: every entry of the
+  // closed-form Jacobian agrees with central differences to their truncation error.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    for (bool relaxed : { false, true })
+    {
+      SCOPED_TRACE(std::string(BoundaryName(b)) + (relaxed ? ", relaxed" : ", raw"));
+      GeneratorOptions g;
+      g.boundary = b;
+      g.cells = 120;
+      g.seed = 8;
+      Mesh m;
+      std::string err;
+      ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+      EquilibriumOptions o;
+      o.t1Distance = 0.05;
+      if (relaxed)
+      {
+        ASSERT_TRUE(RelaxNewton(m, o, 100).converged);
+      }
+      else
+      {
+        std::mt19937_64 random(2);
+        std::uniform_real_distribution<double> u(-0.4, 0.4);
+        for (double& t : m.bulges)
+        {
+          t = u(random); // curved films, and pressures that do not match them
+        }
+        for (Cell& c : m.cells)
+        {
+          c.pressure += o.gamma * u(random);
+        }
+      }
+      Eigen::SparseMatrix<double> A, D;
+      NewtonJacobians(m, o.gamma, A, D);
+      const Eigen::MatrixXd diff = Eigen::MatrixXd(A) - Eigen::MatrixXd(D);
+      const double scale = Eigen::MatrixXd(D).cwiseAbs().maxCoeff();
+      EXPECT_LT(diff.cwiseAbs().maxCoeff(), 1e-6 * scale);
+      EXPECT_GT(A.nonZeros(), 0);
+    }
+  }
+}
+
+TEST(FoamNewton, ClosedFormAndDifferenceJacobiansReachTheSameEquilibrium)
+{
+  GeneratorOptions g;
+  g.cells = 200;
+  g.seed = 4;
+  g.lloyd = 3;
+  g.polydispersity = 0.1;
+  Mesh a;
+  std::string err;
+  ASSERT_TRUE(GenerateNetwork(g, a, &err)) << err;
+  Mesh b = a;
+  EquilibriumOptions o;
+  const EquilibriumReport ra = RelaxNewton(a, o, 60);
+  o.analyticJacobian = false;
+  const EquilibriumReport rb = RelaxNewton(b, o, 60);
+  ASSERT_TRUE(ra.converged) << ra.ToString();
+  ASSERT_TRUE(rb.converged) << rb.ToString();
+  EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-10);
+  EXPECT_LT(JunctionDistanceModuloRigidMotion(a, b), 1e-7);
+  std::cout << "closed form: " << ra.sweeps << " iterations, " << ra.seconds << " s; differences: "
+            << rb.sweeps << " iterations, " << rb.seconds << " s\n";
 }
