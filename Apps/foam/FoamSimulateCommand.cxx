@@ -335,7 +335,9 @@ int SimulateCommand(int argc, char** argv)
     std::cout << "simulated steps " << firstStep << " to " << step << " in " << Duration(elapsed())
               << ": " << startCells << " -> " << mesh.NumberOfCells() << " cells, " << t1Total
               << " T1 and " << t2Total << " T2 events; "
-              << (ended.empty() ? "stopped at the step limit" : ended) << ".\n"
+              << (status == 3 ? Cat("stopped: step ", step, " did not reach equilibrium")
+                              : (ended.empty() ? std::string("stopped at the step limit") : ended))
+              << ".\n"
               << "wrote " << series.Frames().size() << " frames and " << series.IndexPath()
               << " (open the .pvd in ParaView: File > Open, Apply, then play)\n";
   }
