@@ -157,6 +157,10 @@ int SimulateCommand(int argc, char** argv)
   {
     throw UsageError{ "--every must be at least 1" };
   }
+  if (o.gas == GasModel::NoExchange && maxSteps == 0)
+  {
+    throw UsageError{ "--gas none changes nothing by itself: give --steps N" };
+  }
   const bool resume = vm.count("resume") > 0;
   if (resume && vm.count("input"))
   {

@@ -109,6 +109,24 @@ double TargetChange(const Mesh& m, Index f, const CoarseningOptions& o)
 bool CoarseningEnded(const Mesh& m, std::string* why)
 {
   const Index n = m.NumberOfCells();
+  if (m.IsPeriodic() && n > 3)
+  {
+    // Only hexagons: von Neumann's law (and, at equilibrium, the diffusion flux) is zero for
+    // every cell, so nothing changes any more.
+    bool hexagons = true;
+    for (Index f = 0; f < m.NumberOfFaces() && hexagons; ++f)
+    {
+      hexagons = m.Sides(f) == 6;
+    }
+    if (hexagons)
+    {
+      if (why)
+      {
+        *why = Cat("all ", n, " cells are hexagons: the foam is stationary, nothing coarsens any more");
+      }
+      return true;
+    }
+  }
   const bool ended = m.IsPeriodic() ? n <= 3 : n <= 2;
   if (ended && why)
   {

@@ -16,7 +16,8 @@
  *     T_area / 10 so that the network stays valid.
  *  3. Equilibrium (RelaxNewton), with T1 flips of films shorter than T_dist.
  * The run has ended when a free cluster is down to two cells (a double bubble) or one, or a
- * periodic foam to three (the fewest a torus can hold).
+ * periodic foam to three (the fewest a torus can hold) or to hexagons only (stationary: a run
+ * from 300 cells reached four hexagons).
  */
 #ifndef FoamCoarsening_h
 #define FoamCoarsening_h

@@ -462,7 +462,7 @@ TEST(FoamApp, SimulateBadOptions)
   for (const std::string& args : std::vector<std::string>{ "--gamma -1", "--t-dist 0", "--t-area -1", "--kappa nan",
          "--dt 0", "--gas osmosis", "--every 0", "--steps -2", "--cells 1", "--boundary torus",
          "-i /nonexistent.vtp", "-i " + data + "/Reader/bad-squares.vtp", "--resume",
-         "--max-iterations 0", "--frobnicate" })
+         "--max-iterations 0", "--frobnicate", "--gas none" })
   {
     const Result r = Foam("simulate --cells 20 " + args + " -o '" + dir + "'");
     EXPECT_EQ(r.code, 2) << args;

@@ -190,3 +190,15 @@ TEST(FoamCoarsening, ARunEndsWithADoubleBubble)
     EXPECT_NEAR(TurningResidual(m, f, o.equilibrium.gamma) / o.equilibrium.gamma, 0.0, 1e-5);
   }
 }
+
+TEST(FoamCoarsening, APeriodicFoamOfHexagonsHasEnded)
+{
+  // A run from 300 cells once reached four hexagons on the torus and would have gone on forever.
+  Mesh m;
+  std::string err, why;
+  ASSERT_TRUE(MakePeriodicHoneycomb(2, 2, m, &err)) << err;
+  EXPECT_TRUE(CoarseningEnded(m, &why));
+  EXPECT_NE(why.find("hexagons"), std::string::npos) << why;
+  ASSERT_EQ(T1Flip(m, 0, 0.3), T1Refusal::Done); // two pentagons, two heptagons: it coarsens
+  EXPECT_FALSE(CoarseningEnded(m));
+}
