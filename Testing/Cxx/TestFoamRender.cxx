@@ -316,3 +316,77 @@ TEST(FoamRender, BadOptionsAreRefusedAndLeaveNoFile)
   EXPECT_FALSE(RenderPNG(m, o, "/nonexistent-folder/x.png", &err));
   EXPECT_NE(err.find("cannot write"), std::string::npos) << err;
 }
+
+TEST(FoamRender, SvgArcsRunThroughTheFilmsMidpoints)
+{
+  // Each SVG arc command (radius, large-arc and sweep flags) must describe the film's own arc:
+  // its midpoint, computed the SVG way, is the film's midpoint mapped to pixels.
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(MakeDoubleBubble(2.0, 1.0, 0.00025, m, &err)) << err;
+  ASSERT_TRUE(RelaxNewton(m, EquilibriumOptions(), 50).converged);
+  RenderOptions o;
+  o.legend = 0;
+  const std::string svg = Temp("arcs.svg");
+  ASSERT_TRUE(RenderSVG(m, o, svg, &err)) << err;
+  std::ifstream in(svg);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  int arcs = 0;
+  for (Index f = 0; f < m.NumberOfCells(); ++f)
+  {
+    const std::string key = "<path id=\"cell-" + std::to_string(m.cells[f].id) + "\"";
+    const auto at = s.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const auto d0 = s.find(" d=\"", at) + 4;
+    std::istringstream d(s.substr(d0, s.find('"', d0) - d0));
+    std::string cmd;
+    double x = 0, y = 0;
+    d >> cmd >> x >> y;
+    ASSERT_EQ(cmd, "M");
+    // The films in the order the path takes them: from the canonical half-edge.
+    Index h = m.CanonicalHalfEdge(f);
+    while (d >> cmd && cmd != "Z")
+    {
+      const Vec2 a = m.junctions[m.Origin(h)].pos;
+      const Vec2 want = ArcPoint(a, a + m.Chord(h), m.Bulge(h), 0.5);
+      double wx, wy;
+      FoamToPixel(m, o, want, wx, wy);
+      if (cmd == "A")
+      {
+        double r, rx, rot, large, sweep, x2, y2;
+        d >> r >> rx >> rot >> large >> sweep >> x2 >> y2;
+        // The centre by the SVG specification (no rotation, equal radii).
+        const double hx = 0.5 * (x - x2), hy = 0.5 * (y - y2);
+        const double k2 = std::max(0.0, (r * r - hx * hx - hy * hy) / (hx * hx + hy * hy));
+        const double k = (large != sweep ? 1.0 : -1.0) * std::sqrt(k2);
+        const double cx = k * hy + 0.5 * (x + x2), cy = -k * hx + 0.5 * (y + y2);
+        const double t1 = std::atan2(y - cy, x - cx);
+        double dt = std::atan2(y2 - cy, x2 - cx) - t1;
+        if (sweep == 0 && dt > 0)
+        {
+          dt -= 2 * Pi;
+        }
+        if (sweep == 1 && dt < 0)
+        {
+          dt += 2 * Pi;
+        }
+        const double mx = cx + r * std::cos(t1 + dt / 2), my = cy + r * std::sin(t1 + dt / 2);
+        EXPECT_NEAR(mx, wx, 1e-6 * o.width) << "cell " << f;
+        EXPECT_NEAR(my, wy, 1e-6 * o.width) << "cell " << f;
+        ++arcs;
+        x = x2;
+        y = y2;
+      }
+      else
+      {
+        ASSERT_EQ(cmd, "L");
+        d >> x >> y;
+      }
+      h = m.Next(h);
+    }
+  }
+  EXPECT_GE(arcs, 4); // the two outer films (240-degree-class arcs) and the middle one twice
+  std::remove(svg.c_str());
+}
