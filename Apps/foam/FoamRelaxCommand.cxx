@@ -2,6 +2,7 @@
 #include "FoamCommand.h"
 
 #include "FoamEquilibrium.h"
+#include "FoamFrame.h"
 #include "FoamNetworkFile.h"
 #include "FoamNewton.h"
 #include "FoamPolyData.h"
@@ -96,25 +97,11 @@ bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,
   const std::string& path, std::string* error)
 {
   vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(mesh);
-  vtkFieldData* fd = pd->GetFieldData();
-  auto number = [&](const char* name, double value) {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->InsertNextValue(value);
-    fd->AddArray(a);
-  };
-  number("FoamGamma", gamma);
-  number("FoamRelaxConverged", r.converged ? 1.0 : 0.0);
-  number("FoamRelaxIterations", r.sweeps);
-  number("FoamRelaxSeconds", r.seconds);
-  number("FoamRelaxMaxAreaError", r.maxAreaError);
-  number("FoamRelaxMeanAreaError", r.meanAreaError);
-  number("FoamRelaxMaxAngleErrorDegrees", r.maxAngleError);
-  number("FoamRelaxMeanAngleErrorDegrees", r.meanAngleError);
-  number("FoamRelaxEnergy", r.energy);
-  number("FoamRelaxT1Flips", r.t1Flips);
-  number("FoamRelaxT1Refused", r.t1Refused);
-  number("FoamRelaxT1FlipBacks", r.t1FlipBacks);
+  vtkNew<vtkDoubleArray> g;
+  g->SetName("FoamGamma");
+  g->InsertNextValue(gamma);
+  pd->GetFieldData()->AddArray(g);
+  AddReportFieldData(pd, r);
   return WritePolyDataFile(pd, path, error);
 }
 

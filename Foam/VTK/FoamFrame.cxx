@@ -19,15 +19,36 @@
 namespace foam
 {
 
+namespace
+{
+void AddNumber(vtkPolyData* pd, const char* name, double value)
+{
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->InsertNextValue(value);
+  pd->GetFieldData()->AddArray(a);
+}
+} // namespace
+
+void AddReportFieldData(vtkPolyData* pd, const EquilibriumReport& e)
+{
+  AddNumber(pd, "FoamRelaxConverged", e.converged ? 1.0 : 0.0);
+  AddNumber(pd, "FoamRelaxIterations", e.sweeps);
+  AddNumber(pd, "FoamRelaxSeconds", e.seconds);
+  AddNumber(pd, "FoamRelaxMaxAreaError", e.maxAreaError);
+  AddNumber(pd, "FoamRelaxMeanAreaError", e.meanAreaError);
+  AddNumber(pd, "FoamRelaxMaxAngleErrorDegrees", e.maxAngleError);
+  AddNumber(pd, "FoamRelaxMeanAngleErrorDegrees", e.meanAngleError);
+  AddNumber(pd, "FoamRelaxEnergy", e.energy);
+  AddNumber(pd, "FoamRelaxT1Flips", e.t1Flips);
+  AddNumber(pd, "FoamRelaxT1Refused", e.t1Refused);
+  AddNumber(pd, "FoamRelaxT1FlipBacks", e.t1FlipBacks);
+}
+
 void AddFrameFieldData(vtkPolyData* pd, const CoarseningOptions& o, const FrameInfo& f)
 {
   vtkFieldData* fd = pd->GetFieldData();
-  auto number = [&](const char* name, double value) {
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(name);
-    a->InsertNextValue(value);
-    fd->AddArray(a);
-  };
+  auto number = [&](const char* name, double value) { AddNumber(pd, name, value); };
   vtkNew<vtkStringArray> gas;
   gas->SetName("FoamGasModel");
   gas->InsertNextValue(GasModelName(o.gas));
@@ -47,15 +68,7 @@ void AddFrameFieldData(vtkPolyData* pd, const CoarseningOptions& o, const FrameI
   number("FoamStepRefused", r.refused + r.equilibrium.t1Refused);
   number("FoamTotalT1", static_cast<double>(f.t1Total));
   number("FoamTotalT2", static_cast<double>(f.t2Total));
-  const EquilibriumReport& e = r.equilibrium;
-  number("FoamRelaxConverged", e.converged ? 1.0 : 0.0);
-  number("FoamRelaxIterations", e.sweeps);
-  number("FoamRelaxSeconds", e.seconds);
-  number("FoamRelaxMaxAreaError", e.maxAreaError);
-  number("FoamRelaxMeanAreaError", e.meanAreaError);
-  number("FoamRelaxMaxAngleErrorDegrees", e.maxAngleError);
-  number("FoamRelaxMeanAngleErrorDegrees", e.meanAngleError);
-  number("FoamRelaxEnergy", e.energy);
+  AddReportFieldData(pd, r.equilibrium);
 }
 
 vtkSmartPointer<vtkPolyData> FramePolyData(

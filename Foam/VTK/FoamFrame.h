@@ -27,9 +27,16 @@ struct FrameInfo
 };
 
 /**
+ * Adds a solve's report as field data: FoamRelaxConverged, FoamRelaxIterations, FoamRelaxSeconds,
+ * FoamRelaxMax/MeanAreaError, FoamRelaxMax/MeanAngleErrorDegrees, FoamRelaxEnergy,
+ * FoamRelaxT1Flips, FoamRelaxT1Refused, FoamRelaxT1FlipBacks.
+ */
+void AddReportFieldData(vtkPolyData* data, const EquilibriumReport& report);
+
+/**
  * Adds the run's field data: FoamTime, FoamStep, FoamGasModel, FoamGamma, FoamKappa, FoamDt,
  * FoamTDist, FoamTArea, FoamStepT1, FoamStepT2, FoamStepLenses, FoamStepCollapses,
- * FoamStepRefused, FoamTotalT1, FoamTotalT2 and the solver report FoamRelax*.
+ * FoamStepRefused, FoamTotalT1, FoamTotalT2 and the solver report (AddReportFieldData).
  */
 void AddFrameFieldData(vtkPolyData* data, const CoarseningOptions& options, const FrameInfo& frame);
 
