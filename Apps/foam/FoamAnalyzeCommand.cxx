@@ -35,10 +35,6 @@ namespace app
 
 namespace
 {
-bool EndsWith(const std::string& s, const std::string& end)
-{
-  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
-}
 
 std::map<std::string, std::pair<double, double>> Numbers(vtkTable* summary)
 {
@@ -268,7 +264,7 @@ int AnalyzeCommand(int argc, char** argv)
     {
       throw UsageError{ input + " lists no frame" };
     }
-    const std::string folder = input.rfind('/') == std::string::npos ? "." : input.substr(0, input.rfind('/'));
+    const std::string folder = TimeSeriesWriter::FolderOf(input);
     // The frame of the network numbers: --step, else the last with at least 50 cells in the
     // statistics (else the one with the most).
     long long best = -1;

@@ -38,6 +38,15 @@ inline bool Given(const po::variables_map& vm, const char* name)
   return vm.count(name) && !vm[name].defaulted();
 }
 
+/** True when s ends with `end`. */
+inline bool EndsWith(const std::string& s, const std::string& end)
+{
+  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
+}
+
+/** Applies --ghost-pressure P (if given) to a free network; UsageError if impossible. */
+void ApplyGhostPressure(const po::variables_map& vm, Mesh& mesh);
+
 int GenerateCommand(int argc, char** argv);
 /** The solver options shared by relax and generate --relax, and their use. */
 void AddSolverOptions(po::options_description& opts);

@@ -87,6 +87,23 @@ bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool&
   return true;
 }
 
+void ApplyGhostPressure(const po::variables_map& vm, Mesh& mesh)
+{
+  if (vm.count("ghost-pressure"))
+  {
+    const double pg = vm["ghost-pressure"].as<double>();
+    if (!std::isfinite(pg))
+    {
+      throw UsageError{ "--ghost-pressure must be finite" };
+    }
+    if (mesh.ghost == None)
+    {
+      throw UsageError{ "--ghost-pressure applies to free networks only (this one is periodic)" };
+    }
+    mesh.cells[mesh.ghost].pressure = pg;
+  }
+}
+
 EquilibriumReport Relax(Mesh& mesh, const EquilibriumOptions& o, bool newton)
 {
   return newton ? RelaxNewton(mesh, o, o.maxSweeps) : RelaxGaussSeidel(mesh, o);
@@ -144,19 +161,7 @@ int RelaxCommand(int argc, char** argv)
   {
     throw UsageError{ error };
   }
-  if (vm.count("ghost-pressure"))
-  {
-    const double pg = vm["ghost-pressure"].as<double>();
-    if (!std::isfinite(pg))
-    {
-      throw UsageError{ "--ghost-pressure must be finite" };
-    }
-    if (mesh.ghost == None)
-    {
-      throw UsageError{ "--ghost-pressure applies to free networks only (this one is periodic)" };
-    }
-    mesh.cells[mesh.ghost].pressure = pg;
-  }
+  ApplyGhostPressure(vm, mesh);
   const EquilibriumReport r = Relax(mesh, o, newton);
   const ValidationReport v = Validate(mesh);
   if (!v.Ok())

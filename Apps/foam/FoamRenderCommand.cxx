@@ -21,10 +21,6 @@ namespace app
 
 namespace
 {
-bool EndsWith(const std::string& s, const std::string& end)
-{
-  return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
-}
 
 /** #rrggbb or #rrggbbaa. */
 std::array<double, 4> ParseColor(const std::string& text, const char* option)
@@ -162,7 +158,7 @@ int RenderCommand(int argc, char** argv)
     {
       throw UsageError{ input + " lists no frame" };
     }
-    const std::string folder = input.rfind('/') == std::string::npos ? "." : input.substr(0, input.rfind('/'));
+    const std::string folder = TimeSeriesWriter::FolderOf(input);
     for (const auto& f : frames)
     {
       files.push_back(folder + "/" + f.file);

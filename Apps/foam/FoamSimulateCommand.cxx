@@ -222,19 +222,7 @@ int SimulateCommand(int argc, char** argv)
       throw UsageError{ error };
     }
   }
-  if (vm.count("ghost-pressure"))
-  {
-    const double pg = vm["ghost-pressure"].as<double>();
-    if (!std::isfinite(pg))
-    {
-      throw UsageError{ "--ghost-pressure must be finite" };
-    }
-    if (mesh.ghost == None)
-    {
-      throw UsageError{ "--ghost-pressure applies to free networks only (this one is periodic)" };
-    }
-    mesh.cells[mesh.ghost].pressure = pg;
-  }
+  ApplyGhostPressure(vm, mesh);
   const std::string solvable = CheckSolvable(mesh, o.equilibrium);
   if (!solvable.empty())
   {

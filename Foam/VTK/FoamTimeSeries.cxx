@@ -10,6 +10,7 @@
 #include <vtkPolyData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -52,6 +53,12 @@ std::string Attribute(const std::string& tag, const std::string& name)
   return end == std::string::npos ? std::string() : tag.substr(start, end - start);
 }
 } // namespace
+
+std::string TimeSeriesWriter::FolderOf(const std::string& path)
+{
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, std::max<std::size_t>(slash, 1));
+}
 
 bool TimeSeriesWriter::ReadIndex(const std::string& pvd, std::vector<Frame>& frames, std::string* error)
 {

@@ -46,6 +46,9 @@ public:
   std::string Path(const Frame& f) const { return this->Folder + "/" + f.file; }
   std::string IndexPath() const { return this->Folder + "/" + this->Name + ".pvd"; }
 
+  /** The folder of a file path (where a .pvd's frame names are relative to); "." if none. */
+  static std::string FolderOf(const std::string& path);
+
   /** The frames an existing .pvd lists (in its order), or false with a reason. */
   static bool ReadIndex(const std::string& pvd, std::vector<Frame>& frames, std::string* error);
 

@@ -57,9 +57,7 @@ int vtkFoamSeriesReader::RequestInformation(
   }
   std::stable_sort(index.frames.begin(), index.frames.end(),
     [](const auto& a, const auto& b) { return a.time < b.time; });
-  const std::string path = this->FileName;
-  const auto slash = path.rfind('/');
-  index.folder = slash == std::string::npos ? "." : path.substr(0, slash);
+  index.folder = foam::TimeSeriesWriter::FolderOf(this->FileName);
   std::vector<double> times;
   for (const auto& f : index.frames)
   {
