@@ -150,16 +150,14 @@ Frame MakeFrame(const Mesh& m, const RenderOptions& o)
 }
 
 /** The lattice images of a periodic cell that show in the rectangle (offsets in periods). */
-std::vector<Vec2> Images(const Mesh& m, Index f, Vec2& start)
+std::vector<Vec2> Images(const Mesh& m, Vec2 start, const std::vector<Piece>& pieces)
 {
-  const Index first = m.CanonicalHalfEdge(f);
-  start = m.junctions[m.Origin(first)].pos;
   if (!m.IsPeriodic())
   {
     return { Vec2{ 0.0, 0.0 } };
   }
   double x0 = start.x, x1 = start.x, y0 = start.y, y1 = start.y;
-  for (const Piece& p : CellPieces(m, f, start))
+  for (const Piece& p : pieces)
   {
     const double r = p.arc ? p.radius : 0.0;
     x0 = std::min({ x0, p.b.x - r, p.a.x - r });
@@ -232,16 +230,54 @@ double LabelSize(const Mesh& m, double scale)
   return std::clamp(0.3 * scale * std::sqrt(std::max(mean, 0.0)), 6.0, 20.0);
 }
 
-Vec2 Centroid(const Mesh& m, Index f, Vec2 start)
+/** What is drawn of a real cell: its outline from its canonical half-edge, the lattice images
+ *  that show (one, at no shift, for free clusters) and where its label goes. */
+struct CellDrawing
 {
-  Vec2 c;
-  int n = 0;
-  for (const Piece& p : CellPieces(m, f, start))
+  Index face = None;
+  std::vector<Piece> pieces;
+  std::vector<Vec2> images;
+  Vec2 centre;
+};
+
+std::vector<CellDrawing> Drawings(const Mesh& m)
+{
+  std::vector<CellDrawing> cells;
+  cells.reserve(m.NumberOfCells());
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
   {
-    c = c + p.a;
-    ++n;
+    if (m.IsGhost(f))
+    {
+      continue;
+    }
+    CellDrawing d;
+    d.face = f;
+    const Vec2 start = m.junctions[m.Origin(m.CanonicalHalfEdge(f))].pos;
+    d.pieces = CellPieces(m, f, start);
+    d.images = Images(m, start, d.pieces);
+    // The label's place: the mean of the films' midpoints (the corners alone coincide for the
+    // two cells of a double bubble).
+    Index h = m.CanonicalHalfEdge(f);
+    for (const Piece& p : d.pieces)
+    {
+      d.centre = d.centre + (1.0 / d.pieces.size()) * ArcPoint(p.a, p.b, m.Bulge(h), 0.5);
+      h = m.Next(h);
+    }
+    cells.push_back(std::move(d));
   }
-  return (1.0 / std::max(n, 1)) * c;
+  return cells;
+}
+
+/** The legend's colour bar, right of the foam. */
+struct LegendBox
+{
+  double x, w, top, bottom;
+};
+
+LegendBox Legend(const Frame& fr)
+{
+  return { fr.drawWidth + 0.15 * (fr.width - fr.drawWidth), 0.25 * (fr.width - fr.drawWidth),
+    0.15 * fr.height, 0.85 * fr.height };
 }
 } // namespace
 
@@ -416,23 +452,17 @@ bool RenderPNG(const Mesh& m, const RenderOptions& o, const std::string& path, s
   };
   cairo_set_line_width(cr, o.lineWidth);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  const std::vector<CellDrawing> cells = Drawings(m);
   for (int pass = 0; pass < 2; ++pass)
   {
-    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    for (const CellDrawing& d : cells)
     {
-      if (m.IsGhost(f))
+      for (const Vec2& shift : d.images)
       {
-        continue;
-      }
-      Vec2 start;
-      const std::vector<Vec2> images = Images(m, f, start);
-      const std::vector<Piece> pieces = CellPieces(m, f, start);
-      for (const Vec2& shift : images)
-      {
-        trace(pieces, shift);
+        trace(d.pieces, shift);
         if (pass == 0)
         {
-          const auto c = CellColor(m, f, o, lo, hi);
+          const auto c = CellColor(m, d.face, o, lo, hi);
           cairo_set_source_rgb(cr, c[0], c[1], c[2]);
           cairo_fill(cr);
         }
@@ -449,21 +479,15 @@ bool RenderPNG(const Mesh& m, const RenderOptions& o, const std::string& path, s
     cairo_set_source_rgb(cr, o.filmColor[0], o.filmColor[1], o.filmColor[2]);
     cairo_select_font_face(cr, "sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
     cairo_set_font_size(cr, LabelSize(m, fr.scale));
-    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    for (const CellDrawing& d : cells)
     {
-      if (m.IsGhost(f))
-      {
-        continue;
-      }
-      Vec2 start;
-      const std::vector<Vec2> images = Images(m, f, start);
-      const Vec2 c = Centroid(m, f, start);
-      const std::string label = std::to_string(m.cells[f].id);
+      const std::string label = std::to_string(m.cells[d.face].id);
       cairo_text_extents_t ext;
       cairo_text_extents(cr, label.c_str(), &ext);
-      for (const Vec2& shift : images)
+      for (const Vec2& shift : d.images)
       {
-        cairo_move_to(cr, fr.X(c.x + shift.x) - 0.5 * ext.width, fr.Y(c.y + shift.y) + 0.5 * ext.height);
+        cairo_move_to(cr, fr.X(d.centre.x + shift.x) - 0.5 * ext.width,
+          fr.Y(d.centre.y + shift.y) + 0.5 * ext.height);
         cairo_show_text(cr, label.c_str());
       }
     }
@@ -472,9 +496,7 @@ bool RenderPNG(const Mesh& m, const RenderOptions& o, const std::string& path, s
   if (UseLegend(m, o))
   {
     // A vertical bar at the right with the range's ends and the quantity's name.
-    const double x = fr.drawWidth + 0.15 * (fr.width - fr.drawWidth);
-    const double w = 0.25 * (fr.width - fr.drawWidth);
-    const double top = 0.15 * fr.height, bottom = 0.85 * fr.height;
+    const auto [x, w, top, bottom] = Legend(fr);
     const int steps = 256;
     for (int k = 0; k < steps; ++k)
     {
@@ -530,15 +552,12 @@ bool RenderSVG(const Mesh& m, const RenderOptions& o, const std::string& path, s
     << fr.height << "\"/></clipPath></defs>\n";
   s << "<g id=\"cells\" clip-path=\"url(#foam)\" stroke=\"" << Hex(o.filmColor) << "\" stroke-width=\""
     << o.lineWidth << "\" stroke-linejoin=\"round\">\n";
-  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  const std::vector<CellDrawing> cells = Drawings(m);
+  for (const CellDrawing& d : cells)
   {
-    if (m.IsGhost(f))
-    {
-      continue;
-    }
-    Vec2 start;
-    const std::vector<Vec2> images = Images(m, f, start);
-    const std::vector<Piece> pieces = CellPieces(m, f, start);
+    const Index f = d.face;
+    const std::vector<Piece>& pieces = d.pieces;
+    const std::vector<Vec2>& images = d.images;
     for (const Vec2& shift : images)
     {
       s << "<path id=\"cell-" << m.cells[f].id;
@@ -572,28 +591,19 @@ bool RenderSVG(const Mesh& m, const RenderOptions& o, const std::string& path, s
   {
     s << "<g id=\"ids\" font-family=\"sans-serif\" font-size=\"" << LabelSize(m, fr.scale)
       << "\" text-anchor=\"middle\" clip-path=\"url(#foam)\">\n";
-    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    for (const CellDrawing& d : cells)
     {
-      if (m.IsGhost(f))
+      for (const Vec2& shift : d.images)
       {
-        continue;
-      }
-      Vec2 start;
-      const std::vector<Vec2> images = Images(m, f, start);
-      const Vec2 c = Centroid(m, f, start);
-      for (const Vec2& shift : images)
-      {
-        s << "<text x=\"" << fr.X(c.x + shift.x) << "\" y=\"" << fr.Y(c.y + shift.y) << "\">"
-          << m.cells[f].id << "</text>\n";
+        s << "<text x=\"" << fr.X(d.centre.x + shift.x) << "\" y=\"" << fr.Y(d.centre.y + shift.y) << "\">"
+          << m.cells[d.face].id << "</text>\n";
       }
     }
     s << "</g>\n";
   }
   if (UseLegend(m, o))
   {
-    const double x = fr.drawWidth + 0.15 * (fr.width - fr.drawWidth);
-    const double w = 0.25 * (fr.width - fr.drawWidth);
-    const double top = 0.15 * fr.height, bottom = 0.85 * fr.height;
+    const auto [x, w, top, bottom] = Legend(fr);
     s << "<defs><linearGradient id=\"legend-gradient\" x1=\"0\" y1=\"1\" x2=\"0\" y2=\"0\">\n";
     for (int k = 0; k <= 8; ++k)
     {
