@@ -17,15 +17,6 @@ namespace foam
 
 namespace
 {
-bool Fail(std::string* error, const std::string& msg)
-{
-  if (error)
-  {
-    *error = msg;
-  }
-  return false;
-}
-
 /** One piece of a cell boundary: a straight segment or a circular arc, in foam coordinates. */
 struct Piece
 {

@@ -20,18 +20,6 @@
 namespace foam
 {
 
-namespace
-{
-bool Fail(std::string* error, const std::string& msg)
-{
-  if (error)
-  {
-    *error = msg;
-  }
-  return false;
-}
-} // namespace
-
 bool NetworkFromPolyData(vtkPolyData* input, CellNetwork& out, std::string* error)
 {
   out = CellNetwork();

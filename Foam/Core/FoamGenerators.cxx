@@ -14,14 +14,6 @@ namespace foam
 
 namespace
 {
-bool Fail(std::string* error, const std::string& msg)
-{
-  if (error)
-  {
-    *error = msg;
-  }
-  return false;
-}
 constexpr int MaxAttempts = 1000;
 }
 

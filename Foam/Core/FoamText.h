@@ -1,6 +1,6 @@
 /**
  * @file FoamText.h
- * @brief Small helper to build one-line messages.
+ * @brief Small helpers to build one-line messages and report them.
  */
 #ifndef FoamText_h
 #define FoamText_h
@@ -18,6 +18,16 @@ std::string Cat(const T&... parts)
   s.precision(17);
   (s << ... << parts);
   return s.str();
+}
+
+/** Sets *error (if given) to the message and returns false: `return Fail(error, "...");`. */
+inline bool Fail(std::string* error, const std::string& message)
+{
+  if (error)
+  {
+    *error = message;
+  }
+  return false;
 }
 } // namespace foam
 

@@ -68,15 +68,6 @@ std::uint64_t PairKey(Index a, Index b, std::size_t n)
   return lo * n + hi;
 }
 
-bool Fail(std::string* error, const std::string& msg)
-{
-  if (error)
-  {
-    *error = msg;
-  }
-  return false;
-}
-
 bool FiniteSites(const std::vector<Vec2>& sites, std::string* error)
 {
   for (std::size_t i = 0; i < sites.size(); ++i)

@@ -27,15 +27,6 @@ namespace foam
 
 namespace
 {
-bool Fail(std::string* error, const std::string& msg)
-{
-  if (error)
-  {
-    *error = msg;
-  }
-  return false;
-}
-
 /** Keeps the first line of a VTK message: its text without the "ERROR: In file, line" part. */
 std::string CleanMessage(std::string s)
 {

@@ -30,15 +30,6 @@ namespace foam
 
 namespace
 {
-bool Fail(std::string* error, const std::string& msg)
-{
-  if (error)
-  {
-    *error = msg;
-  }
-  return false;
-}
-
 std::uint64_t ImageKey(std::uint64_t element, int ix, int iy)
 {
   // Images within +-32767 periods (the validator bounds offsets far tighter).

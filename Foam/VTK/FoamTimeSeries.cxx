@@ -24,15 +24,6 @@ namespace foam
 
 namespace
 {
-bool Fail(std::string* error, const std::string& msg)
-{
-  if (error)
-  {
-    *error = msg;
-  }
-  return false;
-}
-
 bool Exists(const std::string& path)
 {
   struct stat st;
