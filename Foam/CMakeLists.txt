@@ -15,6 +15,10 @@ target_include_directories(FoamCore PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK>)
 target_link_libraries(FoamCore PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL $<BUILD_INTERFACE:foamvtk_warnings>)
+# OpenMP (GCC's libgomp): the Newton solver's assembly and residuals and the coloured
+# Gauss-Seidel run in parallel; OMP_NUM_THREADS or the apps' --threads choose how many threads.
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+target_link_libraries(FoamCore PUBLIC OpenMP::OpenMP_CXX)
 # SuiteSparse CHOLMOD (Debian: libsuitesparse-dev) for the Newton solver's factorization, when
 # present; Eigen's own simplicial Cholesky otherwise.
 find_path(FOAMVTK_CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse)

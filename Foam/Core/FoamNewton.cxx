@@ -10,6 +10,8 @@
 #include <Eigen/CholmodSupport>
 #endif
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +26,32 @@ namespace foam
 namespace
 {
 constexpr double TwoPiOverThree = 2.0 * Pi / 3.0;
+/** Systems smaller than this (about 2,000 cells) are solved on one thread, CHOLMOD's own OpenMP
+ *  regions included: below it, waking threads costs more than they gain. */
+constexpr int ParallelUnknowns = 20000;
+
+/** Below this (about 600 cells) the simplicial Cholesky factorization beats the supernodal one. */
+constexpr int SupernodalUnknowns = 5000;
+
+/** While alive, parallel regions started by this thread use one thread (if asked to). */
+class SerialScope
+{
+public:
+  explicit SerialScope(bool serial)
+    : Saved(omp_get_max_threads())
+  {
+    if (serial)
+    {
+      omp_set_num_threads(1);
+    }
+  }
+  ~SerialScope() { omp_set_num_threads(this->Saved); }
+  SerialScope(const SerialScope&) = delete;
+  SerialScope& operator=(const SerialScope&) = delete;
+
+private:
+  int Saved;
+};
 
 /**
  * The global system: unknowns (junction positions, real-cell pressures / gamma, film bulges) and
@@ -174,6 +202,7 @@ public:
   Eigen::VectorXd Residual() const
   {
     Eigen::VectorXd r(this->Size);
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < this->Size; ++i)
     {
       r[i] = this->Row(i);
@@ -205,106 +234,121 @@ public:
   /**
    * The Jacobian in closed form (same rows and columns as the differences): areas by the
    * shoelace and the segment areas, angles by the directions of the unit tangents (each the
-   * chord's direction turned by minus the bulge), Laplace residuals directly.
+   * chord's direction turned by minus the bulge), Laplace residuals directly. Each row belongs to
+   * one cell, junction or film, whose entries come from one of the three functions below, always
+   * the same number of them in the same order for a given topology (zero-length films included),
+   * so that the pattern depends on the topology alone and rows can be filled in parallel.
    */
-  void AnalyticJacobian(std::vector<Eigen::Triplet<double>>& t) const
+  template <class Emit>
+  void AreaEntries(Index f, Emit&& emit) const
   {
     const Mesh& m = this->M;
-    t.clear();
-    auto junctionX = [](Index v) { return 2 * v; };
-    // Areas.
-    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    const int row = this->AreaRow(f);
+    const double scale = 1.0 / m.cells[f].targetArea;
+    const Index start = m.cells[f].halfEdge;
+    Index h = start;
+    do
     {
-      if (m.IsGhost(f))
-      {
-        continue;
-      }
-      const int row = this->AreaRow(f);
-      const double scale = 1.0 / m.cells[f].targetArea;
-      const std::vector<Index> hs = m.FaceHalfEdges(f);
-      const std::size_t n = hs.size();
-      for (std::size_t k = 0; k < n; ++k)
-      {
-        const Index h = hs[k], before = hs[(k + n - 1) % n];
-        const Index v = m.Origin(h);
-        // Shoelace: dA/dx_k = (y_{k+1} - y_{k-1}) / 2, dA/dy_k = (x_{k-1} - x_{k+1}) / 2.
-        const Vec2 c = m.Chord(h), cb = m.Chord(before);
-        t.emplace_back(row, junctionX(v), scale * 0.5 * (c.y + cb.y));
-        t.emplace_back(row, junctionX(v) + 1, -scale * 0.5 * (c.x + cb.x));
-        // The segment of film h: S(beta, L), beta = Bulge(h).
-        const double beta = m.Bulge(h);
-        const double L = std::hypot(c.x, c.y);
-        if (L > 0.0)
-        {
-          const double dSdL = beta != 0.0 ? 2.0 * SegmentArea(beta, L) / L : 0.0;
-          const Vec2 u = (1.0 / L) * c;
-          const Index w = m.Dest(h);
-          t.emplace_back(row, junctionX(w), scale * dSdL * u.x);
-          t.emplace_back(row, junctionX(w) + 1, scale * dSdL * u.y);
-          t.emplace_back(row, junctionX(v), -scale * dSdL * u.x);
-          t.emplace_back(row, junctionX(v) + 1, -scale * dSdL * u.y);
-          const double sign = (h & 1) ? -1.0 : 1.0;
-          t.emplace_back(row, this->FirstBulge + Mesh::FilmOf(h), scale * sign * SegmentAreaDerivative(beta, L));
-        }
-      }
-    }
-    // Angles: a_k = phi_k - phi_{k+1} (+ const), phi = direction of the chord - Bulge(h).
-    for (Index v = 0; v < m.NumberOfJunctions(); ++v)
-    {
-      Index hk[3];
-      Index h = m.junctions[v].halfEdge;
-      for (int k = 0; k < 3; ++k)
-      {
-        hk[k] = h;
-        h = m.NextAround(h);
-      }
-      for (int k = 0; k < 2; ++k)
-      {
-        const int row = this->FirstAngle + 2 * v + k;
-        for (int j = 0; j < 2; ++j)
-        {
-          const Index he = hk[k + j];
-          const double sign = j == 0 ? 1.0 : -1.0; // + d phi_k - d phi_{k+1}
-          const Vec2 c = m.Chord(he);
-          const double L2 = c.x * c.x + c.y * c.y;
-          const Vec2 g{ -c.y / L2, c.x / L2 }; // d(direction)/d(chord)
-          const Index w = m.Dest(he);
-          t.emplace_back(row, junctionX(w), sign * g.x);
-          t.emplace_back(row, junctionX(w) + 1, sign * g.y);
-          t.emplace_back(row, junctionX(v), -sign * g.x);
-          t.emplace_back(row, junctionX(v) + 1, -sign * g.y);
-          const double bulgeSign = (he & 1) ? -1.0 : 1.0;
-          t.emplace_back(row, this->FirstBulge + Mesh::FilmOf(he), -sign * bulgeSign);
-        }
-      }
-    }
-    // Laplace: sin(theta_e) - L (P_left - P_right) / 4, P = p / gamma.
-    for (Index e = 0; e < m.NumberOfFilms(); ++e)
-    {
-      const int row = this->FirstLaplace + e;
-      const Index h = 2 * e;
-      const Vec2 c = m.Chord(h);
+      const Index before = m.Prev(h);
+      const Index v = m.Origin(h);
+      // Shoelace: dA/dx_k = (y_{k+1} - y_{k-1}) / 2, dA/dy_k = (x_{k-1} - x_{k+1}) / 2.
+      const Vec2 c = m.Chord(h), cb = m.Chord(before);
+      emit(row, 2 * v, scale * 0.5 * (c.y + cb.y));
+      emit(row, 2 * v + 1, -scale * 0.5 * (c.x + cb.x));
+      // The segment of film h: S(beta, L), beta = Bulge(h).
+      const double beta = m.Bulge(h);
       const double L = std::hypot(c.x, c.y);
-      const Index left = m.Face(h), right = m.Face(h + 1);
-      const double dP = (m.cells[left].pressure - m.cells[right].pressure) / this->Gamma;
-      t.emplace_back(row, this->FirstBulge + e, std::cos(m.bulges[e]));
-      if (!m.IsGhost(left))
+      const double dSdL = L > 0.0 && beta != 0.0 ? 2.0 * SegmentArea(beta, L) / L : 0.0;
+      const Vec2 u = L > 0.0 ? (1.0 / L) * c : Vec2{ 0.0, 0.0 };
+      const Index w = m.Dest(h);
+      emit(row, 2 * w, scale * dSdL * u.x);
+      emit(row, 2 * w + 1, scale * dSdL * u.y);
+      emit(row, 2 * v, -scale * dSdL * u.x);
+      emit(row, 2 * v + 1, -scale * dSdL * u.y);
+      const double sign = (h & 1) ? -1.0 : 1.0;
+      emit(row, this->FirstBulge + Mesh::FilmOf(h),
+        L > 0.0 ? scale * sign * SegmentAreaDerivative(beta, L) : 0.0);
+      h = m.Next(h);
+    } while (h != start);
+  }
+
+  /** Angles: a_k = phi_k - phi_{k+1} (+ const), phi = direction of the chord - Bulge(h). */
+  template <class Emit>
+  void AngleEntries(Index v, Emit&& emit) const
+  {
+    const Mesh& m = this->M;
+    Index hk[3];
+    Index h = m.junctions[v].halfEdge;
+    for (int k = 0; k < 3; ++k)
+    {
+      hk[k] = h;
+      h = m.NextAround(h);
+    }
+    for (int k = 0; k < 2; ++k)
+    {
+      const int row = this->FirstAngle + 2 * v + k;
+      for (int j = 0; j < 2; ++j)
       {
-        t.emplace_back(row, this->CellUnknown[left], -L / 4.0);
+        const Index he = hk[k + j];
+        const double sign = j == 0 ? 1.0 : -1.0; // + d phi_k - d phi_{k+1}
+        const Vec2 c = m.Chord(he);
+        const double L2 = c.x * c.x + c.y * c.y;
+        const Vec2 g{ -c.y / L2, c.x / L2 }; // d(direction)/d(chord)
+        const Index w = m.Dest(he);
+        emit(row, 2 * w, sign * g.x);
+        emit(row, 2 * w + 1, sign * g.y);
+        emit(row, 2 * v, -sign * g.x);
+        emit(row, 2 * v + 1, -sign * g.y);
+        const double bulgeSign = (he & 1) ? -1.0 : 1.0;
+        emit(row, this->FirstBulge + Mesh::FilmOf(he), -sign * bulgeSign);
       }
-      if (!m.IsGhost(right))
-      {
-        t.emplace_back(row, this->CellUnknown[right], L / 4.0);
-      }
-      if (L > 0.0)
-      {
-        const Vec2 u = (1.0 / L) * c;
-        const Index a = m.Origin(h), b = m.Dest(h);
-        t.emplace_back(row, junctionX(b), -dP / 4.0 * u.x);
-        t.emplace_back(row, junctionX(b) + 1, -dP / 4.0 * u.y);
-        t.emplace_back(row, junctionX(a), dP / 4.0 * u.x);
-        t.emplace_back(row, junctionX(a) + 1, dP / 4.0 * u.y);
-      }
+    }
+  }
+
+  /** Laplace: sin(theta_e) - L (P_left - P_right) / 4, P = p / gamma. */
+  template <class Emit>
+  void LaplaceEntries(Index e, Emit&& emit) const
+  {
+    const Mesh& m = this->M;
+    const int row = this->FirstLaplace + e;
+    const Index h = 2 * e;
+    const Vec2 c = m.Chord(h);
+    const double L = std::hypot(c.x, c.y);
+    const Index left = m.Face(h), right = m.Face(h + 1);
+    const double dP = (m.cells[left].pressure - m.cells[right].pressure) / this->Gamma;
+    emit(row, this->FirstBulge + e, std::cos(m.bulges[e]));
+    if (!m.IsGhost(left))
+    {
+      emit(row, this->CellUnknown[left], -L / 4.0);
+    }
+    if (!m.IsGhost(right))
+    {
+      emit(row, this->CellUnknown[right], L / 4.0);
+    }
+    const Vec2 u = L > 0.0 ? (1.0 / L) * c : Vec2{ 0.0, 0.0 };
+    const Index a = m.Origin(h), b = m.Dest(h);
+    emit(row, 2 * b, -dP / 4.0 * u.x);
+    emit(row, 2 * b + 1, -dP / 4.0 * u.y);
+    emit(row, 2 * a, dP / 4.0 * u.x);
+    emit(row, 2 * a + 1, dP / 4.0 * u.y);
+  }
+
+  /** Every closed-form entry, rows of cells, then of junctions, then of films. */
+  void AnalyticJacobian(std::vector<Eigen::Triplet<double>>& t) const
+  {
+    t.clear();
+    auto emit = [&t](int row, int col, double value) { t.emplace_back(row, col, value); };
+    for (Index f : this->AreaCell)
+    {
+      this->AreaEntries(f, emit);
+    }
+    for (Index v = 0; v < this->M.NumberOfJunctions(); ++v)
+    {
+      this->AngleEntries(v, emit);
+    }
+    for (Index e = 0; e < this->M.NumberOfFilms(); ++e)
+    {
+      this->LaplaceEntries(e, emit);
     }
   }
 
@@ -366,6 +410,214 @@ public:
   int FirstLaplace = 0;
   int Size = 0;
 };
+
+/**
+ * The closed-form Jacobian J in a pattern fixed for the topology, and the lower triangle of
+ * J^T J (with its whole diagonal) in a pattern fixed with it: after Analyse, each iteration only
+ * fills values, in parallel (rows of different cells, junctions and films are disjoint; columns of
+ * J^T J are independent), with no allocation of matrices.
+ */
+class NormalEquations
+{
+public:
+  void Analyse(const GlobalSystem& sys)
+  {
+    const int n = sys.Unknowns();
+    std::vector<Eigen::Triplet<double>> t;
+    auto emit = [&t](int row, int col, double value) { t.emplace_back(row, col, value); };
+    const Index cells = static_cast<Index>(sys.AreaCell.size());
+    const Index nv = sys.M.NumberOfJunctions(), ne = sys.M.NumberOfFilms();
+    this->CellStart.resize(cells);
+    this->JunctionStart.resize(nv);
+    this->FilmStart.resize(ne);
+    for (Index i = 0; i < cells; ++i)
+    {
+      this->CellStart[i] = static_cast<int>(t.size());
+      sys.AreaEntries(sys.AreaCell[i], emit);
+    }
+    for (Index v = 0; v < nv; ++v)
+    {
+      this->JunctionStart[v] = static_cast<int>(t.size());
+      sys.AngleEntries(v, emit);
+    }
+    for (Index e = 0; e < ne; ++e)
+    {
+      this->FilmStart[e] = static_cast<int>(t.size());
+      sys.LaplaceEntries(e, emit);
+    }
+    this->J.resize(n, n);
+    this->J.setFromTriplets(t.begin(), t.end());
+    this->J.makeCompressed();
+    this->Slot.resize(t.size());
+    for (std::size_t k = 0; k < t.size(); ++k)
+    {
+      this->Slot[k] = this->Find(this->J, t[k].row(), t[k].col());
+    }
+    // J by rows: the columns of each row ascending, with the index of each value in J.
+    const int* outer = this->J.outerIndexPtr();
+    const int* inner = this->J.innerIndexPtr();
+    this->RowStart.assign(n + 1, 0);
+    for (int p = 0; p < outer[n]; ++p)
+    {
+      ++this->RowStart[inner[p] + 1];
+    }
+    for (int i = 0; i < n; ++i)
+    {
+      this->RowStart[i + 1] += this->RowStart[i];
+    }
+    this->RowColumn.resize(outer[n]);
+    this->RowValue.resize(outer[n]);
+    std::vector<int> fill(this->RowStart.begin(), this->RowStart.end() - 1);
+    for (int c = 0; c < n; ++c)
+    {
+      for (int p = outer[c]; p < outer[c + 1]; ++p)
+      {
+        const int q = fill[inner[p]]++;
+        this->RowColumn[q] = c;
+        this->RowValue[q] = p;
+      }
+    }
+    // The lower triangle of J^T J: column j holds every c >= j that shares a row of J with j.
+    std::vector<int> mark(n, -1), rows;
+    std::vector<int> aOuter(n + 1, 0), aInner;
+    for (int j = 0; j < n; ++j)
+    {
+      rows.clear();
+      rows.push_back(j);
+      mark[j] = j;
+      for (int p = outer[j]; p < outer[j + 1]; ++p)
+      {
+        const int k = inner[p];
+        for (int q = this->RowStart[k]; q < this->RowStart[k + 1]; ++q)
+        {
+          const int c = this->RowColumn[q];
+          if (c > j && mark[c] != j)
+          {
+            mark[c] = j;
+            rows.push_back(c);
+          }
+        }
+      }
+      std::sort(rows.begin(), rows.end());
+      aInner.insert(aInner.end(), rows.begin(), rows.end());
+      aOuter[j + 1] = static_cast<int>(aInner.size());
+    }
+    this->A.resize(n, n);
+    this->A.resizeNonZeros(static_cast<Eigen::Index>(aInner.size()));
+    std::copy(aOuter.begin(), aOuter.end(), this->A.outerIndexPtr());
+    std::copy(aInner.begin(), aInner.end(), this->A.innerIndexPtr());
+    std::fill(this->A.valuePtr(), this->A.valuePtr() + aInner.size(), 0.0);
+  }
+
+  /** The closed-form values of J, in parallel. */
+  void FillJacobian(const GlobalSystem& sys)
+  {
+    double* value = this->J.valuePtr();
+    const int nnz = static_cast<int>(this->J.nonZeros());
+    const int cells = static_cast<int>(sys.AreaCell.size());
+    const int nv = static_cast<int>(sys.M.NumberOfJunctions());
+    const int ne = static_cast<int>(sys.M.NumberOfFilms());
+    const int* slot = this->Slot.data();
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (int p = 0; p < nnz; ++p)
+      {
+        value[p] = 0.0;
+      }
+#pragma omp for schedule(static) nowait
+      for (int i = 0; i < cells; ++i)
+      {
+        int k = this->CellStart[i];
+        sys.AreaEntries(sys.AreaCell[i], [&](int, int, double x) { value[slot[k++]] += x; });
+      }
+#pragma omp for schedule(static) nowait
+      for (int v = 0; v < nv; ++v)
+      {
+        int k = this->JunctionStart[v];
+        sys.AngleEntries(v, [&](int, int, double x) { value[slot[k++]] += x; });
+      }
+#pragma omp for schedule(static)
+      for (int e = 0; e < ne; ++e)
+      {
+        int k = this->FilmStart[e];
+        sys.LaplaceEntries(e, [&](int, int, double x) { value[slot[k++]] += x; });
+      }
+    }
+  }
+
+  /** Values of J from triplets (the differences); false if one lies outside the pattern. */
+  bool SetJacobian(const std::vector<Eigen::Triplet<double>>& t)
+  {
+    std::fill(this->J.valuePtr(), this->J.valuePtr() + this->J.nonZeros(), 0.0);
+    for (const Eigen::Triplet<double>& x : t)
+    {
+      const int p = this->Find(this->J, x.row(), x.col());
+      if (p < 0)
+      {
+        return false;
+      }
+      this->J.valuePtr()[p] += x.value();
+    }
+    return true;
+  }
+
+  /** A = lower(J^T J), column by column in parallel. */
+  void Product()
+  {
+    const int n = static_cast<int>(this->A.cols());
+    const int* jOuter = this->J.outerIndexPtr();
+    const int* jInner = this->J.innerIndexPtr();
+    const double* jValue = this->J.valuePtr();
+    const int* aOuter = this->A.outerIndexPtr();
+    const int* aInner = this->A.innerIndexPtr();
+    double* aValue = this->A.valuePtr();
+#pragma omp parallel
+    {
+      std::vector<int> where(n);
+#pragma omp for schedule(dynamic, 512)
+      for (int j = 0; j < n; ++j)
+      {
+        for (int p = aOuter[j]; p < aOuter[j + 1]; ++p)
+        {
+          where[aInner[p]] = p;
+          aValue[p] = 0.0;
+        }
+        for (int p = jOuter[j]; p < jOuter[j + 1]; ++p)
+        {
+          const int k = jInner[p];
+          const double x = jValue[p];
+          for (int q = this->RowStart[k]; q < this->RowStart[k + 1]; ++q)
+          {
+            const int c = this->RowColumn[q];
+            if (c >= j)
+            {
+              aValue[where[c]] += x * jValue[this->RowValue[q]];
+            }
+          }
+        }
+      }
+    }
+  }
+
+  /** Index of the diagonal entry of column j of A (the first: rows ascend from j). */
+  int Diagonal(int j) const { return this->A.outerIndexPtr()[j]; }
+
+  Eigen::SparseMatrix<double> J;
+  Eigen::SparseMatrix<double> A;
+
+private:
+  static int Find(const Eigen::SparseMatrix<double>& m, int row, int col)
+  {
+    const int* begin = m.innerIndexPtr() + m.outerIndexPtr()[col];
+    const int* end = m.innerIndexPtr() + m.outerIndexPtr()[col + 1];
+    const int* it = std::lower_bound(begin, end, row);
+    return it != end && *it == row ? static_cast<int>(it - m.innerIndexPtr()) : -1;
+  }
+
+  std::vector<int> Slot, CellStart, JunctionStart, FilmStart;
+  std::vector<int> RowStart, RowColumn, RowValue;
+};
 } // namespace
 
 void NewtonJacobians(Mesh& m, double gamma, Eigen::SparseMatrix<double>& analytic,
@@ -386,6 +638,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
   const auto t0 = std::chrono::steady_clock::now();
   GlobalSystem sys(m, o.gamma);
   const int n = sys.Unknowns();
+  const SerialScope threads(n < ParallelUnknowns);
   EquilibriumReport r = Measure(m, o);
   r.failure = CheckSolvable(m, o);
   if (!r.failure.empty())
@@ -417,7 +670,6 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
   }
-  std::vector<int> rows;
   std::vector<Eigen::Triplet<double>> triplets;
   std::vector<int> bornAt(m.NumberOfFilms(), -1000000);
   std::vector<char> simple(m.NumberOfFaces(), 0);
@@ -460,70 +712,51 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
     return false;
   };
 #ifdef FOAMVTK_HAVE_CHOLMOD
-  // SuiteSparse's supernodal Cholesky: far faster than the simplicial one at 10^4 cells.
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> ldlt;
+  // SuiteSparse's supernodal Cholesky: far faster than the simplicial one at 10^4 cells. Its
+  // numeric phase starts OpenMP regions of CHOLMOD_OMP_NUM_THREADS (4 in Debian's build) threads
+  // per supernode, which costs more than the factorization itself on small systems (a third of a
+  // 300-cell coarsening run went to waking threads): those get the simplicial one (measured: the
+  // supernodal one is 1.25 times faster at 1,000 cells, the simplicial one 1.4 times at 300).
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  ldlt.setMode(n < SupernodalUnknowns ? Eigen::CholmodSimplicialLLt : Eigen::CholmodSupernodalLLt);
 #else
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
 #endif
-  Eigen::Index analysed = -1; // nonzeros of the analysed pattern
+  NormalEquations normal;
+  std::vector<double> diagonal(n), saved(n);
   bool patternChanged = true;
+  double lastRatio = 1.0; // residual norm after / before the last accepted step
   int it = 0;
   for (; it < maxIterations && !r.converged; ++it)
   {
+    if (patternChanged)
+    {
+      // Topology changed (a flip, a repair) or the first iteration: new patterns and analysis.
+      normal.Analyse(sys);
+    }
     if (o.analyticJacobian)
     {
-      sys.AnalyticJacobian(triplets);
+      normal.FillJacobian(sys);
     }
     else
     {
       sys.DifferenceJacobian(triplets);
+      if (!normal.SetJacobian(triplets))
+      {
+        r.failure = "internal error: a difference quotient outside the closed-form pattern";
+        break;
+      }
     }
-    Eigen::SparseMatrix<double> J(n, n);
-    J.setFromTriplets(triplets.begin(), triplets.end());
-    const Eigen::SparseMatrix<double> JtJ = Eigen::SparseMatrix<double>(J.transpose()) * J;
-    const Eigen::VectorXd g = J.transpose() * res;
+    const Eigen::VectorXd g = normal.J.transpose() * res;
     const double n0 = res.norm();
+#pragma omp parallel for schedule(static)
     for (Index f = 0; f < m.NumberOfFaces(); ++f)
     {
       simple[f] = !m.IsGhost(f) && std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi;
     }
-    bool accepted = false;
-    // The damped matrix keeps one pattern for every lambda: analyse it once per iteration.
-    Eigen::SparseMatrix<double> A = JtJ;
-    std::vector<double> diagonal(n);
-    for (int i = 0; i < n; ++i)
-    {
-      diagonal[i] = JtJ.coeff(i, i);
-      A.coeffRef(i, i) = diagonal[i];
-    }
-    A.makeCompressed();
-    std::vector<double*> diagonalOf(n);
-    for (int i = 0; i < n; ++i)
-    {
-      diagonalOf[i] = &A.coeffRef(i, i);
-    }
-    // The closed-form Jacobian keeps its structural zeros, so its pattern changes only with
-    // the topology; differences drop exact zeros, so their pattern is analysed every time.
-    if (analysed != A.nonZeros() || patternChanged || !o.analyticJacobian)
-    {
-      ldlt.analyzePattern(A); // topology changed (a flip, a repair) or the first iteration
-      analysed = A.nonZeros();
-      patternChanged = false;
-    }
-    for (int tries = 0; tries < 12 && !accepted; ++tries)
-    {
-      for (int i = 0; i < n; ++i)
-      {
-        *diagonalOf[i] = diagonal[i] + lambda * (1.0 + diagonal[i]);
-      }
-      ldlt.factorize(A);
-      if (ldlt.info() != Eigen::Success)
-      {
-        lambda *= 10.0;
-        continue;
-      }
-      const Eigen::VectorXd dz = ldlt.solve(-g);
-      std::vector<double> saved(n);
+    // Takes the step dz if it keeps the films and cells valid and lowers the residual norm;
+    // otherwise restores the state.
+    auto attempt = [&](const Eigen::VectorXd& dz) {
       for (int i = 0; i < n; ++i)
       {
         saved[i] = sys.Get(i);
@@ -536,28 +769,66 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       }
       // A step may not make a simple cell's boundary loop (winding other than once): such states
       // can meet every equation and still be no foam.
-      for (Index f = 0; f < m.NumberOfFaces() && inside; ++f)
+      if (inside)
       {
-        if (simple[f])
+        int loops = 0;
+#pragma omp parallel for schedule(static) reduction(+ : loops)
+        for (Index f = 0; f < m.NumberOfFaces(); ++f)
         {
-          inside = std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi;
+          loops += simple[f] && std::abs(CellTurning(m, f) - 2.0 * Pi) >= Pi;
+        }
+        inside = loops == 0;
+      }
+      if (inside)
+      {
+        Eigen::VectorXd res1 = sys.Residual();
+        const double n1 = res1.norm();
+        if (std::isfinite(n1) && n1 < n0)
+        {
+          res.swap(res1);
+          lastRatio = n1 / n0;
+          return true;
         }
       }
-      const Eigen::VectorXd res1 = inside ? sys.Residual() : res;
-      if (inside && std::isfinite(res1.norm()) && res1.norm() < n0)
+      for (int i = 0; i < n; ++i)
       {
-        res = res1;
-        accepted = true;
-        lambda = std::max(lambda / 10.0, 1e-15);
+        sys.Set(i, saved[i]);
       }
-      else
+      return false;
+    };
+    // The damped matrix keeps one pattern for every lambda: factorize it with the analysis of its
+    // topology.
+    normal.Product();
+    Eigen::SparseMatrix<double>& A = normal.A;
+    double* value = A.valuePtr();
+    for (int i = 0; i < n; ++i)
+    {
+      diagonal[i] = value[normal.Diagonal(i)];
+    }
+    if (patternChanged)
+    {
+      ldlt.analyzePattern(A);
+      patternChanged = false;
+    }
+    bool accepted = false;
+    for (int tries = 0; tries < 12 && !accepted; ++tries)
+    {
+      for (int i = 0; i < n; ++i)
       {
-        for (int i = 0; i < n; ++i)
-        {
-          sys.Set(i, saved[i]);
-        }
+        value[normal.Diagonal(i)] = diagonal[i] + lambda * (1.0 + diagonal[i]);
+      }
+      ldlt.factorize(A);
+      if (ldlt.info() != Eigen::Success)
+      {
         lambda *= 10.0;
+        continue;
       }
+      accepted = attempt(ldlt.solve(-g));
+      // A step that cut the residual well says the linear model is good: much less damping
+      // (Marquardt's scaling damps the soft modes around short films strongly, and a slow
+      // decrease of lambda turned quadratic convergence into a linear one with ratio 0.1-0.2).
+      const double cut = lastRatio < 0.1 ? 1e-3 : (lastRatio < 0.5 ? 0.1 : 0.5);
+      lambda = accepted ? std::max(lambda * cut, 1e-12) : 10.0 * lambda;
     }
     for (Index v = 0; v < m.NumberOfJunctions(); ++v)
     {
