@@ -438,6 +438,55 @@ private:
   int N = 0;
 };
 
+} // namespace
+
+std::vector<std::vector<Index>> ColourJunctions(const Mesh& m)
+{
+  // Greedy colouring of the graph "shares a real cell", junctions in index order.
+  const Index nv = m.NumberOfJunctions();
+  std::vector<int> colour(nv, -1);
+  std::vector<Index> used; // colour -> the last junction that saw it taken
+  std::vector<std::vector<Index>> out;
+  for (Index v = 0; v < nv; ++v)
+  {
+    Index h = m.junctions[v].halfEdge;
+    for (int k = 0; k < 3; ++k, h = m.NextAround(h))
+    {
+      const Index f = m.Face(h);
+      if (m.IsGhost(f))
+      {
+        continue;
+      }
+      const Index start = m.cells[f].halfEdge;
+      Index g = start;
+      do
+      {
+        const int c = colour[m.Origin(g)];
+        if (c >= 0)
+        {
+          used[c] = v;
+        }
+        g = m.Next(g);
+      } while (g != start);
+    }
+    int c = 0;
+    while (c < static_cast<int>(used.size()) && used[c] == v)
+    {
+      ++c;
+    }
+    if (c == static_cast<int>(used.size()))
+    {
+      used.push_back(None);
+      out.emplace_back();
+    }
+    colour[v] = c;
+    out[c].push_back(v);
+  }
+  return out;
+}
+
+namespace
+{
 bool Converged(const EquilibriumReport& r, const EquilibriumOptions&)
 {
   return r.converged; // as Measure judged it
@@ -464,23 +513,67 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
     meanPressure += c.pressure / m.NumberOfFaces();
   }
   r = Measure(m, o);
-  while (!Converged(r, o) && r.sweeps < o.maxSweeps)
+  // The coloured variant: junctions that share no real cell share no unknown and read none of
+  // each other's, so the blocks of one colour are solved at once (in parallel) and in any order.
+  std::vector<std::vector<Index>> colours;
+  if (o.colouredSweeps)
   {
+    colours = ColourJunctions(m);
+  }
+  else
+  {
+    colours.emplace_back(m.NumberOfJunctions());
     for (Index v = 0; v < m.NumberOfJunctions(); ++v)
     {
-      JunctionBlock block(m, v, o);
-      if (!block.Solve())
+      colours[0][v] = v;
+    }
+  }
+  while (!Converged(r, o) && r.sweeps < o.maxSweeps)
+  {
+    Index failed = None;
+    for (const std::vector<Index>& colour : colours)
+    {
+      const Index count = static_cast<Index>(colour.size());
+      if (o.colouredSweeps)
+      {
+#pragma omp parallel for schedule(dynamic, 64) if (count >= 256)
+        for (Index k = 0; k < count; ++k)
+        {
+          const Index v = colour[k];
+          JunctionBlock block(m, v, o);
+          if (!block.Solve())
+          {
+#pragma omp critical(FoamGaussSeidelFailure)
+            failed = failed == None ? v : std::min(failed, v);
+          }
+          m.WrapJunction(v);
+        }
+      }
+      else
+      {
+        for (Index k = 0; k < count && failed == None; ++k)
+        {
+          const Index v = colour[k];
+          JunctionBlock block(m, v, o);
+          if (!block.Solve())
+          {
+            failed = v;
+            break;
+          }
+          m.WrapJunction(v);
+        }
+      }
+      if (failed != None)
       {
         const int sweeps = r.sweeps;
         r = Measure(m, o);
         r.sweeps = sweeps;
-        const Vec2 p = m.junctions[v].pos;
-        r.failure = Cat("the equations at junction ", v, " (", p.x, ", ", p.y,
+        const Vec2 p = m.junctions[failed].pos;
+        r.failure = Cat("the equations at junction ", failed, " (", p.x, ", ", p.y,
           ") are not finite (a film collapsed or an arc is impossible there)");
         r.seconds = elapsed();
         return r;
       }
-      m.WrapJunction(v);
     }
     if (m.IsPeriodic())
     {

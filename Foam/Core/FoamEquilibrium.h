@@ -28,6 +28,7 @@
 #include "FoamMesh.h"
 
 #include <string>
+#include <vector>
 
 namespace foam
 {
@@ -46,6 +47,9 @@ struct EquilibriumOptions
   double t1Length = 1.5;         ///< length of a new film, in units of t1Distance (> 1)
   int t1Cooldown = 5;            ///< iterations during which a new film may not flip again
   bool analyticJacobian = true;  ///< Newton: closed-form Jacobian (false: central differences)
+  /** Gauss-Seidel: sweep colour by colour (junctions sharing no real cell together, in parallel)
+   *  instead of in index order. */
+  bool colouredSweeps = false;
 };
 
 /** What a solve did and where it ended. */
@@ -93,7 +97,15 @@ EquilibriumReport Measure(const Mesh& mesh, const EquilibriumOptions& options);
  */
 int BulgesFromPressures(Mesh& mesh, double gamma);
 
-/** The paper's blocked nonlinear Gauss-Seidel with numerical block Jacobians (see above). */
+/**
+ * The junctions in colour classes: no two junctions of one class lie on the same real cell, so
+ * their Gauss-Seidel blocks share no unknown and read none of each other's (the paper's future
+ * work: a red-black, here graph-coloured, parallel Gauss-Seidel). Greedy, in index order.
+ */
+std::vector<std::vector<Index>> ColourJunctions(const Mesh& mesh);
+
+/** The paper's blocked nonlinear Gauss-Seidel with numerical block Jacobians (see above); with
+ *  EquilibriumOptions::colouredSweeps, colour by colour with the blocks of a colour in parallel. */
 EquilibriumReport RelaxGaussSeidel(Mesh& mesh, const EquilibriumOptions& options);
 
 /**
