@@ -6,6 +6,7 @@ add_executable(FoamCoreTests
   Cxx/TestFoamCoarsening.cxx
   Cxx/TestFoamMesh.cxx
   Cxx/TestFoamNewton.cxx
+  Cxx/TestFoamParallel.cxx
   Cxx/TestFoamEquilibrium.cxx
   Cxx/TestFoamGeometry.cxx
   Cxx/TestFoamGenerators.cxx

@@ -8,9 +8,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace foamtest
 {
@@ -102,6 +104,55 @@ inline double MaxTangentImbalance(const foam::Mesh& m)
       h = m.NextAround(h);
     }
     worst = std::max(worst, std::hypot(sum.x, sum.y));
+  }
+  return worst;
+}
+
+/** Largest distance between the junctions of a and b after removing the best rigid motion of b
+ *  onto a (translation; for free clusters also rotation). Periodic: minimal-image differences. */
+inline double JunctionDistanceModuloRigidMotion(const foam::Mesh& a, const foam::Mesh& b)
+{
+  const foam::Index nv = a.NumberOfJunctions();
+  std::vector<foam::Vec2> d(nv);
+  foam::Vec2 mean;
+  for (foam::Index v = 0; v < nv; ++v)
+  {
+    foam::Vec2 x = b.junctions[v].pos - a.junctions[v].pos;
+    if (a.IsPeriodic())
+    {
+      x.x -= a.lx * std::round(x.x / a.lx);
+      x.y -= a.ly * std::round(x.y / a.ly);
+    }
+    d[v] = x;
+    mean = mean + (1.0 / nv) * x;
+  }
+  double rotation = 0.0;
+  foam::Vec2 centre;
+  if (!a.IsPeriodic())
+  {
+    for (foam::Index v = 0; v < nv; ++v)
+    {
+      centre = centre + (1.0 / nv) * a.junctions[v].pos;
+    }
+    double c = 0.0, s = 0.0;
+    for (foam::Index v = 0; v < nv; ++v)
+    {
+      const foam::Vec2 p = a.junctions[v].pos - centre;
+      const foam::Vec2 q = p + d[v] - mean;
+      c += Dot(p, q);
+      s += Cross(p, q);
+    }
+    rotation = std::atan2(s, c);
+  }
+  double worst = 0.0;
+  for (foam::Index v = 0; v < nv; ++v)
+  {
+    // b = R (a - centre) + centre + mean: what is left after that rigid motion.
+    const foam::Vec2 p = a.junctions[v].pos - centre;
+    const foam::Vec2 rp = { std::cos(rotation) * p.x - std::sin(rotation) * p.y,
+      std::sin(rotation) * p.x + std::cos(rotation) * p.y };
+    const foam::Vec2 rest = p + d[v] - mean - rp;
+    worst = std::max(worst, std::hypot(rest.x, rest.y));
   }
   return worst;
 }

@@ -182,57 +182,7 @@ TEST(FoamNewton, TurningIdentityIsPartOfTheReport)
   EXPECT_FALSE(r.converged);
 }
 
-namespace
-{
-/** Largest distance between the junctions of a and b after removing the best rigid motion of b
- *  onto a (translation; for free clusters also rotation). Periodic: minimal-image differences. */
-double JunctionDistanceModuloRigidMotion(const Mesh& a, const Mesh& b)
-{
-  const Index nv = a.NumberOfJunctions();
-  std::vector<Vec2> d(nv);
-  Vec2 mean;
-  for (Index v = 0; v < nv; ++v)
-  {
-    Vec2 x = b.junctions[v].pos - a.junctions[v].pos;
-    if (a.IsPeriodic())
-    {
-      x.x -= a.lx * std::round(x.x / a.lx);
-      x.y -= a.ly * std::round(x.y / a.ly);
-    }
-    d[v] = x;
-    mean = mean + (1.0 / nv) * x;
-  }
-  double rotation = 0.0;
-  Vec2 centre;
-  if (!a.IsPeriodic())
-  {
-    for (Index v = 0; v < nv; ++v)
-    {
-      centre = centre + (1.0 / nv) * a.junctions[v].pos;
-    }
-    double c = 0.0, s = 0.0;
-    for (Index v = 0; v < nv; ++v)
-    {
-      const Vec2 p = a.junctions[v].pos - centre;
-      const Vec2 q = p + d[v] - mean;
-      c += Dot(p, q);
-      s += Cross(p, q);
-    }
-    rotation = std::atan2(s, c);
-  }
-  double worst = 0.0;
-  for (Index v = 0; v < nv; ++v)
-  {
-    // b = R (a - centre) + centre + mean: what is left after that rigid motion.
-    const Vec2 p = a.junctions[v].pos - centre;
-    const Vec2 rp = { std::cos(rotation) * p.x - std::sin(rotation) * p.y,
-      std::sin(rotation) * p.x + std::cos(rotation) * p.y };
-    const Vec2 rest = p + d[v] - mean - rp;
-    worst = std::max(worst, std::hypot(rest.x, rest.y));
-  }
-  return worst;
-}
-} // namespace
+using foamtest::JunctionDistanceModuloRigidMotion;
 
 TEST_P(NewtonNetwork, PerturbedEquilibriumReturns)
 {
