@@ -50,6 +50,9 @@ void ApplyGhostPressure(const po::variables_map& vm, Mesh& mesh);
 int GenerateCommand(int argc, char** argv);
 /** The solver options shared by relax and generate --relax, and their use. */
 void AddSolverOptions(po::options_description& opts);
+/** --threads N (in AddSolverOptions too) and its effect: omp_set_num_threads(N) when N > 0. */
+void AddThreadsOption(po::options_description& opts);
+void ApplyThreadsOption(const po::variables_map& vm);
 bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool& newton);
 EquilibriumReport Relax(Mesh& mesh, const EquilibriumOptions& o, bool newton);
 bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,

@@ -13,6 +13,8 @@
 #include <vtkIntArray.h>
 #include <vtkPolyData.h>
 
+#include <omp.h>
+
 #include <cmath>
 #include <iostream>
 
@@ -26,7 +28,8 @@ void AddSolverOptions(po::options_description& opts)
   opts.add_options()
     ("solver", po::value<std::string>()->default_value("newton")->value_name("S"),
      "newton (global Levenberg-Marquardt, with T1 flips) | gauss-seidel (the paper's blocked "
-     "Gauss-Seidel; slow, no T1)")
+     "Gauss-Seidel; slow, no T1) | gauss-seidel-coloured (the same blocks colour by colour, "
+     "each colour in parallel)")
     ("gamma", po::value<double>()->default_value(0.00025)->value_name("G"),
      "film tension (p_i - p_j = 2 gamma / r)")
     ("area-tolerance", po::value<double>()->default_value(1e-9)->value_name("T"),
@@ -40,16 +43,40 @@ void AddSolverOptions(po::options_description& opts)
     ("max-seconds", po::value<double>()->default_value(0.0)->value_name("S"), "time limit (0: none)")
     ("jacobian", po::value<std::string>()->default_value("closed-form")->value_name("J"),
      "Newton's Jacobian: closed-form | differences (central differences, for comparison)");
+  AddThreadsOption(opts);
+}
+
+void AddThreadsOption(po::options_description& opts)
+{
+  opts.add_options()
+    ("threads", po::value<int>()->default_value(0)->value_name("N"),
+     "threads for the solvers (0: OpenMP's default, all cores or OMP_NUM_THREADS)");
+}
+
+void ApplyThreadsOption(const po::variables_map& vm)
+{
+  const int threads = vm["threads"].as<int>();
+  if (threads < 0 || threads > 1024)
+  {
+    throw UsageError{ "--threads must be between 0 and 1024" };
+  }
+  if (threads > 0)
+  {
+    omp_set_num_threads(threads);
+  }
 }
 
 bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool& newton)
 {
   const std::string solver = vm["solver"].as<std::string>();
-  if (solver != "newton" && solver != "gauss-seidel")
+  if (solver != "newton" && solver != "gauss-seidel" && solver != "gauss-seidel-coloured")
   {
-    throw UsageError{ "unknown --solver '" + solver + "' (newton or gauss-seidel)" };
+    throw UsageError{ "unknown --solver '" + solver +
+      "' (newton, gauss-seidel or gauss-seidel-coloured)" };
   }
   newton = solver == "newton";
+  o.colouredSweeps = solver == "gauss-seidel-coloured";
+  ApplyThreadsOption(vm);
   o.gamma = vm["gamma"].as<double>();
   o.areaTolerance = vm["area-tolerance"].as<double>();
   o.angleTolerance = vm["angle-tolerance"].as<double>();

@@ -101,11 +101,13 @@ int SimulateCommand(int argc, char** argv)
      "stop after step N (0: run until two cells are left, or three on a torus)")
     ("every", po::value<int>()->default_value(1)->value_name("K"), "write every K-th step")
     ("quiet,q", "no progress line and no summary");
+  AddThreadsOption(opts);
   po::variables_map vm;
   if (!ParseOptions("simulate", "[-o DIR] [OPTIONS]", opts, argc, argv, vm))
   {
     return 0;
   }
+  ApplyThreadsOption(vm);
   CoarseningOptions o;
   if (!ParseGasModel(vm["gas"].as<std::string>(), o.gas))
   {

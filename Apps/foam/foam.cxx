@@ -3,6 +3,7 @@
 #include "FoamNetworkFile.h"
 
 #include <cstring>
+#include <malloc.h>
 #include <fstream>
 #include <iostream>
 
@@ -85,6 +86,12 @@ int main(int argc, char** argv)
   }
   const std::string cmd = argv[1];
   foam::RemoveTemporaryFilesOnInterrupt();
+#ifdef __GLIBC__
+  // The solver allocates and frees blocks of tens of megabytes every iteration; glibc would map
+  // and unmap each (a fifth of a 10,000-cell relaxation went to the page faults): keep them.
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+#endif
   if (cmd == "--help" || cmd == "-h" || cmd == "help")
   {
     Usage(std::cout);
