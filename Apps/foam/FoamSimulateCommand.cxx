@@ -271,11 +271,31 @@ int SimulateCommand(int argc, char** argv)
   std::string ended;
   const int firstStep = step;
   double stepSeconds = 0.0;
+  int written = step; // the step of the last frame on disk
+  Mesh previous;
+  StepReport previousReport;
   while (!CoarseningEnded(mesh, &ended) && (maxSteps == 0 || step < maxSteps))
   {
     const Index before = mesh.NumberOfCells();
     o.collapse = step == firstStep ? collapse : std::vector<std::int64_t>();
+    previous = mesh;
+    previousReport = last;
     last = CoarseningStep(mesh, o);
+    if (!last.equilibrium.converged && !last.blocked.empty())
+    {
+      // The end of what this model can coarsen (e.g. a cell that would have to wrap around the
+      // torus): the run ends at the last equilibrium, which is the last frame.
+      ended = Cat(previous.NumberOfCells(), " cells are left and the foam cannot coarsen further (in step ",
+        step + 1, ", ", last.blocked, ")");
+      mesh = previous;
+      last = previousReport;
+      if (written != step &&
+        !series.WriteFrame(FramePolyData(mesh, o, FrameInfo{ step, time, last, t1Total, t2Total }), step, time, &error))
+      {
+        throw UsageError{ error };
+      }
+      break;
+    }
     ++step;
     time += o.dt;
     t1Total += last.T1();
@@ -294,6 +314,7 @@ int SimulateCommand(int argc, char** argv)
       {
         throw UsageError{ error };
       }
+      written = step;
     }
     if (!quiet)
     {

@@ -106,6 +106,26 @@ double TargetChange(const Mesh& m, Index f, const CoarseningOptions& o)
   return -o.kappa * GasFlux(m, f) * o.dt;
 }
 
+std::string BlockedByTopology(const Mesh& m, double t1Distance)
+{
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    const Vec2 c = m.Chord(2 * e);
+    const double length = std::hypot(c.x, c.y);
+    if (length < t1Distance && CheckT1(m, e) == T1Refusal::SameCellAtBothEnds)
+    {
+      const Index end = m.Face(m.NextAround(m.NextAround(2 * e)));
+      const std::string cell = m.IsGhost(end) ? std::string("the atmosphere")
+                                              : Cat("cell ", m.cells[end].id);
+      return Cat("the film between cells ", m.cells[m.Face(2 * e)].id, " and ",
+        m.cells[m.Face(2 * e + 1)].id, " shrank to ", length, "; its T1 would put ", cell,
+        " on both sides of the new film", m.IsPeriodic() ? " (it would wrap around the torus)" : "",
+        ", which this model does not hold");
+    }
+  }
+  return {};
+}
+
 bool CoarseningEnded(const Mesh& m, std::string* why)
 {
   const Index n = m.NumberOfCells();
@@ -250,6 +270,10 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
   }
   // 3. Equilibrium.
   r.equilibrium = RelaxNewton(m, o.equilibrium, o.maxIterations);
+  if (!r.equilibrium.converged)
+  {
+    r.blocked = BlockedByTopology(m, o.equilibrium.t1Distance);
+  }
   m.CanonicalizeStoredHalfEdges(); // the state a file of it gives back exactly
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

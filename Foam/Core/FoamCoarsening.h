@@ -69,6 +69,13 @@ struct StepReport
   int collapseFlips = 0;
   int refused = 0;     ///< events a rule refused
   EquilibriumReport equilibrium; ///< the solve, with its T1 flips
+  /**
+   * When the solve failed because a film shrank to nothing and its T1 would put one cell on both
+   * sides of the new film (a cell bordering itself: wrapped around the torus, or the ghost cut in
+   * two), which no network of this model holds: why, and the run cannot go on (see
+   * BlockedByTopology). Empty otherwise.
+   */
+  std::string blocked;
   double seconds = 0.0;
   int T1() const { return this->equilibrium.t1Flips + this->collapseFlips; }
   int T2() const { return this->t2 + this->lenses + this->collapses; }
@@ -79,6 +86,14 @@ double GasFlux(const Mesh& mesh, Index f);
 
 /** The target-area change of cell f over one step (before events). */
 double TargetChange(const Mesh& mesh, Index f, const CoarseningOptions& options);
+
+/**
+ * Films shorter than t1Distance whose T1 is refused because the same cell lies at both ends
+ * (FoamTopology.h): such a film cannot flip, so its cells cannot reach an equilibrium; on a torus
+ * this is how the last handful of cells ends (a cell would have to wrap around the torus). A
+ * one-line description of the first, or empty.
+ */
+std::string BlockedByTopology(const Mesh& mesh, double t1Distance);
 
 /** True when nothing is left to coarsen (see above); `why` says what is left. */
 bool CoarseningEnded(const Mesh& mesh, std::string* why = nullptr);

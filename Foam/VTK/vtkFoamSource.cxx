@@ -197,6 +197,12 @@ int vtkFoamSource::RequestData(
       return 0;
     }
     next.ended = foam::CoarseningEnded(next.mesh);
+    if (!next.info.report.equilibrium.converged && !next.info.report.blocked.empty())
+    {
+      // The end of what the model can coarsen: the last equilibrium is the last frame.
+      at->second.ended = true;
+      break;
+    }
     if (!next.info.report.equilibrium.converged)
     {
       vtkWarningMacro(<< "step " << next.info.step << " did not reach equilibrium; the run stops "

@@ -412,6 +412,26 @@ TEST(FoamApp, SimulateWritesAParaViewSeries)
   EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
 }
 
+TEST(FoamApp, SimulateATorusToItsEnd)
+{
+  // The last five cells of a periodic run (Data/Coarsening/torus-five-cells.vtp): the run ends
+  // cleanly (exit 0) at its last equilibrium, says why, and every frame is valid.
+  const std::string dir = Temp("sim-torus");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const Result r = Foam("simulate -i '" + std::string(FOAMVTK_DATA_DIR) +
+    "/Coarsening/torus-five-cells.vtp' --every 25 -o '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("cells are left and the foam cannot coarsen further"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wrap around the torus"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("did not reach equilibrium"), std::string::npos) << r.err;
+  const auto frames = CheckSeries(dir);
+  ASSERT_GE(frames.size(), 2u);
+  vtkSmartPointer<vtkPolyData> last = foam::ReadPolyDataFile(dir + "/" + frames.back().file, nullptr);
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->GetFieldData()->GetArray("FoamRelaxConverged")->GetComponent(0, 0), 1.0);
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
 TEST(FoamApp, SimulateResumedOrInterruptedRunsMatchAStraightRun)
 {
   const std::string straight = Temp("sim-straight"), resumed = Temp("sim-resumed"),

@@ -3,6 +3,7 @@
 #include "vtkFoamSource.h"
 
 #include "FoamCoarsening.h"
+#include "FoamEquilibrium.h"
 #include "FoamGeometry.h"
 #include "FoamNetworkFile.h"
 #include "FoamPolyData.h"
@@ -266,4 +267,48 @@ TEST(vtkFoamSource, ARunThatEndsGivesItsLastFrame)
   const double step = Field(s->GetOutput(0), "FoamStep");
   EXPECT_LT(step, 5000.0);
   EXPECT_EQ(s->GetLastComputedStep(), step);
+}
+
+TEST(vtkFoamSource, ATorusRunEndsAtItsLastEquilibrium)
+{
+  // Data/Coarsening/torus-five-cells.vtp: step 1300 of a 300-cell periodic run (seed 1, the
+  // default options). Two of its five cells meet at a film that shrinks to nothing; its T1 would
+  // leave the same cell on both sides (wrapping around the torus), which no network of the model
+  // holds, so no equilibrium follows: the run must end at the last equilibrium, not fail.
+  const std::string path = std::string(FOAMVTK_DATA_DIR) + "/Coarsening/torus-five-cells.vtp";
+  foam::Mesh m;
+  std::string error;
+  ASSERT_TRUE(foam::ReadNetworkFile(path, m, &error)) << error;
+  foam::CoarseningOptions o;
+  ASSERT_TRUE(foam::PrepareStart(m, o).converged);
+  int steps = 0;
+  foam::Mesh last = m;
+  foam::StepReport r;
+  for (; steps < 500; ++steps)
+  {
+    last = m;
+    r = foam::CoarseningStep(m, o);
+    if (!r.equilibrium.converged)
+    {
+      break;
+    }
+  }
+  ASSERT_LT(steps, 500) << "the run did not reach the blocked state";
+  EXPECT_NE(r.blocked.find("on both sides of the new film"), std::string::npos) << r.blocked;
+  EXPECT_NE(r.blocked.find("torus"), std::string::npos) << r.blocked;
+  EXPECT_TRUE(foam::Validate(m).Ok());
+  EXPECT_TRUE(foam::Measure(last, o.equilibrium).converged);
+  // The source stops there: any later time gives that last equilibrium.
+  vtkNew<vtkFoamSource> s;
+  s->SetFileName(path.c_str());
+  s->SetBoundary(vtkFoamSource::PERIODIC);
+  s->SetNumberOfSteps(1000);
+  ErrorCounter errors(s);
+  const foam::Mesh end = Frame(s, 1000.0);
+  EXPECT_EQ(errors.errors, 0);
+  EXPECT_EQ(Field(s->GetOutput(0), "FoamRelaxConverged"), 1.0);
+  EXPECT_EQ(Field(s->GetOutput(0), "FoamStep"), double(steps));
+  EXPECT_EQ(end.NumberOfCells(), last.NumberOfCells());
+  std::string why;
+  EXPECT_TRUE(foam::SameNetwork(end, last, &why)) << why;
 }
