@@ -53,6 +53,8 @@ void AddSolverOptions(po::options_description& opts);
 /** --threads N (in AddSolverOptions too) and its effect: omp_set_num_threads(N) when N > 0. */
 void AddThreadsOption(po::options_description& opts);
 void ApplyThreadsOption(const po::variables_map& vm);
+/** Factor size limit in bytes for MIB mebibytes, or 80% of the physical memory for 0. */
+double MaxFactorBytes(double mib);
 bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool& newton);
 EquilibriumReport Relax(Mesh& mesh, const EquilibriumOptions& o, bool newton);
 bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,

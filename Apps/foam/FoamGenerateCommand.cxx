@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <sys/resource.h>
 
@@ -53,6 +54,9 @@ int GenerateCommand(int argc, char** argv)
     ("from", po::value<std::string>()->value_name("FILE.vtp"),
      "rebuild the network from a .vtp file (ours, or plain polygons from any program)")
     ("rescale", "with --from: scale lengths so that the mean cell area is 1")
+    ("tile", po::value<std::string>()->value_name("NX,NY"),
+     "with --from a periodic network: NX by NY copies side by side (an equilibrium stays one; "
+     "large warm frames for benchmarks)")
     ("relax", "bring the network to equilibrium before writing it (solver options below)")
     ("quiet,q", "print nothing on success");
   AddSolverOptions(opts);
@@ -110,6 +114,23 @@ int GenerateCommand(int argc, char** argv)
     {
       ScaleToUnitMeanArea(mesh);
     }
+    if (vm.count("tile"))
+    {
+      const std::string t = vm["tile"].as<std::string>();
+      int nx = 0, ny = 0;
+      char comma = 0, rest = 0;
+      if (std::sscanf(t.c_str(), "%d%c%d%c", &nx, &comma, &ny, &rest) != 3 || comma != ',' ||
+        nx < 1 || ny < 1 || nx > 10000 || ny > 10000)
+      {
+        throw UsageError{ "--tile takes two counts from 1 to 10000, e.g. --tile 10,10 (got '" + t + "')" };
+      }
+      Mesh tiled;
+      if (!TilePeriodic(mesh, nx, ny, tiled, &error))
+      {
+        throw UsageError{ "--tile: " + error };
+      }
+      mesh = std::move(tiled);
+    }
     const double cv = vm["polydispersity"].as<double>();
     if (!std::isfinite(cv) || cv < 0.0 || cv > 10.0)
     {
@@ -120,9 +141,9 @@ int GenerateCommand(int argc, char** argv)
   }
   else
   {
-    if (vm.count("rescale"))
+    if (vm.count("rescale") || vm.count("tile"))
     {
-      throw UsageError{ "--rescale only applies with --from (generated networks have mean area 1)" };
+      throw UsageError{ "--rescale and --tile only apply with --from" };
     }
     GeneratorOptions g;
     if (!ParseNetworkKind(vm["kind"].as<std::string>(), g.kind))

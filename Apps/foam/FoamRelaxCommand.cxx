@@ -14,6 +14,7 @@
 #include <vtkPolyData.h>
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <iostream>
@@ -43,7 +44,21 @@ void AddSolverOptions(po::options_description& opts)
     ("max-seconds", po::value<double>()->default_value(0.0)->value_name("S"), "time limit (0: none)")
     ("jacobian", po::value<std::string>()->default_value("closed-form")->value_name("J"),
      "Newton's Jacobian: closed-form | differences (central differences, for comparison)");
+  opts.add_options()
+    ("max-memory", po::value<double>()->default_value(0.0)->value_name("MIB"),
+     "Newton: refuse systems whose factorization would need more (0: 80% of the memory)");
   AddThreadsOption(opts);
+}
+
+double MaxFactorBytes(double mib)
+{
+  if (mib > 0.0)
+  {
+    return mib * 1048576.0;
+  }
+  const double pages = static_cast<double>(sysconf(_SC_PHYS_PAGES));
+  const double size = static_cast<double>(sysconf(_SC_PAGESIZE));
+  return pages > 0.0 && size > 0.0 ? 0.8 * pages * size : 0.0;
 }
 
 void AddThreadsOption(po::options_description& opts)
@@ -82,6 +97,12 @@ bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool&
   o.angleTolerance = vm["angle-tolerance"].as<double>();
   o.t1Distance = vm["t1-distance"].as<double>();
   o.maxSeconds = vm["max-seconds"].as<double>();
+  const double mib = vm["max-memory"].as<double>();
+  if (!std::isfinite(mib) || mib < 0.0)
+  {
+    throw UsageError{ "--max-memory must not be negative" };
+  }
+  o.maxFactorBytes = MaxFactorBytes(mib);
   const std::string jacobian = vm["jacobian"].as<std::string>();
   if (jacobian != "closed-form" && jacobian != "differences")
   {

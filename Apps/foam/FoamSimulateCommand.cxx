@@ -114,6 +114,7 @@ int SimulateCommand(int argc, char** argv)
     throw UsageError{ "unknown --gas '" + vm["gas"].as<std::string>() + "' (imposed, diffusion or none)" };
   }
   o.equilibrium.gamma = vm["gamma"].as<double>();
+  o.equilibrium.maxFactorBytes = MaxFactorBytes(0.0);
   o.kappa = vm["kappa"].as<double>();
   o.dt = vm["dt"].as<double>();
   o.equilibrium.t1Distance = vm["t-dist"].as<double>();

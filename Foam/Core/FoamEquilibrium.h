@@ -50,6 +50,10 @@ struct EquilibriumOptions
   /** Gauss-Seidel: sweep colour by colour (junctions sharing no real cell together, in parallel)
    *  instead of in index order. */
   bool colouredSweeps = false;
+  /** Newton: largest size of the Cholesky factor, in bytes, as its symbolic analysis predicts it
+   *  (0: no limit); a larger system fails at once with the predicted size instead of exhausting
+   *  the memory. */
+  double maxFactorBytes = 0.0;
 };
 
 /** What a solve did and where it ended. */

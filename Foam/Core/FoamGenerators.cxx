@@ -275,6 +275,97 @@ bool MakeFlower(int n, double pg, Mesh& out, std::string* error)
   return true;
 }
 
+bool TilePeriodic(const Mesh& in, int nx, int ny, Mesh& out, std::string* error)
+{
+  if (!in.IsPeriodic())
+  {
+    return Fail(error, "only a periodic network can be tiled");
+  }
+  if (nx < 1 || ny < 1 || static_cast<long long>(nx) * ny * in.NumberOfHalfEdges() > 2000000000LL)
+  {
+    return Fail(error, "tile counts must be at least 1 and the result below 2e9 half-edges");
+  }
+  const Index copies = static_cast<Index>(nx) * ny;
+  const Index nv = in.NumberOfJunctions(), ne = in.NumberOfFilms(), nf = in.NumberOfFaces();
+  auto floorDiv = [](int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
+  // Copy of the tile reached from copy c by the lattice offset (ox, oy), and the new offset.
+  auto move = [&](Index c, int ox, int oy, int* nox, int* noy) {
+    const int i = static_cast<int>(c % nx) + ox, j = static_cast<int>(c / nx) + oy;
+    const int ti = floorDiv(i, nx), tj = floorDiv(j, ny);
+    if (nox)
+    {
+      *nox = ti;
+      *noy = tj;
+    }
+    return static_cast<Index>(j - tj * ny) * nx + (i - ti * nx);
+  };
+  // Film e of copy c is half-edge 2e with its origin in c and its twin; half-edge h with its
+  // origin in copy d is therefore new half-edge 2 (c E + e) (+1 when h is odd, with c the copy of
+  // its twin's origin).
+  auto newHalfEdge = [&](Index h, Index d) {
+    const Index e = Mesh::FilmOf(h);
+    if ((h & 1) == 0)
+    {
+      return 2 * (d * ne + e);
+    }
+    const Index c = move(d, in.halfEdges[h].ox, in.halfEdges[h].oy, nullptr, nullptr);
+    return 2 * (c * ne + e) + 1;
+  };
+  out = Mesh();
+  out.boundary = Boundary::Periodic;
+  out.lx = nx * in.lx;
+  out.ly = ny * in.ly;
+  out.ghost = None;
+  out.nextId = copies * in.nextId;
+  out.junctions.resize(copies * nv);
+  out.halfEdges.resize(copies * 2 * ne);
+  out.bulges.resize(copies * ne);
+  out.cells.resize(copies * nf);
+  for (Index c = 0; c < copies; ++c)
+  {
+    const Vec2 shift{ (c % nx) * in.lx, (c / nx) * in.ly };
+    for (Index v = 0; v < nv; ++v)
+    {
+      out.junctions[c * nv + v].pos = in.junctions[v].pos + shift;
+      out.junctions[c * nv + v].halfEdge = newHalfEdge(in.junctions[v].halfEdge, c);
+    }
+    for (Index e = 0; e < ne; ++e)
+    {
+      out.bulges[c * ne + e] = in.bulges[e];
+    }
+    for (Index f = 0; f < nf; ++f)
+    {
+      Cell& cell = out.cells[c * nf + f];
+      cell = in.cells[f];
+      cell.id = c * in.nextId + in.cells[f].id;
+      // Walk the cycle from its stored half-edge with its origin in copy c.
+      const Index start = in.cells[f].halfEdge;
+      cell.halfEdge = newHalfEdge(start, c);
+      Index h = start, d = c;
+      do
+      {
+        const HalfEdge& old = in.halfEdges[h];
+        int ox = 0, oy = 0;
+        const Index next = move(d, old.ox, old.oy, &ox, &oy);
+        HalfEdge& he = out.halfEdges[newHalfEdge(h, d)];
+        he.origin = d * nv + old.origin;
+        he.face = c * nf + f;
+        he.ox = ox;
+        he.oy = oy;
+        he.next = newHalfEdge(old.next, next);
+        out.halfEdges[he.next].prev = newHalfEdge(h, d);
+        h = old.next;
+        d = next;
+      } while (h != start);
+      if (d != c)
+      {
+        return Fail(error, Cat("cell ", f, " does not close on the lattice (its offsets do not sum to zero)"));
+      }
+    }
+  }
+  return true;
+}
+
 bool MakePeriodicHoneycomb(int nx, int ny, Mesh& out, std::string* error)
 {
   if (nx < 2 || ny < 2 || ny % 2 != 0)

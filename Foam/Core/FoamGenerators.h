@@ -72,6 +72,14 @@ bool MakeFlower(int sides, double ghostPressure, Mesh& out, std::string* error);
 /** Periodic honeycomb of nx by ny cells (ny even, nx >= 2), exact hexagons of area 1. */
 bool MakePeriodicHoneycomb(int nx, int ny, Mesh& out, std::string* error);
 
+/**
+ * nx by ny copies of a periodic network side by side: a periodic network of nx Lx by ny Ly with
+ * nx ny times the cells, the same films, pressures and target areas in every copy (so an
+ * equilibrium stays one). BubbleIds of copy c are c * nextId + id. For benchmarks of large warm
+ * frames, whose relaxation from scratch would take longer than the benchmark itself.
+ */
+bool TilePeriodic(const Mesh& in, int nx, int ny, Mesh& out, std::string* error);
+
 } // namespace foam
 
 #endif

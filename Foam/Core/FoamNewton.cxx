@@ -809,6 +809,18 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
     {
       ldlt.analyzePattern(A);
       patternChanged = false;
+#ifdef FOAMVTK_HAVE_CHOLMOD
+      // Values and row indices of the factor (the supernodal one stores its indices per
+      // supernode: fewer).
+      const double factorBytes = 12.0 * ldlt.cholmod().lnz;
+      if (o.maxFactorBytes > 0.0 && factorBytes > o.maxFactorBytes)
+      {
+        r.failure = Cat("the factorization of ", n, " unknowns would need ",
+          std::round(factorBytes / 1048576.0), " MiB, more than the limit of ",
+          std::round(o.maxFactorBytes / 1048576.0), " MiB");
+        break;
+      }
+#endif
     }
     bool accepted = false;
     for (int tries = 0; tries < 12 && !accepted; ++tries)

@@ -2,12 +2,14 @@
 // Poisson-Voronoi statistics (FOAM-PHYSICS.md).
 #include "FoamGenerators.h"
 #include "FoamGeometry.h"
+#include "FoamNewton.h"
 #include "FoamTestUtilities.h"
 #include "FoamValidate.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 #include <tuple>
 
 using namespace foam;
@@ -389,4 +391,44 @@ TEST(FoamGenerators, ImpossibleOptionsAreRefused)
   o = {};
   o.gamma = -1.0;
   refuse(o, "--gamma");
+}
+
+TEST(FoamGenerators, TiledPeriodicEquilibriumStaysAnEquilibrium)
+{
+  GeneratorOptions g;
+  g.boundary = Boundary::Periodic;
+  g.cells = 150;
+  g.seed = 9;
+  g.lloyd = 2;
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+  EquilibriumOptions o;
+  o.t1Distance = 0.05;
+  ASSERT_TRUE(RelaxNewton(m, o, 100).converged);
+  Mesh t;
+  ASSERT_TRUE(TilePeriodic(m, 2, 3, t, &err)) << err;
+  const ValidationReport v = Validate(t);
+  ASSERT_TRUE(v.Ok()) << Problems(v);
+  EXPECT_EQ(t.NumberOfCells(), 6 * m.NumberOfCells());
+  EXPECT_EQ(t.NumberOfJunctions(), 6 * m.NumberOfJunctions());
+  EXPECT_DOUBLE_EQ(t.lx, 2 * m.lx);
+  EXPECT_DOUBLE_EQ(t.ly, 3 * m.ly);
+  // Every equation of every copy holds as in the original: the residuals are the same and the
+  // energy six times the original's.
+  const EquilibriumReport a = Measure(m, o), b = Measure(t, o);
+  EXPECT_TRUE(b.converged) << b.ToString();
+  EXPECT_NEAR(b.maxAreaError, a.maxAreaError, 1e-12);
+  EXPECT_NEAR(b.maxAngleError, a.maxAngleError, 1e-9);
+  EXPECT_NEAR(b.energy / (6 * a.energy), 1.0, 1e-12);
+  // Ids stay unique; a free network is refused.
+  std::set<std::int64_t> ids;
+  for (const Cell& c : t.cells)
+  {
+    EXPECT_TRUE(ids.insert(c.id).second) << c.id;
+  }
+  Mesh d;
+  ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, 0.00025, d, &err));
+  EXPECT_FALSE(TilePeriodic(d, 2, 2, t, &err));
+  EXPECT_NE(err.find("periodic"), std::string::npos) << err;
 }
