@@ -45,10 +45,9 @@ run() { # IN OUT args... -> "converged iterations seconds area angle peakMB"
 printf '| cells | boundary | frame | solver | threads | converged | iterations | seconds | max area error | max angle error (deg) | peak MB | GS time / this |\n'
 printf '|---|---|---|---|---|---|---|---|---|---|---|---|\n'
 row() { # cells boundary frame solver threads "result" gsResult
-  local n=$1 b=$2 f=$3 s=$4 t=$5
+  local n=$1 b=$2 f=$3 s=$4 t=$5 c i sec a g p gc gi gs ga gg gp ratio
   read -r c i sec a g p <<<"$6"
-  read -r gc _ gs _ _ _ <<<"$7"
-  local ratio
+  read -r gc gi gs ga gg gp <<<"$7"
   ratio=$(awk -v gs="$gs" -v s="$sec" -v gc="$gc" -v c="$c" 'BEGIN {
     if (s <= 0 || gc == "failed" || c != "yes") print "-";
     else printf "%s%.0f", (gc == "yes" ? "" : ">"), gs / s }')

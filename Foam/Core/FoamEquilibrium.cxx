@@ -536,7 +536,7 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
       const Index count = static_cast<Index>(colour.size());
       if (o.colouredSweeps)
       {
-#pragma omp parallel for schedule(dynamic, 64) if (count >= 256)
+#pragma omp parallel for schedule(dynamic, 16) if (count >= 64)
         for (Index k = 0; k < count; ++k)
         {
           const Index v = colour[k];

@@ -247,7 +247,12 @@ INSTANTIATE_TEST_SUITE_P(Cases, FoamAppBadOptions,
     BadCase{ "--from @DATA@/Reader/bad-truncated.vtp", "cannot read" },
     BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --cells 5", "--from cannot be combined" },
     BadCase{ "--cells 10 NOOUTPUT", "--output" },
-    BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --lloyd 3", "--from cannot be combined" }),
+    BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --lloyd 3", "--from cannot be combined" },
+    BadCase{ "--cells 10 --tile 2,2", "only apply with --from" },
+    BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --tile 2,2", "only a periodic network" },
+    BadCase{ "--from @DATA@/Analysis/relaxed.vtp --tile 2x2", "--tile takes two counts" },
+    BadCase{ "--from @DATA@/Analysis/relaxed.vtp --tile 0,3", "--tile takes two counts" },
+    BadCase{ "--cells 10 --threads -2", "--threads" }),
   [](const ::testing::TestParamInfo<BadCase>& p) { return "Case" + std::to_string(p.index); });
 
 TEST(FoamApp, InterruptedRunLeavesNoPartialFile)
@@ -315,7 +320,8 @@ TEST(FoamApp, RelaxBadOptions)
   const std::string in = Temp("relax-bad-in.vtp"), out = Temp("relax-bad-out.vtp");
   ASSERT_EQ(Foam("generate -q --cells 20 -o '" + in + "'").code, 0);
   for (const char* args : { "--gamma -1", "--gamma nan", "--t1-distance -0.1",
-         "--solver magic", "--max-iterations 0", "--area-tolerance 0" })
+         "--solver magic", "--max-iterations 0", "--area-tolerance 0", "--threads 5000",
+         "--max-memory -1" })
   {
     const Result r = Foam("relax '" + in + "' -o '" + out + "' " + args);
     EXPECT_EQ(r.code, 2) << args;
@@ -331,6 +337,23 @@ TEST(FoamApp, RelaxBadOptions)
   r = Foam("relax --help");
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("--t1-distance"), std::string::npos);
+  // A factorization larger than --max-memory is refused before it starts, with its size (the
+  // state is written unchanged, exit 3 like every solve that does not converge).
+  r = Foam("relax '" + in + "' -o '" + out + "' --max-memory 0.0001");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("would need"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than the limit of"), std::string::npos) << r.err;
+  std::remove(out.c_str());
+  // The coloured Gauss-Seidel is selectable and reaches a warm equilibrium.
+  const std::string relaxed = Temp("relax-relaxed.vtp"), warm = Temp("relax-warm.vtp");
+  ASSERT_EQ(Foam("relax -q '" + in + "' -o '" + relaxed + "'").code, 0);
+  ASSERT_EQ(Foam("generate -q --from '" + relaxed + "' --polydispersity 0.001 -o '" + warm + "'").code, 0);
+  r = Foam("relax '" + warm + "' -o '" + out + "' --solver gauss-seidel-coloured --threads 2 --max-iterations 1000");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(": converged"), std::string::npos) << r.out;
+  std::remove(relaxed.c_str());
+  std::remove(warm.c_str());
+  std::remove(out.c_str());
   EXPECT_FALSE(Exists(out));
   std::remove(in.c_str());
 }

@@ -165,7 +165,7 @@ TEST(FoamParallel, ThreeSolversSameEquilibriumOnRandomNetworks)
 TEST(FoamParallel, ResultsDoNotDependOnTheNumberOfThreads)
 {
   // Above the size at which the Newton solver assembles in parallel (20,000 unknowns) and with
-  // colours of more than 256 junctions: each thread count must give the same bits.
+  // colours of more than 64 junctions: each thread count must give the same bits.
   const int saved = omp_get_max_threads();
   const Mesh start = Voronoi(Boundary::Periodic, 2600, 5);
   Mesh newton[2], coloured[2];
