@@ -110,7 +110,7 @@ TEST(FoamParallel, ColoursAreIndependentSetsCoveringEveryJunction)
 
 TEST(FoamParallel, ThreeSolversSameEquilibriumOnTheReferenceCases)
 {
-  std::vector<Mesh> cases(4);
+  std::vector<Mesh> cases(5);
   std::string err;
   ASSERT_TRUE(MakeFlower(5, 1.0, cases[0], &err)) << err;
   ASSERT_TRUE(MakeDoubleBubble(2.0, 1.0, Gamma, cases[1], &err)) << err;
@@ -119,6 +119,8 @@ TEST(FoamParallel, ThreeSolversSameEquilibriumOnTheReferenceCases)
   cases[2].junctions[1].pos.y += 0.02;
   ASSERT_TRUE(MakePeriodicHoneycomb(4, 4, cases[3], &err)) << err;
   ApplyPolydispersity(cases[3], 0.02, 3);
+  ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, cases[4], &err)) << err; // the symmetric one
+  cases[4].junctions[1].pos.y += 0.03;
   for (std::size_t k = 0; k < cases.size(); ++k)
   {
     SCOPED_TRACE("case " + std::to_string(k));
