@@ -51,7 +51,7 @@ row() { # cells boundary frame solver threads "result" gsResult
   ratio=$(awk -v gs="$gs" -v s="$sec" -v gc="$gc" -v c="$c" 'BEGIN {
     if (s <= 0 || gc == "failed" || c != "yes") print "-";
     else printf "%s%.0f", (gc == "yes" ? "" : ">"), gs / s }')
-  [ "$s" = gauss-seidel ] && ratio=1
+  [ "$s" = gauss-seidel ] && [ "$c" != failed ] && ratio=1
   printf '| %s | %s | %s | %s | %s | %s | %s | %.2f | %.1e | %.1e | %s | %s |\n' "$n" "$b" "$f" "$s" "$t" \
     "$c" "$i" "$sec" "$a" "$g" "$p" "$ratio"
 }
@@ -59,6 +59,7 @@ bench() { # cells boundary frame file [newton args...]
   local n=$1 b=$2 f=$3 in=$4
   shift 4
   local gs col n1 n2
+  rm -f "$dir/n2.vtp" # the warm frames below are made from this run's result only
   gs=$(run "$in" "$dir/gs.vtp" --solver gauss-seidel --max-seconds "$limit" --max-iterations 1000000 --threads 1)
   col=$(run "$in" "$dir/gsc.vtp" --solver gauss-seidel-coloured --max-seconds "$limit" --max-iterations 1000000 --threads 2)
   [ "$n" -ge 100000 ] || n1=$(run "$in" "$dir/n1.vtp" --threads 1 --max-iterations 400 "$@")
@@ -76,6 +77,7 @@ for n in "${sizes[@]}"; do
       "$foam" generate -q --cells "$n" --boundary "$b" --seed 1 -o "$dir/cold.vtp"
       bench "$n" "$b" cold "$dir/cold.vtp"
       # The warm frame: Newton's cold result (2 threads) with its targets changed by 1%.
+      [ -f "$dir/n2.vtp" ] || { echo "bench: Newton wrote no relaxed $n-cell $b network" >&2; exit 1; }
       "$foam" generate -q --from "$dir/n2.vtp" --polydispersity 0.01 -o "$dir/warm.vtp"
       bench "$n" "$b" warm "$dir/warm.vtp"
       if [ "$b" = periodic ] && [ "$n" = 10000 ]; then
@@ -86,8 +88,12 @@ for n in "${sizes[@]}"; do
   else
     if [ -z "$tileSource" ]; then
       "$foam" generate -q --cells 10000 --boundary periodic --seed 1 -o "$dir/c10k.vtp"
-      "$foam" relax -q "$dir/c10k.vtp" -o "$dir/tile-source.vtp" --max-iterations 400
+      "$foam" relax -q "$dir/c10k.vtp" -o "$dir/tile-source.vtp" --max-iterations 400 || true
       tileSource="$dir/tile-source.vtp"
+    fi
+    if [ $((n % 10000)) -ne 0 ]; then
+      echo "bench: sizes of 100,000 cells and more must be multiples of 10,000 (tiles)" >&2
+      exit 2
     fi
     k=$(awk -v n="$n" 'BEGIN { printf "%d", sqrt(n / 10000) + 0.5 }')
     "$foam" generate -q --cells "$n" --boundary periodic --seed 1 -o "$dir/cold.vtp"

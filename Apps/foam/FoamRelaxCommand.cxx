@@ -100,7 +100,7 @@ bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool&
   const double mib = vm["max-memory"].as<double>();
   if (!std::isfinite(mib) || mib < 0.0)
   {
-    throw UsageError{ "--max-memory must not be negative" };
+    throw UsageError{ "--max-memory must be a finite number of MiB, 0 or more" };
   }
   o.maxFactorBytes = MaxFactorBytes(mib);
   const std::string jacobian = vm["jacobian"].as<std::string>();

@@ -287,7 +287,7 @@ int SimulateCommand(int argc, char** argv)
       // The end of what this model can coarsen (e.g. a cell that would have to wrap around the
       // torus): the run ends at the last equilibrium, which is the last frame.
       ended = Cat(previous.NumberOfCells(), " cells are left and the foam cannot coarsen further (in step ",
-        step + 1, ", ", last.blocked, ")");
+        step + 1, ", ", last.blocked, "; the solve: ", last.equilibrium.failure, ")");
       mesh = previous;
       last = previousReport;
       if (written != step &&

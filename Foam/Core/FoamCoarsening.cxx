@@ -270,9 +270,12 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
   }
   // 3. Equilibrium.
   r.equilibrium = RelaxNewton(m, o.equilibrium, o.maxIterations);
-  if (!r.equilibrium.converged)
+  if (!r.equilibrium.converged && r.equilibrium.failure.rfind("time limit", 0) != 0 &&
+    r.equilibrium.failure.find("would need") == std::string::npos)
   {
-    r.blocked = BlockedByTopology(m, o.equilibrium.t1Distance);
+    // Only a film that has collapsed (far below T_dist; such a film cannot stay in an
+    // equilibrium) explains the failure; the time and memory limits are failures of their own.
+    r.blocked = BlockedByTopology(m, 1e-6 * o.equilibrium.t1Distance);
   }
   m.CanonicalizeStoredHalfEdges(); // the state a file of it gives back exactly
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -70,7 +70,8 @@ struct StepReport
   int refused = 0;     ///< events a rule refused
   EquilibriumReport equilibrium; ///< the solve, with its T1 flips
   /**
-   * When the solve failed because a film shrank to nothing and its T1 would put one cell on both
+   * When the solve failed (not by a time or memory limit) and a film has shrunk to nothing
+   * (below 1e-6 T_dist) whose T1 would put one cell on both
    * sides of the new film (a cell bordering itself: wrapped around the torus, or the ghost cut in
    * two), which no network of this model holds: why, and the run cannot go on (see
    * BlockedByTopology). Empty otherwise.

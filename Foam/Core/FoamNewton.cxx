@@ -26,8 +26,9 @@ namespace foam
 namespace
 {
 constexpr double TwoPiOverThree = 2.0 * Pi / 3.0;
-/** Systems smaller than this (about 2,000 cells) are solved on one thread, CHOLMOD's own OpenMP
- *  regions included: below it, waking threads costs more than they gain. */
+/** Systems smaller than this (about 2,000 cells) are assembled on one thread: below it, waking
+ *  threads costs more than they gain. (CHOLMOD's supernodal factorization is not affected: it
+ *  asks for CHOLMOD_OMP_NUM_THREADS threads explicitly; small systems avoid it instead.) */
 constexpr int ParallelUnknowns = 20000;
 
 /** Below this (about 600 cells) the simplicial Cholesky factorization beats the supernodal one. */
@@ -717,7 +718,20 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
   // per supernode, which costs more than the factorization itself on small systems (a third of a
   // 300-cell coarsening run went to waking threads): those get the simplicial one (measured: the
   // supernodal one is 1.25 times faster at 1,000 cells, the simplicial one 1.4 times at 300).
-  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  struct Cholmod : Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>, Eigen::Lower>
+  {
+    /** Bytes of the analysed factor: its values and row indices (supernodal: as allocated). */
+    double FactorBytes()
+    {
+      const cholmod_factor* f = this->m_cholmodFactor;
+      if (f && f->is_super)
+      {
+        return 8.0 * static_cast<double>(f->xsize) + 8.0 * static_cast<double>(f->ssize);
+      }
+      return 12.0 * this->cholmod().lnz;
+    }
+  };
+  Cholmod ldlt;
   ldlt.setMode(n < SupernodalUnknowns ? Eigen::CholmodSimplicialLLt : Eigen::CholmodSupernodalLLt);
 #else
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
@@ -810,9 +824,9 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       ldlt.analyzePattern(A);
       patternChanged = false;
 #ifdef FOAMVTK_HAVE_CHOLMOD
-      // Values and row indices of the factor (the supernodal one stores its indices per
-      // supernode: fewer).
-      const double factorBytes = 12.0 * ldlt.cholmod().lnz;
+      // The factor alone: the Jacobian, J^T J and their patterns come on top (about a quarter
+      // more at 10^4 cells).
+      const double factorBytes = ldlt.FactorBytes();
       if (o.maxFactorBytes > 0.0 && factorBytes > o.maxFactorBytes)
       {
         r.failure = Cat("the factorization of ", n, " unknowns would need ",
