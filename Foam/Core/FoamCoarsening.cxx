@@ -270,8 +270,7 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
   }
   // 3. Equilibrium.
   r.equilibrium = RelaxNewton(m, o.equilibrium, o.maxIterations);
-  if (!r.equilibrium.converged && r.equilibrium.failure.rfind("time limit", 0) != 0 &&
-    r.equilibrium.failure.find("would need") == std::string::npos)
+  if (!r.equilibrium.converged && !r.equilibrium.stoppedByLimit)
   {
     // Only a film that has collapsed (far below T_dist; such a film cannot stay in an
     // equilibrium) explains the failure; the time and memory limits are failures of their own.

@@ -595,6 +595,7 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
     if (o.maxSeconds > 0.0 && elapsed() > o.maxSeconds)
     {
       r.failure = Cat("time limit reached; ", LargestErrors(m, o));
+      r.stoppedByLimit = true;
       break;
     }
   }

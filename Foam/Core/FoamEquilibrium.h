@@ -74,6 +74,9 @@ struct EquilibriumReport
   int t1Refused = 0; ///< short films that FoamTopology.h's rules kept from flipping
   int t1FlipBacks = 0; ///< flips of a film that an earlier flip of the same solve had made
   std::string failure; ///< empty, or why and where the solve failed
+  /** The solve stopped at a limit it was given (time, factor memory), not at a property of the
+   *  state: a caller may not read anything about the foam into such a failure. */
+  bool stoppedByLimit = false;
   std::string ToString() const;
 };
 

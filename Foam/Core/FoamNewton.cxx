@@ -334,21 +334,41 @@ public:
     emit(row, 2 * a + 1, dP / 4.0 * u.y);
   }
 
-  /** Every closed-form entry, rows of cells, then of junctions, then of films. */
-  void AnalyticJacobian(std::vector<Eigen::Triplet<double>>& t) const
+  /**
+   * Every closed-form entry, rows of cells, then of junctions, then of films; with `starts`, the
+   * index of each cell's, junction's and film's first entry too (the same three orders).
+   */
+  void AnalyticJacobian(std::vector<Eigen::Triplet<double>>& t,
+    std::vector<int> (*starts)[3] = nullptr) const
   {
     t.clear();
     auto emit = [&t](int row, int col, double value) { t.emplace_back(row, col, value); };
+    auto start = [&](int kind) {
+      if (starts)
+      {
+        (*starts)[kind].push_back(static_cast<int>(t.size()));
+      }
+    };
+    if (starts)
+    {
+      for (std::vector<int>& s : *starts)
+      {
+        s.clear();
+      }
+    }
     for (Index f : this->AreaCell)
     {
+      start(0);
       this->AreaEntries(f, emit);
     }
     for (Index v = 0; v < this->M.NumberOfJunctions(); ++v)
     {
+      start(1);
       this->AngleEntries(v, emit);
     }
     for (Index e = 0; e < this->M.NumberOfFilms(); ++e)
     {
+      start(2);
       this->LaplaceEntries(e, emit);
     }
   }
@@ -425,27 +445,7 @@ public:
   {
     const int n = sys.Unknowns();
     std::vector<Eigen::Triplet<double>> t;
-    auto emit = [&t](int row, int col, double value) { t.emplace_back(row, col, value); };
-    const Index cells = static_cast<Index>(sys.AreaCell.size());
-    const Index nv = sys.M.NumberOfJunctions(), ne = sys.M.NumberOfFilms();
-    this->CellStart.resize(cells);
-    this->JunctionStart.resize(nv);
-    this->FilmStart.resize(ne);
-    for (Index i = 0; i < cells; ++i)
-    {
-      this->CellStart[i] = static_cast<int>(t.size());
-      sys.AreaEntries(sys.AreaCell[i], emit);
-    }
-    for (Index v = 0; v < nv; ++v)
-    {
-      this->JunctionStart[v] = static_cast<int>(t.size());
-      sys.AngleEntries(v, emit);
-    }
-    for (Index e = 0; e < ne; ++e)
-    {
-      this->FilmStart[e] = static_cast<int>(t.size());
-      sys.LaplaceEntries(e, emit);
-    }
+    sys.AnalyticJacobian(t, &this->Start);
     this->J.resize(n, n);
     this->J.setFromTriplets(t.begin(), t.end());
     this->J.makeCompressed();
@@ -529,19 +529,19 @@ public:
 #pragma omp for schedule(static) nowait
       for (int i = 0; i < cells; ++i)
       {
-        int k = this->CellStart[i];
+        int k = this->Start[0][i];
         sys.AreaEntries(sys.AreaCell[i], [&](int, int, double x) { value[slot[k++]] += x; });
       }
 #pragma omp for schedule(static) nowait
       for (int v = 0; v < nv; ++v)
       {
-        int k = this->JunctionStart[v];
+        int k = this->Start[1][v];
         sys.AngleEntries(v, [&](int, int, double x) { value[slot[k++]] += x; });
       }
 #pragma omp for schedule(static)
       for (int e = 0; e < ne; ++e)
       {
-        int k = this->FilmStart[e];
+        int k = this->Start[2][e];
         sys.LaplaceEntries(e, [&](int, int, double x) { value[slot[k++]] += x; });
       }
     }
@@ -616,7 +616,8 @@ private:
     return it != end && *it == row ? static_cast<int>(it - m.innerIndexPtr()) : -1;
   }
 
-  std::vector<int> Slot, CellStart, JunctionStart, FilmStart;
+  std::vector<int> Slot;
+  std::vector<int> Start[3]; ///< first entry of each cell, junction and film (AnalyticJacobian)
   std::vector<int> RowStart, RowColumn, RowValue;
 };
 } // namespace
@@ -832,6 +833,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
         r.failure = Cat("the factorization of ", n, " unknowns would need ",
           std::round(factorBytes / 1048576.0), " MiB, more than the limit of ",
           std::round(o.maxFactorBytes / 1048576.0), " MiB");
+        r.stoppedByLimit = true;
         break;
       }
 #endif
@@ -914,6 +916,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const EquilibriumOptions& o, int maxItera
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > o.maxSeconds)
     {
       r.failure = Cat("time limit reached; ", LargestErrors(m, o));
+      r.stoppedByLimit = true;
       ++it;
       break;
     }
