@@ -1,11 +1,20 @@
 # Foam::Core: the VTK-free core (mesh, geometry, generators).
 add_library(FoamCore
   Core/FoamCoarsening.cxx
+  Core/FoamCoarseningRun.cxx
+  Core/FoamEquations.cxx
   Core/FoamEquilibrium.cxx
+  Core/FoamGasExchange.cxx
   Core/FoamGeometry.cxx
   Core/FoamGenerators.cxx
+  Core/FoamLevenbergMarquardtSystem.cxx
+  Core/FoamLinearSolver.cxx
+  Core/FoamLinearSolverCholmod.cxx
+  Core/FoamLinearSolverMumps.cxx
   Core/FoamMesh.cxx
   Core/FoamNewton.cxx
+  Core/FoamSaddlePointSystem.cxx
+  Core/FoamT1Policy.cxx
   Core/FoamTopology.cxx
   Core/FoamValidate.cxx
   Core/FoamVoronoi.cxx)
@@ -19,8 +28,9 @@ target_link_libraries(FoamCore PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL $<BUILD_I
 # Gauss-Seidel run in parallel; OMP_NUM_THREADS or the apps' --threads choose how many threads.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(FoamCore PUBLIC OpenMP::OpenMP_CXX)
-# SuiteSparse CHOLMOD (Debian: libsuitesparse-dev) for the Newton solver's factorization, when
-# present; Eigen's own simplicial Cholesky otherwise.
+# The linear solvers behind FoamLinearSolver.h, each when present (Eigen's simplicial LDL^T is
+# always there): SuiteSparse CHOLMOD (Debian: libsuitesparse-dev) for Levenberg-Marquardt's
+# normal equations, and sequential MUMPS (Debian: libmumps-seq-dev) for the saddle-point system.
 find_path(FOAMVTK_CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse)
 find_library(FOAMVTK_CHOLMOD_LIBRARY cholmod)
 if(FOAMVTK_CHOLMOD_INCLUDE AND FOAMVTK_CHOLMOD_LIBRARY)
@@ -28,6 +38,20 @@ if(FOAMVTK_CHOLMOD_INCLUDE AND FOAMVTK_CHOLMOD_LIBRARY)
   target_compile_definitions(FoamCore PRIVATE FOAMVTK_HAVE_CHOLMOD)
   target_link_libraries(FoamCore PRIVATE ${FOAMVTK_CHOLMOD_LIBRARY})
   message(STATUS "FoamVTK: using CHOLMOD (${FOAMVTK_CHOLMOD_LIBRARY})")
+endif()
+find_path(FOAMVTK_MUMPS_INCLUDE dmumps_c.h)
+find_path(FOAMVTK_MUMPS_SEQ_INCLUDE mpi.h PATH_SUFFIXES mumps_seq NO_DEFAULT_PATH
+  PATHS /usr/include /usr/local/include)
+find_library(FOAMVTK_MUMPS_LIBRARY dmumps_seq)
+find_library(FOAMVTK_MUMPS_COMMON_LIBRARY mumps_common_seq)
+find_library(FOAMVTK_MUMPS_MPISEQ_LIBRARY mpiseq_seq)
+if(FOAMVTK_MUMPS_INCLUDE AND FOAMVTK_MUMPS_SEQ_INCLUDE AND FOAMVTK_MUMPS_LIBRARY
+    AND FOAMVTK_MUMPS_COMMON_LIBRARY AND FOAMVTK_MUMPS_MPISEQ_LIBRARY)
+  target_include_directories(FoamCore PRIVATE ${FOAMVTK_MUMPS_INCLUDE} ${FOAMVTK_MUMPS_SEQ_INCLUDE})
+  target_compile_definitions(FoamCore PRIVATE FOAMVTK_HAVE_MUMPS)
+  target_link_libraries(FoamCore PRIVATE ${FOAMVTK_MUMPS_LIBRARY}
+    ${FOAMVTK_MUMPS_COMMON_LIBRARY} ${FOAMVTK_MUMPS_MPISEQ_LIBRARY})
+  message(STATUS "FoamVTK: using MUMPS (${FOAMVTK_MUMPS_LIBRARY})")
 endif()
 
 # Foam::VTK: the thin VTK layer (vtkPolyData conversion, .vtp files).

@@ -5,8 +5,10 @@
 #ifndef FoamCommand_h
 #define FoamCommand_h
 
+#include "FoamCoarsening.h"
 #include "FoamEquilibrium.h"
 #include "FoamMesh.h"
+#include "FoamNewton.h"
 
 #include <boost/program_options.hpp>
 
@@ -14,6 +16,7 @@
 
 namespace foam
 {
+struct RunParameters;
 namespace app
 {
 namespace po = boost::program_options;
@@ -48,17 +51,41 @@ inline bool EndsWith(const std::string& s, const std::string& end)
 void ApplyGhostPressure(const po::variables_map& vm, Mesh& mesh);
 
 int GenerateCommand(int argc, char** argv);
-/** The solver options shared by relax and generate --relax, and their use. */
-void AddSolverOptions(po::options_description& opts);
+
+/** Where the solver options are used: relax and generate --relax (every solver, a time limit),
+ *  or simulate (Newton only). */
+enum class SolverUse
+{
+  Relax,
+  Simulate
+};
+/** The equilibrium solver the options chose, with its options. */
+struct SolverChoice
+{
+  bool gaussSeidel = false; ///< the paper's Gauss-Seidel (paper), or else Newton (newton)
+  NewtonOptions newton;
+  GaussSeidelOptions paper;
+};
+/** The solver options (--solver, --gamma, tolerances, --max-iterations, --t-dist,
+ *  --t1-schedule, --linear-solver, --jacobian, --max-memory, --max-seconds, --threads). */
+void AddSolverOptions(po::options_description& opts, SolverUse use);
+/** Reads and checks them (UsageError if impossible) and applies --threads. */
+SolverChoice SolverOptionsFrom(const po::variables_map& vm, SolverUse use);
 /** --threads N (in AddSolverOptions too) and its effect: omp_set_num_threads(N) when N > 0. */
 void AddThreadsOption(po::options_description& opts);
 void ApplyThreadsOption(const po::variables_map& vm);
 /** Factor size limit in bytes for MIB mebibytes, or 80% of the physical memory for 0. */
 double MaxFactorBytes(double mib);
-bool SolverOptionsFrom(const po::variables_map& vm, EquilibriumOptions& o, bool& newton);
-EquilibriumReport Relax(Mesh& mesh, const EquilibriumOptions& o, bool newton);
+EquilibriumReport Relax(Mesh& mesh, const SolverChoice& solver);
 bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,
   const std::string& path, std::string* error);
+/**
+ * A run started from a frame of a series (--resume, or -i FRAME): every run parameter the user
+ * did not give (--gas, --kappa, --gamma, --dt, --t-dist, --t-area) is taken from the frame; with
+ * --resume, one given differently is a UsageError.
+ */
+void AdoptRunParameters(
+  const po::variables_map& vm, const RunParameters& frame, bool resume, CoarseningOptions& o);
 int RelaxCommand(int argc, char** argv);
 int SimulateCommand(int argc, char** argv);
 int AnalyzeCommand(int argc, char** argv);

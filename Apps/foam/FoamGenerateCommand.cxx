@@ -59,7 +59,7 @@ int GenerateCommand(int argc, char** argv)
      "large warm frames for benchmarks)")
     ("relax", "bring the network to equilibrium before writing it (solver options below)")
     ("quiet,q", "print nothing on success");
-  AddSolverOptions(opts);
+  AddSolverOptions(opts, SolverUse::Relax);
   po::variables_map vm;
   if (!ParseOptions("generate", "-o FILE.vtp [OPTIONS]", opts, argc, argv, vm))
   {
@@ -223,13 +223,11 @@ int GenerateCommand(int argc, char** argv)
     what = std::string(BoundaryName(g.boundary)) + " " + NetworkKindName(g.kind) +
       (g.kind == NetworkKind::Voronoi ? ", seed " + std::to_string(g.seed) : std::string());
   }
-  EquilibriumOptions eq;
-  bool newton = true;
-  SolverOptionsFrom(vm, eq, newton);
+  const SolverChoice solver = SolverOptionsFrom(vm, SolverUse::Relax);
   EquilibriumReport relaxed;
   if (vm.count("relax"))
   {
-    relaxed = Relax(mesh, eq, newton);
+    relaxed = Relax(mesh, solver);
   }
   const ValidationReport report = Validate(mesh);
   if (!report.Ok())
@@ -237,7 +235,7 @@ int GenerateCommand(int argc, char** argv)
     throw UsageError{ "the network is invalid: " + report.Summary() };
   }
   const auto t1 = std::chrono::steady_clock::now();
-  const bool wrote = vm.count("relax") ? WriteRelaxed(mesh, relaxed, eq.gamma, output, &error)
+  const bool wrote = vm.count("relax") ? WriteRelaxed(mesh, relaxed, solver.newton.gamma, output, &error)
                                          : WriteNetworkFile(mesh, output, &error);
   if (!wrote)
   {

@@ -1,7 +1,7 @@
 // foam simulate: coarsen a foam in time and write a .vtp time series with a .pvd index.
 #include "FoamCommand.h"
 
-#include "FoamCoarsening.h"
+#include "FoamCoarseningRun.h"
 #include "FoamFrame.h"
 #include "FoamGenerators.h"
 #include "FoamNetworkFile.h"
@@ -30,12 +30,6 @@ namespace app
 
 namespace
 {
-double Number(vtkPolyData* pd, const char* name, double fallback)
-{
-  vtkDataArray* a = pd ? pd->GetFieldData()->GetArray(name) : nullptr;
-  return a && a->GetNumberOfTuples() == 1 ? a->GetTuple1(0) : fallback;
-}
-
 std::string Duration(double s)
 {
   if (!std::isfinite(s) || s < 0)
@@ -83,50 +77,30 @@ int SimulateCommand(int argc, char** argv)
     ("collapse", po::value<std::string>()->value_name("IDS"),
      "comma-separated BubbleIds to collapse in the first step (T1 flips of their shortest films, "
      "then T2: the paper's Figure 7)")
-    ("gamma", po::value<double>()->default_value(0.00025)->value_name("G"), "film tension")
     ("kappa", po::value<double>()->default_value(100.0)->value_name("K"), "diffusion constant")
     ("dt", po::value<double>()->default_value(1.0)->value_name("DT"), "time step")
-    ("t-dist", po::value<double>()->default_value(0.05)->value_name("D"),
-     "T1: films shorter than D flip")
     ("t-area", po::value<double>()->default_value(0.05)->value_name("A"),
      "T2: two- and three-sided cells with target area at most A vanish")
     ("ghost-pressure", po::value<double>()->value_name("P"), "pressure of the atmosphere (free)")
-    ("area-tolerance", po::value<double>()->default_value(1e-9)->value_name("T"),
-     "largest relative area error of each equilibrium")
-    ("angle-tolerance", po::value<double>()->default_value(1e-7)->value_name("T"),
-     "largest angle error (radians) of each equilibrium")
-    ("max-iterations", po::value<int>()->default_value(100)->value_name("N"),
-     "Newton iterations per step")
     ("steps", po::value<int>()->default_value(0)->value_name("N"),
      "stop after step N (0: run until two cells are left, or three on a torus)")
     ("every", po::value<int>()->default_value(1)->value_name("K"), "write every K-th step")
     ("quiet,q", "no progress line and no summary");
-  AddThreadsOption(opts);
+  AddSolverOptions(opts, SolverUse::Simulate);
   po::variables_map vm;
   if (!ParseOptions("simulate", "[-o DIR] [OPTIONS]", opts, argc, argv, vm))
   {
     return 0;
   }
-  ApplyThreadsOption(vm);
   CoarseningOptions o;
-  if (!ParseGasModel(vm["gas"].as<std::string>(), o.gas))
+  o.newton = SolverOptionsFrom(vm, SolverUse::Simulate).newton;
+  if (!ParseGasModel(vm["gas"].as<std::string>(), o.gas.model))
   {
     throw UsageError{ "unknown --gas '" + vm["gas"].as<std::string>() + "' (imposed, diffusion or none)" };
   }
-  o.equilibrium.gamma = vm["gamma"].as<double>();
-  o.equilibrium.maxFactorBytes = MaxFactorBytes(0.0);
-  o.kappa = vm["kappa"].as<double>();
+  o.gas.kappa = vm["kappa"].as<double>();
   o.dt = vm["dt"].as<double>();
-  o.equilibrium.t1Distance = vm["t-dist"].as<double>();
   o.t2Area = vm["t-area"].as<double>();
-  o.equilibrium.areaTolerance = vm["area-tolerance"].as<double>();
-  o.equilibrium.angleTolerance = vm["angle-tolerance"].as<double>();
-  o.maxIterations = vm["max-iterations"].as<int>();
-  const std::string why = CheckCoarseningOptions(o);
-  if (!why.empty())
-  {
-    throw UsageError{ why };
-  }
   std::vector<std::int64_t> collapse;
   if (vm.count("collapse"))
   {
@@ -160,7 +134,7 @@ int SimulateCommand(int argc, char** argv)
   {
     throw UsageError{ "--every must be at least 1" };
   }
-  if (o.gas == GasModel::NoExchange && maxSteps == 0)
+  if (o.gas.model == GasModel::NoExchange && maxSteps == 0)
   {
     throw UsageError{ "--gas none changes nothing by itself: give --steps N" };
   }
@@ -197,6 +171,7 @@ int SimulateCommand(int argc, char** argv)
   {
     startFile = vm["input"].as<std::string>();
   }
+  long long t1Total = 0, t2Total = 0;
   if (!startFile.empty())
   {
     vtkSmartPointer<vtkPolyData> pd = ReadPolyDataFile(startFile, &error);
@@ -204,8 +179,15 @@ int SimulateCommand(int argc, char** argv)
     {
       throw UsageError{ error };
     }
-    step = static_cast<int>(Number(pd, "FoamStep", 0.0));
-    time = Number(pd, "FoamTime", 0.0);
+    const RunParameters p = ReadRunParameters(pd);
+    step = p.step;
+    time = p.time;
+    t1Total = p.t1Total;
+    t2Total = p.t2Total;
+    if (p.present)
+    {
+      AdoptRunParameters(vm, p, resume, o);
+    }
   }
   else
   {
@@ -225,36 +207,30 @@ int SimulateCommand(int argc, char** argv)
       throw UsageError{ error };
     }
   }
-  ApplyGhostPressure(vm, mesh);
-  const std::string solvable = CheckSolvable(mesh, o.equilibrium);
-  if (!solvable.empty())
+  const std::string why = CheckCoarseningOptions(o);
+  if (!why.empty())
   {
-    throw UsageError{ "the start network cannot be relaxed: " + solvable };
+    throw UsageError{ why };
   }
+  ApplyGhostPressure(vm, mesh);
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&]() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
-  long long t1Total = 0, t2Total = 0;
   const Index startCells = mesh.NumberOfCells();
-  StepReport last;
-  last.equilibrium = PrepareStart(mesh, o);
-  if (!resume && startFile.empty())
+  CoarseningRun run(o);
+  if (!run.Start(std::move(mesh), step, time, t1Total, t2Total, &error))
   {
-    t1Total += last.T1();
-  }
-  if (!last.equilibrium.converged)
-  {
-    throw UsageError{ "the start network does not reach equilibrium: " +
-      (last.equilibrium.failure.empty() ? last.equilibrium.ToString() : last.equilibrium.failure) };
+    throw UsageError{ error };
   }
   for (std::int64_t id : collapse)
   {
-    if (FindCell(mesh, id) == None)
+    if (FindCell(run.State(), id) == None)
     {
       throw UsageError{ Cat("--collapse: there is no cell with BubbleId ", id) };
     }
   }
+  run.CollapseNext(collapse);
   // Only now, with a start that is an equilibrium, does anything go to disk.
   if (!series.Open(dir, name, resume, &error))
   {
@@ -264,73 +240,61 @@ int SimulateCommand(int argc, char** argv)
   {
     throw UsageError{ error };
   }
-  if (!resume && !series.WriteFrame(FramePolyData(mesh, o, FrameInfo{ step, time, last, t1Total, t2Total }), step, time, &error))
+  auto write = [&]() {
+    if (!series.WriteFrame(FramePolyData(run.State(), o, InfoOf(run)), run.Step(), run.Time(), &error))
+    {
+      throw UsageError{ error };
+    }
+  };
+  if (!resume)
   {
-    throw UsageError{ error };
+    write();
   }
   int status = 0;
-  std::string ended;
   const int firstStep = step;
   double stepSeconds = 0.0;
   int written = step; // the step of the last frame on disk
-  Mesh previous;
-  StepReport previousReport;
-  while (!CoarseningEnded(mesh, &ended) && (maxSteps == 0 || step < maxSteps))
+  while (!run.Ended() && (maxSteps == 0 || run.Step() < maxSteps))
   {
-    const Index before = mesh.NumberOfCells();
-    o.collapse = step == firstStep ? collapse : std::vector<std::int64_t>();
-    previous = mesh;
-    previousReport = last;
-    last = CoarseningStep(mesh, o);
-    if (!last.equilibrium.converged && !last.blocked.empty())
+    const Index before = run.State().NumberOfCells();
+    const CoarseningRun::Status result = run.Advance();
+    if (result == CoarseningRun::Status::Ended)
     {
-      // The end of what this model can coarsen (e.g. a cell that would have to wrap around the
-      // torus): the run ends at the last equilibrium, which is the last frame.
-      ended = Cat(previous.NumberOfCells(), " cells are left and the foam cannot coarsen further (in step ",
-        step + 1, ", ", last.blocked, "; the solve: ", last.equilibrium.failure, ")");
-      mesh = previous;
-      last = previousReport;
-      if (written != step &&
-        !series.WriteFrame(FramePolyData(mesh, o, FrameInfo{ step, time, last, t1Total, t2Total }), step, time, &error))
+      // Nothing new (the model cannot coarsen further): the last equilibrium is the last frame.
+      if (written != run.Step())
       {
-        throw UsageError{ error };
+        write();
       }
       break;
     }
-    ++step;
-    time += o.dt;
-    t1Total += last.T1();
-    t2Total += last.T2();
-    stepSeconds = elapsed() / (step - firstStep);
-    const ValidationReport v = Validate(mesh);
-    if (!v.Ok())
+    if (run.InvalidState())
     {
-      throw UsageError{ Cat("step ", step, " left an invalid network (not written): ", v.Summary()) };
+      throw UsageError{ run.Why() + " (not written)" };
     }
-    const bool failed = !last.equilibrium.converged;
-    const bool done = CoarseningEnded(mesh) || (maxSteps > 0 && step >= maxSteps);
-    if (step % every == 0 || failed || done)
+    const int now = run.Step();
+    stepSeconds = elapsed() / (now - firstStep);
+    const bool failed = result == CoarseningRun::Status::Failed;
+    if (now % every == 0 || failed || run.Ended() || (maxSteps > 0 && now >= maxSteps))
     {
-      if (!series.WriteFrame(FramePolyData(mesh, o, FrameInfo{ step, time, last, t1Total, t2Total }), step, time, &error))
-      {
-        throw UsageError{ error };
-      }
-      written = step;
+      write();
+      written = now;
     }
     if (!quiet)
     {
+      const StepReport& last = run.LastReport();
+      const Index cells = run.State().NumberOfCells();
       // Steps left: from --steps, or from the rate at which cells go.
       double left = NAN;
       if (maxSteps > 0)
       {
-        left = (maxSteps - step) * stepSeconds;
+        left = (maxSteps - now) * stepSeconds;
       }
-      else if (mesh.NumberOfCells() < startCells)
+      else if (cells < startCells)
       {
-        const double gone = double(startCells - mesh.NumberOfCells()) / (step - firstStep);
-        left = (mesh.NumberOfCells() - 2) / gone * stepSeconds * 0.5; // later steps are smaller
+        const double gone = double(startCells - cells) / (now - firstStep);
+        left = (cells - 2) / gone * stepSeconds * 0.5; // later steps are smaller
       }
-      std::cerr << "\rstep " << step << ": " << mesh.NumberOfCells() << " cells (" << (before - mesh.NumberOfCells())
+      std::cerr << "\rstep " << now << ": " << cells << " cells (" << (before - cells)
                 << " gone), T1 " << last.T1() << ", T2 " << last.T2() << ", area error "
                 << last.equilibrium.maxAreaError << ", angle error " << last.equilibrium.maxAngleError
                 << " deg, " << last.equilibrium.sweeps << " it, " << stepSeconds
@@ -338,19 +302,20 @@ int SimulateCommand(int argc, char** argv)
     }
     if (failed)
     {
-      std::cerr << (quiet ? "" : "\n") << "foam simulate: step " << step
-                << " did not reach equilibrium (its state is the last frame): "
-                << last.equilibrium.failure << "\n";
+      std::cerr << (quiet ? "" : "\n") << "foam simulate: " << run.Why()
+                << " (its state is the last frame)\n";
       status = 3;
       break;
     }
   }
+  const std::string ended = run.Ended() && status == 0 ? run.Why() : std::string();
+  step = run.Step();
   if (!quiet)
   {
     std::cerr << "\n";
     std::cout << "simulated steps " << firstStep << " to " << step << " in " << Duration(elapsed())
-              << ": " << startCells << " -> " << mesh.NumberOfCells() << " cells, " << t1Total
-              << " T1 and " << t2Total << " T2 events; "
+              << ": " << startCells << " -> " << run.State().NumberOfCells() << " cells, "
+              << run.TotalT1() << " T1 and " << run.TotalT2() << " T2 events; "
               << (status == 3 ? Cat("stopped: step ", step, " did not reach equilibrium")
                               : (ended.empty() ? std::string("stopped at the step limit") : ended))
               << ".\n"

@@ -87,9 +87,10 @@ int main(int argc, char** argv)
   const std::string cmd = argv[1];
   foam::RemoveTemporaryFilesOnInterrupt();
 #ifdef __GLIBC__
-  // The solver allocates and frees blocks of tens of megabytes every iteration; glibc would map
-  // and unmap each (a fifth of a 10,000-cell relaxation went to the page faults): keep them.
-  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  // The solvers allocate and free blocks of tens of megabytes every iteration (MUMPS its fronts
+  // and factor); glibc would map and unmap each and every page would fault anew (a third of a
+  // warm 10,000-cell relaxation's factorizations): serve them all from the heap and keep it.
+  mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
 #endif
   if (cmd == "--help" || cmd == "-h" || cmd == "help")

@@ -13,56 +13,23 @@
 namespace foam
 {
 
-const char* GasModelName(GasModel g)
-{
-  switch (g)
-  {
-    case GasModel::Imposed:
-      return "imposed";
-    case GasModel::Diffusion:
-      return "diffusion";
-    case GasModel::NoExchange:
-      return "none";
-  }
-  return "?";
-}
-
-bool ParseGasModel(const std::string& text, GasModel& out)
-{
-  if (text == "imposed")
-  {
-    out = GasModel::Imposed;
-    return true;
-  }
-  if (text == "diffusion")
-  {
-    out = GasModel::Diffusion;
-    return true;
-  }
-  if (text == "none")
-  {
-    out = GasModel::NoExchange;
-    return true;
-  }
-  return false;
-}
-
 std::string CheckCoarseningOptions(const CoarseningOptions& o)
 {
   auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
-  if (!positive(o.equilibrium.gamma))
+  if (!positive(o.newton.gamma))
   {
     return "gamma must be positive and finite";
   }
-  if (!positive(o.kappa))
+  const std::string gas = o.gas.Check();
+  if (!gas.empty())
   {
-    return "kappa must be positive and finite";
+    return gas;
   }
   if (!positive(o.dt))
   {
     return "dt must be positive and finite";
   }
-  if (!positive(o.equilibrium.t1Distance))
+  if (!positive(o.newton.t1.distance))
   {
     return "T_dist must be positive and finite";
   }
@@ -70,40 +37,15 @@ std::string CheckCoarseningOptions(const CoarseningOptions& o)
   {
     return "T_area must be positive and finite";
   }
-  if (o.maxIterations < 1)
+  if (o.newton.maxIterations < 1)
   {
     return "the iteration limit must be at least 1";
   }
-  if (!positive(o.equilibrium.areaTolerance) || !positive(o.equilibrium.angleTolerance))
+  if (!positive(o.newton.areaTolerance) || !positive(o.newton.angleTolerance))
   {
     return "the tolerances must be positive";
   }
   return std::string();
-}
-
-double GasFlux(const Mesh& m, Index f)
-{
-  double flux = 0.0;
-  for (Index h : m.FaceHalfEdges(f))
-  {
-    const Vec2 c = m.Chord(h);
-    const double s = ArcLength(m.Bulge(h), std::hypot(c.x, c.y));
-    flux += (m.cells[f].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure) * s;
-  }
-  return flux;
-}
-
-double TargetChange(const Mesh& m, Index f, const CoarseningOptions& o)
-{
-  if (o.gas == GasModel::NoExchange)
-  {
-    return 0.0;
-  }
-  if (o.gas == GasModel::Imposed)
-  {
-    return (2.0 * Pi / 3.0) * o.equilibrium.gamma * o.kappa * (m.Sides(f) - 6) * o.dt;
-  }
-  return -o.kappa * GasFlux(m, f) * o.dt;
 }
 
 std::string BlockedByTopology(const Mesh& m, double t1Distance)
@@ -160,8 +102,8 @@ bool CoarseningEnded(const Mesh& m, std::string* why)
 EquilibriumReport PrepareStart(Mesh& m, const CoarseningOptions& o)
 {
   m.CanonicalizeStoredHalfEdges();
-  EquilibriumReport r = Measure(m, o.equilibrium);
-  r.failure = CheckSolvable(m, o.equilibrium);
+  EquilibriumReport r = Measure(m, o.newton);
+  r.failure = CheckSolvable(m, o.newton);
   if (!r.failure.empty())
   {
     r.converged = false;
@@ -169,7 +111,9 @@ EquilibriumReport PrepareStart(Mesh& m, const CoarseningOptions& o)
   }
   if (!r.converged)
   {
-    r = RelaxNewton(m, o.equilibrium, 4 * o.maxIterations);
+    NewtonOptions start = o.newton;
+    start.maxIterations = 4 * o.newton.maxIterations;
+    r = RelaxNewton(m, start);
     m.CanonicalizeStoredHalfEdges();
   }
   return r;
@@ -181,14 +125,8 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
   StepReport r;
   const double floor = 0.1 * o.t2Area;
   // 1. Gas exchange (all changes from the same state).
-  std::vector<double> change(m.NumberOfFaces(), 0.0);
-  for (Index f = 0; f < m.NumberOfFaces(); ++f)
-  {
-    if (!m.IsGhost(f))
-    {
-      change[f] = TargetChange(m, f, o);
-    }
-  }
+  std::vector<double> change;
+  o.gas.TargetChanges(m, o.newton.gamma, o.dt, change);
   for (Index f = 0; f < m.NumberOfFaces(); ++f)
   {
     m.cells[f].targetArea += change[f];
@@ -200,7 +138,7 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
     {
       break;
     }
-    const CollapseResult c = CollapseCell(m, id, o.equilibrium.t1Length * o.equilibrium.t1Distance);
+    const CollapseResult c = CollapseCell(m, id, o.newton.t1.newLength * o.newton.t1.distance);
     r.collapseFlips += c.t1Flips;
     (c.result == RemovalRefusal::Done ? r.collapses : r.refused)++;
   }
@@ -236,7 +174,7 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
     {
       continue; // a neighbour's removal changed it
     }
-    const CollapseResult c = CollapseCell(m, id, o.equilibrium.t1Length * o.equilibrium.t1Distance);
+    const CollapseResult c = CollapseCell(m, id, o.newton.t1.newLength * o.newton.t1.distance);
     r.collapseFlips += c.t1Flips;
     if (c.result == RemovalRefusal::Done)
     {
@@ -269,12 +207,12 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
     }
   }
   // 3. Equilibrium.
-  r.equilibrium = RelaxNewton(m, o.equilibrium, o.maxIterations);
+  r.equilibrium = RelaxNewton(m, o.newton);
   if (!r.equilibrium.converged && !r.equilibrium.stoppedByLimit)
   {
     // Only a film that has collapsed (far below T_dist; such a film cannot stay in an
     // equilibrium) explains the failure; the time and memory limits are failures of their own.
-    r.blocked = BlockedByTopology(m, 1e-6 * o.equilibrium.t1Distance);
+    r.blocked = BlockedByTopology(m, 1e-6 * o.newton.t1.distance);
   }
   m.CanonicalizeStoredHalfEdges(); // the state a file of it gives back exactly
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

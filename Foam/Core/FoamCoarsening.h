@@ -3,10 +3,8 @@
  * @brief Coarsening in time: gas exchange, topological events, equilibrium (one step).
  *
  * One step (FOAM-PHYSICS.md, "Coarsening"):
- *  1. Gas exchange changes the target areas over dt:
- *     - imposed (the paper's eq. 14): A*_i += (2 pi / 3) gamma kappa (n_i - 6) dt;
- *     - diffusion: A*_i += -kappa dt sum_j (p_i - p_j) s_ij over the films of i (the ghost
- *       included), s_ij the arc length; at an exact equilibrium this is von Neumann's law.
+ *  1. Gas exchange changes the target areas over dt (FoamGasExchange.h: imposed, diffusion or
+ *     none).
  *  2. Topological events: first the cells listed in CoarseningOptions::collapse are collapsed
  *     (forced); then a cell with two or three sides whose target area is at most T_area is
  *     removed (FoamTopology.h's RemoveCell: T2, or the lens rule); a cell of more sides whose target
@@ -14,15 +12,16 @@
  *     by T1 flips of its shortest films and a final removal. A removed cell's target goes to its
  *     neighbours. Refused events are counted; a refused cell keeps a target of at least
  *     T_area / 10 so that the network stays valid.
- *  3. Equilibrium (RelaxNewton), with T1 flips of films shorter than T_dist.
+ *  3. Equilibrium (RelaxNewton, FoamNewton.h), with T1 flips of films shorter than T_dist.
  * The run has ended when a free cluster is down to two cells (a double bubble) or one, or a
  * periodic foam to three (the fewest a torus can hold) or to hexagons only (stationary: a run
- * from 300 cells reached four hexagons).
+ * from 300 cells reached four hexagons). FoamCoarseningRun.h drives a whole run.
  */
 #ifndef FoamCoarsening_h
 #define FoamCoarsening_h
 
-#include "FoamEquilibrium.h"
+#include "FoamGasExchange.h"
+#include "FoamNewton.h"
 
 #include <cstdint>
 #include <string>
@@ -31,30 +30,22 @@
 namespace foam
 {
 
-enum class GasModel
-{
-  Imposed,  ///< the paper's eq. 14: target areas follow von Neumann's law
-  Diffusion, ///< flux through each film from the pressure difference and the arc length
-  NoExchange ///< no gas exchange (target areas stay; e.g. forced collapses alone, the paper's Fig. 7)
-};
-
-const char* GasModelName(GasModel g);
-/** Parses "imposed", "diffusion" or "none"; false otherwise. */
-bool ParseGasModel(const std::string& text, GasModel& out);
-
 struct CoarseningOptions
 {
-  GasModel gas = GasModel::Imposed;
-  double kappa = 100.0;  ///< diffusion constant (paper: 1e-3 to 1e3)
+  GasExchange gas;       ///< the gas exchange model and its kappa
   double dt = 1.0;       ///< time step
   double t2Area = 0.05;  ///< T_area: two- and three-sided cells at or below it vanish
-  int maxIterations = 100; ///< Newton iterations per step
   /** BubbleIds to collapse (CollapseCell) in the step, before the other events (the caller
    *  clears the list afterwards if it is meant for one step). Unknown ids are counted as refused. */
   std::vector<std::int64_t> collapse;
-  /** gamma, tolerances, T_dist (t1Distance, required > 0) and the time limit of each solve. */
-  EquilibriumOptions equilibrium;
-  CoarseningOptions() { this->equilibrium.t1Distance = 0.05; }
+  /** The equilibrium of each step: gamma, tolerances, T1 flips (t1.distance = T_dist, required
+   *  > 0), Newton iterations per step (maxIterations) and the time and memory limits. */
+  NewtonOptions newton;
+  CoarseningOptions()
+  {
+    this->newton.t1.distance = 0.05;
+    this->newton.maxIterations = 100;
+  }
 };
 
 /** Why the options are impossible, or empty. */
@@ -81,12 +72,6 @@ struct StepReport
   int T1() const { return this->equilibrium.t1Flips + this->collapseFlips; }
   int T2() const { return this->t2 + this->lenses + this->collapses; }
 };
-
-/** The gas flux of FOAM-PHYSICS.md for cell f: sum_j (p_f - p_j) s_fj over its films. */
-double GasFlux(const Mesh& mesh, Index f);
-
-/** The target-area change of cell f over one step (before events). */
-double TargetChange(const Mesh& mesh, Index f, const CoarseningOptions& options);
 
 /**
  * Films shorter than t1Distance whose T1 is refused because the same cell lies at both ends

@@ -12,31 +12,6 @@
 namespace foam
 {
 
-namespace
-{
-constexpr double TwoPiOverThree = 2.0 * Pi / 3.0;
-
-/** Clockwise angle from direction a to direction b, in [0, 2 pi). */
-double ClockwiseAngle(Vec2 a, Vec2 b)
-{
-  double t = std::atan2(Cross(b, a), Dot(a, b));
-  if (t < 0.0)
-  {
-    t += 2.0 * Pi;
-  }
-  return t;
-}
-
-/** sin(theta) - k L / 2 for half-edge h, with k = (p_left - p_right) / (2 gamma). */
-double LaplaceResidual(const Mesh& m, Index h, double gamma)
-{
-  const Vec2 c = m.Chord(h);
-  const double L = std::hypot(c.x, c.y);
-  const double dp = m.cells[m.Face(h)].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure;
-  return std::sin(m.Bulge(h)) - L * dp / (4.0 * gamma);
-}
-} // namespace
-
 std::string EquilibriumReport::ToString() const
 {
   return Cat(this->converged ? "converged" : "not converged", " after ", this->sweeps,
@@ -44,26 +19,13 @@ std::string EquilibriumReport::ToString() const
     this->meanAreaError, "; angle error max ", this->maxAngleError, " deg mean ",
     this->meanAngleError, " deg; Laplace ", this->maxLaplaceError, "; turning ",
     this->maxTurningError, "; energy ", this->energy,
-    "; T1 flips ", this->t1Flips, " (", this->t1Refused, " refused, ", this->t1FlipBacks, " flipped back)",
+    "; T1 flips ", this->t1Flips, " (", this->t1Refused, " refused, ", this->t1FlipBacks,
+    " flipped back, ", this->t1Batches, " batches); ", this->factorizations, " factorizations",
+    this->fallback ? " (Levenberg-Marquardt after the saddle point failed)" : "",
     this->failure.empty() ? "" : "; " + this->failure);
 }
 
-void JunctionAngles(const Mesh& m, Index v, double angles[3])
-{
-  Index h = m.junctions[v].halfEdge;
-  Vec2 t[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    t[k] = StartTangent(m, h);
-    h = m.NextAround(h);
-  }
-  for (int k = 0; k < 3; ++k)
-  {
-    angles[k] = ClockwiseAngle(t[k], t[(k + 1) % 3]);
-  }
-}
-
-std::string LargestErrors(const Mesh& m, const EquilibriumOptions&)
+std::string LargestErrors(const Mesh& m)
 {
   double worstArea = -1.0, worstAngle = -1.0;
   Index cell = None, junction = None;
@@ -71,7 +33,7 @@ std::string LargestErrors(const Mesh& m, const EquilibriumOptions&)
   {
     if (!m.IsGhost(f))
     {
-      double e = std::abs(CellArea(m, f) - m.cells[f].targetArea) / m.cells[f].targetArea;
+      double e = std::abs(AreaResidual(m, f));
       e = std::isfinite(e) ? e : 1e300;
       if (e > worstArea)
       {
@@ -109,7 +71,7 @@ std::string LargestErrors(const Mesh& m, const EquilibriumOptions&)
   return s;
 }
 
-std::string CheckSolvable(const Mesh& m, const EquilibriumOptions& o)
+std::string CheckSolvable(const Mesh& m, const SolveOptions& o)
 {
   if (!(o.gamma > 0.0) || !std::isfinite(o.gamma))
   {
@@ -155,7 +117,7 @@ std::string CheckSolvable(const Mesh& m, const EquilibriumOptions& o)
   return std::string();
 }
 
-EquilibriumReport Measure(const Mesh& m, const EquilibriumOptions& o)
+EquilibriumReport Measure(const Mesh& m, const SolveOptions& o)
 {
   EquilibriumReport r;
   double sumArea = 0.0;
@@ -166,8 +128,7 @@ EquilibriumReport Measure(const Mesh& m, const EquilibriumOptions& o)
     {
       continue;
     }
-    const double target = m.cells[f].targetArea;
-    const double e = std::abs(CellArea(m, f) - target) / target;
+    const double e = std::abs(AreaResidual(m, f));
     r.maxAreaError = std::max(r.maxAreaError, std::isfinite(e) ? e : 1e300);
     sumArea += std::isfinite(e) ? e : 1e300;
     ++cells;
@@ -258,7 +219,7 @@ using BlockMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 
 class JunctionBlock
 {
 public:
-  JunctionBlock(Mesh& m, Index v, const EquilibriumOptions& o)
+  JunctionBlock(Mesh& m, Index v, const GaussSeidelOptions& o)
     : M(m)
     , V(v)
     , O(o)
@@ -334,8 +295,7 @@ public:
     BlockVector r(this->N);
     for (int c = 0; c < this->Cells; ++c)
     {
-      const double t = this->M.cells[this->Real[c]].targetArea;
-      r[c] = (CellArea(this->M, this->Real[c]) - t) / t;
+      r[c] = AreaResidual(this->M, this->Real[c]);
     }
     double a[3];
     JunctionAngles(this->M, this->V, a);
@@ -430,7 +390,7 @@ public:
 private:
   Mesh& M;
   Index V;
-  const EquilibriumOptions& O;
+  const GaussSeidelOptions& O;
   Index H[3];
   Index F[3];
   Index Real[3];
@@ -485,15 +445,7 @@ std::vector<std::vector<Index>> ColourJunctions(const Mesh& m)
   return out;
 }
 
-namespace
-{
-bool Converged(const EquilibriumReport& r, const EquilibriumOptions&)
-{
-  return r.converged; // as Measure judged it
-}
-} // namespace
-
-EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
+EquilibriumReport RelaxGaussSeidel(Mesh& m, const GaussSeidelOptions& o)
 {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&]() {
@@ -516,7 +468,7 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
   // The coloured variant: junctions that share no real cell share no unknown and read none of
   // each other's, so the blocks of one colour are solved at once (in parallel) and in any order.
   std::vector<std::vector<Index>> colours;
-  if (o.colouredSweeps)
+  if (o.coloured)
   {
     colours = ColourJunctions(m);
   }
@@ -528,13 +480,13 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
       colours[0][v] = v;
     }
   }
-  while (!Converged(r, o) && r.sweeps < o.maxSweeps)
+  while (!r.converged && r.sweeps < o.maxSweeps)
   {
     Index failed = None;
     for (const std::vector<Index>& colour : colours)
     {
       const Index count = static_cast<Index>(colour.size());
-      if (o.colouredSweeps)
+      if (o.coloured)
       {
 #pragma omp parallel for schedule(dynamic, 16) if (count >= 64)
         for (Index k = 0; k < count; ++k)
@@ -594,15 +546,14 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const EquilibriumOptions& o)
     r.sweeps = sweeps;
     if (o.maxSeconds > 0.0 && elapsed() > o.maxSeconds)
     {
-      r.failure = Cat("time limit reached; ", LargestErrors(m, o));
+      r.failure = Cat("time limit reached; ", LargestErrors(m));
       r.stoppedByLimit = true;
       break;
     }
   }
-  r.converged = Converged(r, o);
   if (!r.converged && r.failure.empty())
   {
-    r.failure = Cat("sweep limit reached; ", LargestErrors(m, o));
+    r.failure = Cat("sweep limit reached; ", LargestErrors(m));
   }
   r.seconds = elapsed();
   return r;

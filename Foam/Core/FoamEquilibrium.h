@@ -1,30 +1,22 @@
 /**
  * @file FoamEquilibrium.h
- * @brief The quasi-static equilibrium of Kelager & Erleben: residuals, reports and the paper's
- * blocked Gauss-Seidel Newton solver.
+ * @brief The quasi-static equilibrium of Kelager & Erleben: options and reports shared by the
+ * solvers, the measure of a state, and the paper's blocked Gauss-Seidel Newton solver.
  *
- * Equilibrium (FOAM-PHYSICS.md): every film is a circular arc whose curvature obeys
- * Laplace-Young, k = (p_left - p_right) / (2 gamma) for a half-edge with cell "left" on its left;
- * three films meet at 120 degrees at every junction; every real cell has its target area.
+ * The equations are in FoamEquations.h; the global Newton solvers in FoamNewton.h.
  *
- * Unknowns: the junction positions, the pressures of the real cells (the ghost's is fixed) and,
- * per film, its bulge theta. The bulge is an unknown with its own Laplace equation
- * 4 gamma sin(theta) - L (p_left - p_right) = 0 (k = 2 sin(theta) / L) instead of being derived
- * from sin(theta) = k L / 2: that derivation cannot tell a minor arc from a major one, and its
- * derivative is infinite at the semicircle. With theta as an unknown the equations are smooth
- * through the semicircle and beyond (the 240-degree films of a double bubble).
- *
- * The solver follows the paper (sections 4.1 and 4.2): nonlinear blocked Gauss-Seidel over the
- * junctions; a block holds the junction's x and y, the pressures of its (up to) three real cells
- * and, with the bulges as unknowns, the bulges of its three films; its equations are the three
- * area equations, two angle equations and the three Laplace equations; its Jacobian comes from
- * central differences whose step is halved until two successive estimates agree; each block
- * system is solved by SVD, so that singular blocks (e.g. a junction on the ghost, whose ghost row
- * and column vanish, eq. 15) do not break it.
+ * The paper's solver (sections 4.1 and 4.2): nonlinear blocked Gauss-Seidel over the junctions; a
+ * block holds the junction's x and y, the pressures of its (up to) three real cells and the
+ * bulges of its three films; its equations are the three area equations, two angle equations and
+ * the three Laplace equations; its Jacobian comes from central differences whose step is halved
+ * until two successive estimates agree; each block system is solved by SVD, so that singular
+ * blocks (e.g. a junction on the ghost, whose ghost row and column vanish, eq. 15) do not break
+ * it.
  */
 #ifndef FoamEquilibrium_h
 #define FoamEquilibrium_h
 
+#include "FoamEquations.h"
 #include "FoamMesh.h"
 
 #include <string>
@@ -33,27 +25,25 @@
 namespace foam
 {
 
-struct EquilibriumOptions
+/** What every solver shares: the film tension, the tolerances of an equilibrium, a time limit. */
+struct SolveOptions
 {
-  double gamma = 0.00025;        ///< film tension (paper's convention: p_i - p_j = 2 gamma / r)
-  double areaTolerance = 1e-9;   ///< largest relative area error |A - A*| / A* at convergence
-  double angleTolerance = 1e-7;  ///< largest angle error (radians) at convergence
+  double gamma = 0.00025;         ///< film tension (paper's convention: p_i - p_j = 2 gamma / r)
+  double areaTolerance = 1e-9;    ///< largest relative area error |A - A*| / A* at convergence
+  double angleTolerance = 1e-7;   ///< largest angle error (radians) at convergence
   double turningTolerance = 1e-4; ///< largest turning-identity error (radians) at convergence
-  int maxSweeps = 20000;         ///< sweep limit
-  double jacobianStep = 1e-4;    ///< first central-difference step (relative to the unknown's scale)
+  double maxSeconds = 0.0;        ///< time limit (0: none)
+};
+
+/** The paper's blocked Gauss-Seidel. */
+struct GaussSeidelOptions : SolveOptions
+{
+  int maxSweeps = 20000;           ///< sweep limit
+  double jacobianStep = 1e-4;      ///< first central-difference step (relative to the unknown's scale)
   double jacobianAgreement = 1e-6; ///< successive Jacobian estimates must agree this well (relative)
-  double maxSeconds = 0.0;       ///< time limit (0: none)
-  double t1Distance = 0.0;       ///< Newton: films shorter than this flip between steps (0: none)
-  double t1Length = 1.5;         ///< length of a new film, in units of t1Distance (> 1)
-  int t1Cooldown = 5;            ///< iterations during which a new film may not flip again
-  bool analyticJacobian = true;  ///< Newton: closed-form Jacobian (false: central differences)
-  /** Gauss-Seidel: sweep colour by colour (junctions sharing no real cell together, in parallel)
-   *  instead of in index order. */
-  bool colouredSweeps = false;
-  /** Newton: largest size of the Cholesky factor, in bytes, as its symbolic analysis predicts it
-   *  (0: no limit); a larger system fails at once with the predicted size instead of exhausting
-   *  the memory. */
-  double maxFactorBytes = 0.0;
+  /** Sweep colour by colour (junctions sharing no real cell together, in parallel) instead of in
+   *  index order. */
+  bool coloured = false;
 };
 
 /** What a solve did and where it ended. */
@@ -73,6 +63,11 @@ struct EquilibriumReport
   int t1Flips = 0;
   int t1Refused = 0; ///< short films that FoamTopology.h's rules kept from flipping
   int t1FlipBacks = 0; ///< flips of a film that an earlier flip of the same solve had made
+  int t1Batches = 0; ///< batches of flips (FoamT1Policy.h)
+  int factorizations = 0; ///< Newton: numerical factorizations
+  int analyses = 0;       ///< Newton: symbolic analyses (one per topology)
+  /** The saddle-point solve failed and Levenberg-Marquardt solved from its start (FoamNewton.h). */
+  bool fallback = false;
   std::string failure; ///< empty, or why and where the solve failed
   /** The solve stopped at a limit it was given (time, factor memory), not at a property of the
    *  state: a caller may not read anything about the foam into such a failure. */
@@ -80,22 +75,19 @@ struct EquilibriumReport
   std::string ToString() const;
 };
 
-/** The three angles at junction v, clockwise from each outgoing film to the next (sum 2 pi). */
-void JunctionAngles(const Mesh& mesh, Index v, double angles[3]);
-
 /**
  * Why no solver can start on this state, or empty: gamma not positive, periodic target areas that
  * do not fill the rectangle, non-finite positions or pressures, bulges outside (-pi, pi).
  */
-std::string CheckSolvable(const Mesh& mesh, const EquilibriumOptions& options);
+std::string CheckSolvable(const Mesh& mesh, const SolveOptions& options);
 
 /** Where the state is worst: the cell with the largest area error, the junction with the largest
  *  angle error (for failure reports). */
-std::string LargestErrors(const Mesh& mesh, const EquilibriumOptions& options);
+std::string LargestErrors(const Mesh& mesh);
 
 /** Residuals of the current state (no solve): areas, angles, Laplace, energy. Non-finite errors
  *  are reported as 1e300, never NaN. */
-EquilibriumReport Measure(const Mesh& mesh, const EquilibriumOptions& options);
+EquilibriumReport Measure(const Mesh& mesh, const SolveOptions& options);
 
 /**
  * Sets each film's bulge from the pressures by sin(theta) = k L / 2, keeping its current branch
@@ -112,8 +104,8 @@ int BulgesFromPressures(Mesh& mesh, double gamma);
 std::vector<std::vector<Index>> ColourJunctions(const Mesh& mesh);
 
 /** The paper's blocked nonlinear Gauss-Seidel with numerical block Jacobians (see above); with
- *  EquilibriumOptions::colouredSweeps, colour by colour with the blocks of a colour in parallel. */
-EquilibriumReport RelaxGaussSeidel(Mesh& mesh, const EquilibriumOptions& options);
+ *  GaussSeidelOptions::coloured, colour by colour with the blocks of a colour in parallel. */
+EquilibriumReport RelaxGaussSeidel(Mesh& mesh, const GaussSeidelOptions& options);
 
 /**
  * The turning identity of FOAM-PHYSICS.md for cell f: sum_j (p_f - p_j) s_fj - 2 gamma (2 pi -

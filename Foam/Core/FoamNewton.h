@@ -1,38 +1,103 @@
 /**
  * @file FoamNewton.h
- * @brief A global Newton (Levenberg-Marquardt) equilibrium solver on all unknowns at once.
+ * @brief Global Newton equilibrium solvers on all unknowns at once, with T1 flips.
  *
- * Same unknowns and equations as RelaxGaussSeidel (FoamEquilibrium.h): junction positions,
- * real-cell pressures and film bulges; relative area errors, two angle errors per junction and a
- * Laplace equation per film. The sparse Jacobian is built by central differences, each unknown
- * perturbing only the equations it enters; each step solves (J^T J + lambda D) dz = -J^T r with a
- * sparse Cholesky factorization (the damping also absorbs the rigid motions and the periodic
- * pressure gauge, which make J singular), lambda adapting to whether the residual fell.
- * A step that would make a simple cell's boundary loop (CellTurning other than 2 pi) is refused:
- * such states can meet every equation and still be no foam.
- * With EquilibriumOptions::t1Distance > 0, films shorter than it that have shrunk in two
- * successive iterations flip (FoamTopology.h) between steps; a new film rests t1Cooldown
- * iterations, flips back only below t1Distance / 2 and then never again in the same solve (no
- * film flips back and forth; the report counts flip-backs and refusals). A flip that would make
- * one of its four cells loop is undone and retried at half and double length. This relaxes raw
- * Poisson-Voronoi networks: 1000 cells in about 30 iterations with 60-110 flips.
+ * Two systems (FoamEquations.h), one loop:
+ *  - SaddlePoint (the default): Newton on the Lagrangian of film length at fixed cell areas.
+ *    Each iteration solves the symmetric saddle-point (KKT) system
+ *        [ H + delta D   B^T ] [ dy ]   [ -g ]
+ *        [ B             0   ] [ w  ] = [ -c ]
+ *    over the positions and bulges y and the cell multipliers (H the Lagrangian's Hessian, B the
+ *    area constraints' Jacobian, g the Lagrangian's gradient, c the relative area errors), by a
+ *    sparse LDL^T factorization (FoamLinearSolver.h; MUMPS by default) whose pattern is that of
+ *    the mesh itself: nothing is squared. Its inertia tells a stable foam from a saddle: the
+ *    matrix must have exactly one negative eigenvalue per constraint; otherwise H is shifted by
+ *    delta times its diagonal (delta grown until the inertia is right, inertia correction as in
+ *    IPOPT), so that every step is a descent direction of the merit function
+ *    E / gamma + nu * sum |c|. A step is cut back until it lowers the merit (Armijo) or halves the
+ *    residual of the equations, keeps every bulge inside (-pi, pi) and every simple cell simple.
+ *    The rigid motions (and, on a torus, the pressure gauge: one cell's area constraint is left
+ *    out, it follows from the others) are taken care of by delta and the reference cell.
+ *  - LevenbergMarquardt (the reference): the residual rows (areas, angles, Laplace) with the
+ *    damped normal equations (J^T J + lambda D) dz = -J^T r, Cholesky (CHOLMOD), lambda adapting
+ *    to whether the residual fell.
+ * T1 flips follow FoamT1Policy.h (batch by default for the saddle point, each iteration for
+ * Levenberg-Marquardt). A junction on which no step can be made is repaired by flipping its
+ * shortest film that may flip, or by straightening its films, up to 20 times. A saddle-point
+ * solve that fails (not at a time or memory limit) is repeated from its start with
+ * Levenberg-Marquardt, whose globalization (the residual norm) is the more forgiving one far from
+ * equilibrium; the report says so (fallback).
  */
 #ifndef FoamNewton_h
 #define FoamNewton_h
 
 #include "FoamEquilibrium.h"
+#include "FoamLinearSolver.h"
+#include "FoamT1Policy.h"
 
 #include <Eigen/SparseCore>
+
+#include <string>
 
 namespace foam
 {
 
-/** Iterates until the EquilibriumOptions tolerances hold or maxIterations; sweeps = iterations. */
-EquilibriumReport RelaxNewton(Mesh& mesh, const EquilibriumOptions& options, int maxIterations = 100);
+enum class NewtonMethod
+{
+  SaddlePoint,       ///< Newton on the KKT system of the Lagrangian (the default)
+  LevenbergMarquardt ///< damped normal equations of the residual rows (the reference)
+};
 
-/** The Newton system's Jacobian in closed form and by central differences (for tests). */
+const char* NewtonMethodName(NewtonMethod m);
+/** Parses "saddle-point" or "levenberg-marquardt"; false otherwise. */
+bool ParseNewtonMethod(const std::string& text, NewtonMethod& out);
+
+struct NewtonOptions : SolveOptions
+{
+  NewtonMethod method = NewtonMethod::SaddlePoint;
+  int maxIterations = 100;
+  T1Options t1; ///< t1.distance = 0: no flips
+  /** The linear solver (Auto: MUMPS for the saddle point, CHOLMOD for Levenberg-Marquardt). */
+  LinearBackend linearSolver = LinearBackend::Auto;
+  /** Largest memory of a factorization, in bytes, as its symbolic analysis predicts it (0: no
+   *  limit); a larger system fails at once with the predicted size instead of exhausting the
+   *  memory. */
+  double maxFactorBytes = 0.0;
+  /** Levenberg-Marquardt: the Jacobian in closed form (false: central differences). */
+  bool closedFormJacobian = true;
+  /** Saddle point: when it fails (not at a limit), solve again from the start with
+   *  Levenberg-Marquardt (EquilibriumReport::fallback says so). */
+  bool fallback = true;
+  /** A fresh options object with the T1 schedule each method is meant for. */
+  static NewtonOptions For(NewtonMethod method);
+};
+
+/** Iterates until the tolerances hold or maxIterations; report.sweeps = iterations. */
+EquilibriumReport RelaxNewton(Mesh& mesh, const NewtonOptions& options);
+
+/** Levenberg-Marquardt's Jacobian in closed form and by central differences (for tests). */
 void NewtonJacobians(Mesh& mesh, double gamma, Eigen::SparseMatrix<double>& analytic,
   Eigen::SparseMatrix<double>& differences);
+
+/** The saddle-point system at the current state, for tests and diagnostics. */
+struct SaddlePointInertia
+{
+  int unknowns = 0;     ///< positions and bulges
+  int constraints = 0;  ///< cells with an area constraint
+  int negative = 0;     ///< negative eigenvalues of the KKT matrix (with a tiny shift of H)
+  /** negative == constraints: the Hessian is positive on every motion that keeps the areas
+   *  (apart from the rigid ones): a stable equilibrium, or a state Newton steps downhill from. */
+  bool Stable() const { return this->negative == this->constraints; }
+};
+SaddlePointInertia InertiaOf(const Mesh& mesh, double gamma);
+
+/**
+ * The saddle-point system's pieces at the current state, dense, for tests: the Lagrangian's
+ * gradient g (positions then bulges), the lower triangle of K (without shift), the constraint
+ * residuals c, and the Lagrangian's value L / gamma.
+ */
+void SaddlePointPieces(const Mesh& mesh, double gamma, Eigen::VectorXd& gradient,
+  Eigen::SparseMatrix<double>& lowerK, Eigen::VectorXd& constraints, double& lagrangian);
 
 } // namespace foam
 

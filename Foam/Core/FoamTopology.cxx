@@ -38,7 +38,7 @@ T1Refusal CheckT1(const Mesh& m, Index film)
   return T1Refusal::Done;
 }
 
-T1Refusal T1Flip(Mesh& m, Index film, double newLength)
+T1Refusal T1Flip(Mesh& m, Index film, double newLength, T1Undo* undo)
 {
   if (!(newLength > 0.0) || !std::isfinite(newLength))
   {
@@ -55,6 +55,32 @@ T1Refusal T1Flip(Mesh& m, Index film, double newLength)
   const Index ha1 = m.NextAround(h), ha2 = m.NextAround(ha1);
   const Index tb1 = m.NextAround(t), tb2 = m.NextAround(tb1);
   const Index P = m.Face(h), Q = m.Face(t), R = m.Face(ha2), S = m.Face(tb2);
+  if (undo)
+  {
+    undo->film = film;
+    const Index touched[10] = { h, t, ha1, Mesh::Twin(ha1), ha2, Mesh::Twin(ha2), tb1,
+      Mesh::Twin(tb1), tb2, Mesh::Twin(tb2) };
+    for (int k = 0; k < 10; ++k)
+    {
+      undo->halfEdge[k] = touched[k];
+      undo->savedHalfEdge[k] = m.halfEdges[touched[k]];
+    }
+    undo->junction[0] = a;
+    undo->junction[1] = b;
+    undo->savedJunction[0] = m.junctions[a];
+    undo->savedJunction[1] = m.junctions[b];
+    undo->cell[0] = P;
+    undo->cell[1] = Q;
+    undo->savedCellHalfEdge[0] = m.cells[P].halfEdge;
+    undo->savedCellHalfEdge[1] = m.cells[Q].halfEdge;
+    const Index films[5] = { film, Mesh::FilmOf(ha1), Mesh::FilmOf(ha2), Mesh::FilmOf(tb1),
+      Mesh::FilmOf(tb2) };
+    for (int k = 0; k < 5; ++k)
+    {
+      undo->film5[k] = films[k];
+      undo->bulge[k] = m.bulges[films[k]];
+    }
+  }
 
   // Unwrapped positions in a's frame.
   const Vec2 pa = m.junctions[a].pos;
@@ -129,6 +155,23 @@ T1Refusal T1Flip(Mesh& m, Index film, double newLength)
     m.WrapJunction(b);
   }
   return T1Refusal::Done;
+}
+
+void UndoT1(Mesh& m, const T1Undo& u)
+{
+  for (int k = 0; k < 10; ++k)
+  {
+    m.halfEdges[u.halfEdge[k]] = u.savedHalfEdge[k];
+  }
+  for (int k = 0; k < 2; ++k)
+  {
+    m.junctions[u.junction[k]] = u.savedJunction[k];
+    m.cells[u.cell[k]].halfEdge = u.savedCellHalfEdge[k];
+  }
+  for (int k = 0; k < 5; ++k)
+  {
+    m.bulges[u.film5[k]] = u.bulge[k];
+  }
 }
 
 } // namespace foam

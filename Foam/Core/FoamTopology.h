@@ -38,10 +38,32 @@ const char* T1RefusalName(T1Refusal r);
 T1Refusal CheckT1(const Mesh& mesh, Index film);
 
 /**
- * Flips the film (see above) when CheckT1 allows it, leaving a valid network; otherwise changes
- * nothing and returns the reason.
+ * What a T1 changes: the ten half-edges of the film and of its four neighbouring films, its two
+ * junctions, the cells on its sides and the bulges of the five films (a caller may change the
+ * neighbours' bulges after the flip and still undo it). T1Flip fills it before it changes anything;
+ * UndoT1 puts the network back exactly (a local snapshot instead of a copy of the whole mesh).
  */
-T1Refusal T1Flip(Mesh& mesh, Index film, double newLength);
+struct T1Undo
+{
+  Index film = None;
+  Index halfEdge[10] = {};
+  HalfEdge savedHalfEdge[10];
+  Index junction[2] = { None, None };
+  Junction savedJunction[2];
+  Index cell[2] = { None, None };
+  Index savedCellHalfEdge[2] = { None, None };
+  Index film5[5] = {}; ///< the film and its four neighbours
+  double bulge[5] = {};
+};
+
+/**
+ * Flips the film (see above) when CheckT1 allows it, leaving a valid network; otherwise changes
+ * nothing and returns the reason. With `undo`, records what the flip changes (see T1Undo).
+ */
+T1Refusal T1Flip(Mesh& mesh, Index film, double newLength, T1Undo* undo = nullptr);
+
+/** Undoes the flip that filled `undo` (nothing may have changed the network since). */
+void UndoT1(Mesh& mesh, const T1Undo& undo);
 
 /** Why a cell was not removed. */
 enum class RemovalRefusal

@@ -43,6 +43,9 @@ void AddReportFieldData(vtkPolyData* pd, const EquilibriumReport& e)
   AddNumber(pd, "FoamRelaxT1Flips", e.t1Flips);
   AddNumber(pd, "FoamRelaxT1Refused", e.t1Refused);
   AddNumber(pd, "FoamRelaxT1FlipBacks", e.t1FlipBacks);
+  AddNumber(pd, "FoamRelaxT1Batches", e.t1Batches);
+  AddNumber(pd, "FoamRelaxFactorizations", e.factorizations);
+  AddNumber(pd, "FoamRelaxFallback", e.fallback ? 1.0 : 0.0);
 }
 
 void AddFrameFieldData(vtkPolyData* pd, const CoarseningOptions& o, const FrameInfo& f)
@@ -51,15 +54,16 @@ void AddFrameFieldData(vtkPolyData* pd, const CoarseningOptions& o, const FrameI
   auto number = [&](const char* name, double value) { AddNumber(pd, name, value); };
   vtkNew<vtkStringArray> gas;
   gas->SetName("FoamGasModel");
-  gas->InsertNextValue(GasModelName(o.gas));
+  gas->InsertNextValue(o.gas.Name());
   fd->AddArray(gas);
   const StepReport& r = f.report;
   number("FoamTime", f.time);
   number("FoamStep", f.step);
-  number("FoamGamma", o.equilibrium.gamma);
-  number("FoamKappa", o.kappa);
+  number("FoamGamma", o.newton.gamma);
+  number("FoamKappa", o.gas.kappa);
+  number("FoamVonNeumannSlope", o.gas.VonNeumannSlope(o.newton.gamma));
   number("FoamDt", o.dt);
-  number("FoamTDist", o.equilibrium.t1Distance);
+  number("FoamTDist", o.newton.t1.distance);
   number("FoamTArea", o.t2Area);
   number("FoamStepT1", r.T1());
   number("FoamStepT2", r.T2());
@@ -69,6 +73,46 @@ void AddFrameFieldData(vtkPolyData* pd, const CoarseningOptions& o, const FrameI
   number("FoamTotalT1", static_cast<double>(f.t1Total));
   number("FoamTotalT2", static_cast<double>(f.t2Total));
   AddReportFieldData(pd, r.equilibrium);
+}
+
+FrameInfo InfoOf(const CoarseningRun& run)
+{
+  FrameInfo f;
+  f.step = run.Step();
+  f.time = run.Time();
+  f.report = run.LastReport();
+  f.t1Total = run.TotalT1();
+  f.t2Total = run.TotalT2();
+  return f;
+}
+
+RunParameters ReadRunParameters(vtkPolyData* pd)
+{
+  RunParameters p;
+  vtkFieldData* fd = pd ? pd->GetFieldData() : nullptr;
+  auto number = [&](const char* name, double& out) {
+    vtkDataArray* a = fd ? fd->GetArray(name) : nullptr;
+    if (a && a->GetNumberOfTuples() == 1 && a->GetNumberOfComponents() == 1)
+    {
+      out = a->GetTuple1(0);
+      return true;
+    }
+    return false;
+  };
+  vtkStringArray* gas = fd ? vtkStringArray::SafeDownCast(fd->GetAbstractArray("FoamGasModel")) : nullptr;
+  p.present = gas && gas->GetNumberOfValues() == 1 && ParseGasModel(gas->GetValue(0), p.gas.model) &&
+    number("FoamKappa", p.gas.kappa) && number("FoamGamma", p.gamma) && number("FoamDt", p.dt) &&
+    number("FoamTDist", p.tDist) && number("FoamTArea", p.tArea);
+  double step = 0.0, time = 0.0, t1 = 0.0, t2 = 0.0;
+  number("FoamStep", step);
+  number("FoamTime", time);
+  number("FoamTotalT1", t1);
+  number("FoamTotalT2", t2);
+  p.step = std::isfinite(step) ? static_cast<int>(step) : 0;
+  p.time = std::isfinite(time) ? time : 0.0;
+  p.t1Total = std::isfinite(t1) ? static_cast<long long>(t1) : 0;
+  p.t2Total = std::isfinite(t2) ? static_cast<long long>(t2) : 0;
+  return p;
 }
 
 vtkSmartPointer<vtkPolyData> FramePolyData(

@@ -7,6 +7,7 @@
 #define FoamFrame_h
 
 #include "FoamCoarsening.h"
+#include "FoamCoarseningRun.h"
 #include "FoamPolyData.h"
 
 #include <vtkSmartPointer.h>
@@ -26,15 +27,32 @@ struct FrameInfo
   long long t2Total = 0;   ///< removals since the start of the run
 };
 
+/** The frame of a run's current state. */
+FrameInfo InfoOf(const CoarseningRun& run);
+
+/** What a frame of a run says about that run (the field data AddFrameFieldData writes). */
+struct RunParameters
+{
+  bool present = false; ///< the frame has the run's parameters (a frame of foam simulate)
+  GasExchange gas;
+  double gamma = 0.0, dt = 0.0, tDist = 0.0, tArea = 0.0;
+  int step = 0;         ///< FoamStep (0 if absent)
+  double time = 0.0;    ///< FoamTime (0 if absent)
+  long long t1Total = 0, t2Total = 0; ///< FoamTotalT1, FoamTotalT2 (0 if absent)
+};
+RunParameters ReadRunParameters(vtkPolyData* frame);
+
 /**
  * Adds a solve's report as field data: FoamRelaxConverged, FoamRelaxIterations, FoamRelaxSeconds,
  * FoamRelaxMax/MeanAreaError, FoamRelaxMax/MeanAngleErrorDegrees, FoamRelaxEnergy,
- * FoamRelaxT1Flips, FoamRelaxT1Refused, FoamRelaxT1FlipBacks.
+ * FoamRelaxT1Flips, FoamRelaxT1Refused, FoamRelaxT1FlipBacks, FoamRelaxT1Batches,
+ * FoamRelaxFactorizations, FoamRelaxFallback.
  */
 void AddReportFieldData(vtkPolyData* data, const EquilibriumReport& report);
 
 /**
- * Adds the run's field data: FoamTime, FoamStep, FoamGasModel, FoamGamma, FoamKappa, FoamDt,
+ * Adds the run's field data: FoamTime, FoamStep, FoamGasModel, FoamGamma, FoamKappa,
+ * FoamVonNeumannSlope ((2 pi / 3) gamma kappa, 0 without exchange), FoamDt,
  * FoamTDist, FoamTArea, FoamStepT1, FoamStepT2, FoamStepLenses, FoamStepCollapses,
  * FoamStepRefused, FoamTotalT1, FoamTotalT2 and the solver report (AddReportFieldData).
  */

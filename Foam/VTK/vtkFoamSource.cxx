@@ -1,6 +1,6 @@
 #include "vtkFoamSource.h"
 
-#include "FoamCoarsening.h"
+#include "FoamCoarseningRun.h"
 #include "FoamFrame.h"
 #include "FoamGenerators.h"
 #include "FoamNetworkFile.h"
@@ -87,17 +87,7 @@ int vtkFoamSource::RequestData(
     vtkErrorMacro("No output.");
     return 0;
   }
-  foam::CoarseningOptions o;
-  o.gas = this->GasModel == DIFFUSION ? foam::GasModel::Diffusion
-    : (this->GasModel == NO_GAS_EXCHANGE ? foam::GasModel::NoExchange : foam::GasModel::Imposed);
-  o.equilibrium.gamma = this->Gamma;
-  o.kappa = this->Kappa;
-  o.dt = this->TimeStep;
-  o.equilibrium.t1Distance = this->T1Distance;
-  o.t2Area = this->T2Area;
-  o.equilibrium.areaTolerance = this->AreaTolerance;
-  o.equilibrium.angleTolerance = this->AngleTolerance;
-  o.maxIterations = this->MaximumIterations;
+  const foam::CoarseningOptions o = this->CoarseningOptions();
   const std::string why = foam::CheckCoarseningOptions(o);
   if (!why.empty())
   {
@@ -164,15 +154,15 @@ int vtkFoamSource::RequestData(
       start.mesh.cells[start.mesh.ghost].pressure = this->GhostPressure;
     }
     this->UpdateProgress(0.0);
-    start.info.report.equilibrium = foam::PrepareStart(start.mesh, o);
-    if (!start.info.report.equilibrium.converged)
+    foam::CoarseningRun run(o);
+    if (!run.Start(std::move(start.mesh), 0, 0.0, 0, 0, &error))
     {
-      vtkErrorMacro(<< "the start network does not reach equilibrium: "
-                    << start.info.report.equilibrium.failure);
+      vtkErrorMacro(<< error);
       return 0;
     }
-    start.info.t1Total = start.info.report.T1();
-    start.ended = foam::CoarseningEnded(start.mesh);
+    start.mesh = run.State();
+    start.info = foam::InfoOf(run);
+    start.ended = run.Ended();
     cache.frames.emplace(0, std::move(start));
     cache.built = this->GetMTime();
   }
@@ -182,33 +172,37 @@ int vtkFoamSource::RequestData(
   const int from = at->first;
   while (at->first < wanted && !at->second.ended)
   {
-    Cache::Frame next;
-    next.mesh = at->second.mesh;
-    next.info.report = foam::CoarseningStep(next.mesh, o);
-    next.info.step = at->first + 1;
-    next.info.time = next.info.step * o.dt;
-    next.info.t1Total = at->second.info.t1Total + next.info.report.T1();
-    next.info.t2Total = at->second.info.t2Total + next.info.report.T2();
-    ++this->StepsComputed;
-    const foam::ValidationReport v = foam::Validate(next.mesh);
-    if (!v.Ok())
+    // The run from this frame (an equilibrium already: Start only checks it).
+    foam::CoarseningRun run(o);
+    std::string error;
+    const Cache::Frame& last = at->second;
+    if (!run.Start(last.mesh, last.info.step, last.info.time, last.info.t1Total,
+          last.info.t2Total, &error))
     {
-      vtkErrorMacro(<< "step " << next.info.step << " left an invalid network: " << v.Summary());
+      vtkErrorMacro(<< error);
       return 0;
     }
-    next.ended = foam::CoarseningEnded(next.mesh);
-    if (!next.info.report.equilibrium.converged && !next.info.report.blocked.empty())
+    const foam::CoarseningRun::Status status = run.Advance();
+    if (status == foam::CoarseningRun::Status::Ended)
     {
       // The end of what the model can coarsen: the last equilibrium is the last frame.
       at->second.ended = true;
       break;
     }
-    if (!next.info.report.equilibrium.converged)
+    ++this->StepsComputed;
+    if (run.InvalidState())
     {
-      vtkWarningMacro(<< "step " << next.info.step << " did not reach equilibrium; the run stops "
-                      << "there: " << next.info.report.equilibrium.failure);
-      next.ended = true;
+      vtkErrorMacro(<< run.Why());
+      return 0;
     }
+    if (status == foam::CoarseningRun::Status::Failed)
+    {
+      vtkWarningMacro(<< run.Why() << "; the run stops there");
+    }
+    Cache::Frame next;
+    next.mesh = run.State();
+    next.info = foam::InfoOf(run);
+    next.ended = run.Ended();
     at = cache.frames.emplace_hint(cache.frames.end(), next.info.step, std::move(next));
     this->UpdateProgress(double(at->first - from) / double(wanted - from));
     if (this->GetAbortExecute())
@@ -251,6 +245,22 @@ int vtkFoamSource::RequestData(
   }
   this->UpdateProgress(1.0);
   return 1;
+}
+
+foam::CoarseningOptions vtkFoamSource::CoarseningOptions() const
+{
+  foam::CoarseningOptions o;
+  o.gas.model = this->GasModel == DIFFUSION ? foam::GasModel::Diffusion
+    : (this->GasModel == NO_GAS_EXCHANGE ? foam::GasModel::NoExchange : foam::GasModel::Imposed);
+  o.gas.kappa = this->Kappa;
+  o.newton.gamma = this->Gamma;
+  o.dt = this->TimeStep;
+  o.newton.t1.distance = this->T1Distance;
+  o.t2Area = this->T2Area;
+  o.newton.areaTolerance = this->AreaTolerance;
+  o.newton.angleTolerance = this->AngleTolerance;
+  o.newton.maxIterations = this->MaximumIterations;
+  return o;
 }
 
 void vtkFoamSource::PrintSelf(ostream& os, vtkIndent indent)

@@ -5,8 +5,9 @@
  * vtkFoamSource is a vtkPolyDataAlgorithm without inputs. Its start is a random network
  * (NumberOfCells, Boundary, Seed, LloydIterations, Polydispersity, as vtkFoamGenerator) or, when
  * FileName is set, the network of a .vtp file (ours, e.g. a saved frame, or plain polygons), brought
- * to equilibrium. From there it runs the coarsening of foam::CoarseningStep (FoamCoarsening.h):
- * gas exchange (GasModel IMPOSED, DIFFUSION or NO_GAS_EXCHANGE), T1/T2 events, equilibrium.
+ * to equilibrium. From there it runs the coarsening of foam::CoarseningRun (FoamCoarseningRun.h,
+ * the same run as `foam simulate`): gas exchange (GasModel IMPOSED, DIFFUSION or
+ * NO_GAS_EXCHANGE), T1/T2 events, equilibrium.
  *
  * It announces TIME_STEPS 0, dt, ..., NumberOfSteps * dt (and TIME_RANGE) and answers a request
  * for time t with the frame of step round(t / dt), computed forward from the nearest frame it has
@@ -35,6 +36,11 @@
 #include <vtkPolyDataAlgorithm.h>
 
 #include <memory>
+
+namespace foam
+{
+struct CoarseningOptions;
+}
 
 class vtkFoamSource : public vtkPolyDataAlgorithm
 {
@@ -137,6 +143,8 @@ protected:
   ~vtkFoamSource() override;
 
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /** The run's options from the parameters. */
+  foam::CoarseningOptions CoarseningOptions() const;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   char* FileName = nullptr;

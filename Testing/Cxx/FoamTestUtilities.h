@@ -4,6 +4,7 @@
 
 #include "FoamGeometry.h"
 #include "FoamMesh.h"
+#include "FoamNewton.h"
 #include "FoamValidate.h"
 
 #include <gtest/gtest.h>
@@ -16,6 +17,17 @@
 
 namespace foamtest
 {
+
+/** Newton options (the default saddle-point method unless given) with an iteration limit and
+ *  T_dist (0: no T1 flips). */
+inline foam::NewtonOptions Newton(int iterations, double tDist = 0.0,
+  foam::NewtonMethod method = foam::NewtonMethod::SaddlePoint)
+{
+  foam::NewtonOptions o = foam::NewtonOptions::For(method);
+  o.maxIterations = iterations;
+  o.t1.distance = tDist;
+  return o;
+}
 
 /** True when some problem of the report has the rule (and the element, if given). */
 inline bool HasProblem(

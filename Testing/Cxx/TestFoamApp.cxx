@@ -294,8 +294,7 @@ TEST(FoamApp, RelaxWritesAnEquilibriumWithItsReport)
   std::string err;
   ASSERT_TRUE(foam::ReadNetworkFile(out, m, &err)) << err;
   ASSERT_TRUE(foam::Validate(m).Ok());
-  foam::EquilibriumOptions o;
-  const foam::EquilibriumReport measured = foam::Measure(m, o);
+  const foam::EquilibriumReport measured = foam::Measure(m, foam::SolveOptions());
   EXPECT_TRUE(measured.converged) << measured.ToString();
   vtkSmartPointer<vtkPolyData> pd = foam::ReadPolyDataFile(out, &err);
   ASSERT_TRUE(pd);
@@ -319,7 +318,7 @@ TEST(FoamApp, RelaxBadOptions)
 {
   const std::string in = Temp("relax-bad-in.vtp"), out = Temp("relax-bad-out.vtp");
   ASSERT_EQ(Foam("generate -q --cells 20 -o '" + in + "'").code, 0);
-  for (const char* args : { "--gamma -1", "--gamma nan", "--t1-distance -0.1",
+  for (const char* args : { "--gamma -1", "--gamma nan", "--t-dist -0.1",
          "--solver magic", "--max-iterations 0", "--area-tolerance 0", "--threads 5000",
          "--max-memory -1" })
   {
@@ -336,7 +335,7 @@ TEST(FoamApp, RelaxBadOptions)
   EXPECT_NE(r.err.find("no input"), std::string::npos) << r.err;
   r = Foam("relax --help");
   EXPECT_EQ(r.code, 0);
-  EXPECT_NE(r.out.find("--t1-distance"), std::string::npos);
+  EXPECT_NE(r.out.find("--t-dist"), std::string::npos);
   // A factorization larger than --max-memory is refused before it starts, with its size (the
   // state is written unchanged, exit 3 like every solve that does not converge).
   r = Foam("relax '" + in + "' -o '" + out + "' --max-memory 0.0001");

@@ -29,9 +29,7 @@ Mesh RelaxedFoam(Boundary b, long long cells, std::uint64_t seed)
   Mesh m;
   std::string err;
   EXPECT_TRUE(GenerateNetwork(g, m, &err)) << err;
-  EquilibriumOptions o;
-  o.t1Distance = 0.05;
-  const EquilibriumReport r = RelaxNewton(m, o, 100);
+  const EquilibriumReport r = RelaxNewton(m, foamtest::Newton(100, 0.05));
   EXPECT_TRUE(r.converged) << r.ToString();
   return m;
 }
@@ -60,10 +58,10 @@ TEST(FoamCoarsening, OptionsAreChecked)
 {
   CoarseningOptions o;
   EXPECT_EQ(CheckCoarseningOptions(o), "");
-  o.equilibrium.gamma = -1.0;
+  o.newton.gamma = -1.0;
   EXPECT_NE(CheckCoarseningOptions(o), "");
   o = CoarseningOptions();
-  o.equilibrium.t1Distance = 0.0;
+  o.newton.t1.distance = 0.0;
   EXPECT_NE(CheckCoarseningOptions(o).find("T_dist"), std::string::npos);
   o = CoarseningOptions();
   o.t2Area = std::nan("");
@@ -82,13 +80,16 @@ TEST(FoamCoarsening, DiffusionIsVonNeumannAtEquilibrium)
   // The turning identity: at an exact equilibrium the diffusion flux is von Neumann's rate.
   const Mesh m = RelaxedFoam(Boundary::Free, 120, 4);
   CoarseningOptions imposed, diffusion;
-  diffusion.gas = GasModel::Diffusion;
-  const double law = (2.0 * Pi / 3.0) * imposed.equilibrium.gamma * imposed.kappa * imposed.dt;
+  diffusion.gas.model = GasModel::Diffusion;
+  const double law = imposed.gas.VonNeumannSlope(imposed.newton.gamma) * imposed.dt;
+  EXPECT_DOUBLE_EQ(law, (2.0 * Pi / 3.0) * imposed.newton.gamma * imposed.gas.kappa * imposed.dt);
   for (Index f = 0; f < m.NumberOfFaces(); ++f)
   {
     if (!m.IsGhost(f))
     {
-      EXPECT_NEAR((TargetChange(m, f, diffusion) - TargetChange(m, f, imposed)) / law, 0.0, 1e-6)
+      EXPECT_NEAR((diffusion.gas.TargetChange(m, f, diffusion.newton.gamma, diffusion.dt) -
+                    imposed.gas.TargetChange(m, f, imposed.newton.gamma, imposed.dt)) / law,
+        0.0, 1e-6)
         << "cell " << f << " with " << m.Sides(f) << " sides";
     }
   }
@@ -103,12 +104,12 @@ TEST_P(CoarseningRun, HundredsOfConvergedSteps)
   const auto [gas, boundary] = GetParam();
   Mesh m = RelaxedFoam(boundary, 300, 7);
   CoarseningOptions o;
-  o.gas = gas;
-  o.kappa = 40.0; // gamma kappa = 0.01: about a third of the cells go in 200 steps
+  o.gas.model = gas;
+  o.gas.kappa = 40.0; // gamma kappa = 0.01: about a third of the cells go in 200 steps
   int t1 = 0, t2 = 0, steps = 0;
   long long checked = 0;
   double worstLaw = 0.0;
-  const double law = (2.0 * Pi / 3.0) * o.equilibrium.gamma * o.kappa;
+  const double law = (2.0 * Pi / 3.0) * o.newton.gamma * o.gas.kappa;
   for (; steps < 200 && !CoarseningEnded(m); ++steps)
   {
     const auto before = States(m);
@@ -171,7 +172,7 @@ TEST(FoamCoarsening, ARunEndsWithADoubleBubble)
 {
   Mesh m = RelaxedFoam(Boundary::Free, 12, 3);
   CoarseningOptions o;
-  o.kappa = 100.0;
+  o.gas.kappa = 100.0;
   int steps = 0;
   std::string why;
   for (; steps < 2000 && !CoarseningEnded(m, &why); ++steps)
@@ -187,7 +188,7 @@ TEST(FoamCoarsening, ARunEndsWithADoubleBubble)
   for (Index f = 0; f < 2; ++f)
   {
     EXPECT_EQ(m.Sides(f), 2);
-    EXPECT_NEAR(TurningResidual(m, f, o.equilibrium.gamma) / o.equilibrium.gamma, 0.0, 1e-5);
+    EXPECT_NEAR(TurningResidual(m, f, o.newton.gamma) / o.newton.gamma, 0.0, 1e-5);
   }
 }
 

@@ -15,9 +15,9 @@ namespace
 {
 constexpr double Gamma = 0.00025;
 
-EquilibriumOptions Options()
+GaussSeidelOptions Options()
 {
-  EquilibriumOptions o;
+  GaussSeidelOptions o;
   o.gamma = Gamma;
   o.maxSweeps = 2000;
   return o;
@@ -33,7 +33,7 @@ double Radius(const Mesh& m, Index e)
  * How far two pressures may differ at convergence: the Laplace residual sin(theta) - k L / 2 is
  * below the angle tolerance, so a pressure difference is known to 4 gamma tol / L.
  */
-double PressureResolution(const Mesh& m, const EquilibriumOptions& o)
+double PressureResolution(const Mesh& m, const SolveOptions& o)
 {
   double shortest = 1e300;
   for (Index e = 0; e < m.NumberOfFilms(); ++e)

@@ -403,9 +403,7 @@ TEST(FoamGenerators, TiledPeriodicEquilibriumStaysAnEquilibrium)
   Mesh m;
   std::string err;
   ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
-  EquilibriumOptions o;
-  o.t1Distance = 0.05;
-  ASSERT_TRUE(RelaxNewton(m, o, 100).converged);
+  ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(100, 0.05)).converged);
   Mesh t;
   ASSERT_TRUE(TilePeriodic(m, 2, 3, t, &err)) << err;
   const ValidationReport v = Validate(t);
@@ -416,6 +414,7 @@ TEST(FoamGenerators, TiledPeriodicEquilibriumStaysAnEquilibrium)
   EXPECT_DOUBLE_EQ(t.ly, 3 * m.ly);
   // Every equation of every copy holds as in the original: the residuals are the same and the
   // energy six times the original's.
+  const SolveOptions o;
   const EquilibriumReport a = Measure(m, o), b = Measure(t, o);
   EXPECT_TRUE(b.converged) << b.ToString();
   EXPECT_NEAR(b.maxAreaError, a.maxAreaError, 1e-12);

@@ -1,5 +1,6 @@
-// The global Newton (Levenberg-Marquardt) equilibrium: exact cases, the same equilibrium as the
-// paper's Gauss-Seidel, and 500-cell networks to 1e-9 in area and 1e-7 rad in angle.
+// The global Newton equilibrium, both systems (the saddle point, the default, and
+// Levenberg-Marquardt, the reference): exact cases, the same equilibrium as the paper's
+// Gauss-Seidel and as each other, and 500-cell networks to 1e-9 in area and 1e-7 rad in angle.
 #include "FoamEquilibrium.h"
 #include "FoamGenerators.h"
 #include "FoamGeometry.h"
@@ -9,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -21,6 +23,20 @@ using foamtest::Problems;
 namespace
 {
 constexpr double Gamma = 0.00025;
+constexpr NewtonMethod Methods[2] = { NewtonMethod::SaddlePoint, NewtonMethod::LevenbergMarquardt };
+
+NewtonOptions Options(NewtonMethod method, int iterations, double tDist = 0.0)
+{
+  NewtonOptions o = NewtonOptions::For(method);
+  o.maxIterations = iterations;
+  o.t1.distance = tDist;
+  return o;
+}
+
+std::string Name(NewtonMethod m)
+{
+  return NewtonMethodName(m);
+}
 
 double Radius(const Mesh& m, Index e)
 {
@@ -31,21 +47,24 @@ double Radius(const Mesh& m, Index e)
 
 TEST(FoamNewton, DoubleBubbleThroughTheSemicircle)
 {
-  Mesh m;
-  std::string err;
-  ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, m, &err)) << err;
-  m.junctions[0].pos.x += 0.03;
-  m.bulges[0] = 1.2; // minor arcs: the equilibrium has 240-degree films
-  m.bulges[2] = -1.2;
-  EquilibriumOptions o;
-  const EquilibriumReport r = RelaxNewton(m, o, 50);
-  ASSERT_TRUE(r.converged) << r.ToString();
-  const double r0 = 1.0 / std::sqrt(2 * Pi / 3 + std::sqrt(3.0) / 4);
-  EXPECT_NEAR(Radius(m, 0) / r0, 1.0, 1e-9);
-  EXPECT_NEAR(Radius(m, 2) / r0, 1.0, 1e-9);
-  EXPECT_NEAR(m.bulges[0], 2 * Pi / 3, 1e-9);
-  EXPECT_NEAR(m.bulges[1], 0.0, 1e-9);
-  EXPECT_NEAR((m.cells[0].pressure - 1.0) / (2 * Gamma / r0), 1.0, 1e-9);
+  for (NewtonMethod method : Methods)
+  {
+    SCOPED_TRACE(Name(method));
+    Mesh m;
+    std::string err;
+    ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, m, &err)) << err;
+    m.junctions[0].pos.x += 0.03;
+    m.bulges[0] = 1.2; // minor arcs: the equilibrium has 240-degree films
+    m.bulges[2] = -1.2;
+    const EquilibriumReport r = RelaxNewton(m, Options(method, 50));
+    ASSERT_TRUE(r.converged) << r.ToString();
+    const double r0 = 1.0 / std::sqrt(2 * Pi / 3 + std::sqrt(3.0) / 4);
+    EXPECT_NEAR(Radius(m, 0) / r0, 1.0, 1e-9);
+    EXPECT_NEAR(Radius(m, 2) / r0, 1.0, 1e-9);
+    EXPECT_NEAR(m.bulges[0], 2 * Pi / 3, 1e-9);
+    EXPECT_NEAR(m.bulges[1], 0.0, 1e-9);
+    EXPECT_NEAR((m.cells[0].pressure - 1.0) / (2 * Gamma / r0), 1.0, 1e-9);
+  }
 }
 
 TEST(FoamNewton, SameEquilibriumAsGaussSeidel)
@@ -55,20 +74,27 @@ TEST(FoamNewton, SameEquilibriumAsGaussSeidel)
   std::string err;
   ASSERT_TRUE(MakeFlower(5, 1.0, a, &err)) << err;
   b = a;
-  EquilibriumOptions o;
-  const EquilibriumReport ra = RelaxGaussSeidel(a, o);
-  const EquilibriumReport rb = RelaxNewton(b, o, 50);
+  const EquilibriumReport ra = RelaxGaussSeidel(a, GaussSeidelOptions());
   ASSERT_TRUE(ra.converged) << ra.ToString();
-  ASSERT_TRUE(rb.converged) << rb.ToString();
-  for (Index f = 0; f < a.NumberOfCells(); ++f)
+  for (NewtonMethod method : Methods)
   {
-    EXPECT_NEAR((a.cells[f].pressure - 1.0) / Gamma, (b.cells[f].pressure - 1.0) / Gamma, 1e-5) << f;
+    SCOPED_TRACE(Name(method));
+    Mesh c = b;
+    const EquilibriumReport rb = RelaxNewton(c, Options(method, 50));
+    ASSERT_TRUE(rb.converged) << rb.ToString();
+    for (Index f = 0; f < a.NumberOfCells(); ++f)
+    {
+      EXPECT_NEAR((a.cells[f].pressure - 1.0) / Gamma, (c.cells[f].pressure - 1.0) / Gamma, 1e-5) << f;
+    }
+    EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-9);
   }
-  EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-9);
 }
 
-class NewtonNetwork : public ::testing::TestWithParam<Boundary>
+class NewtonNetwork : public ::testing::TestWithParam<std::tuple<Boundary, NewtonMethod>>
 {
+protected:
+  Boundary B() const { return std::get<0>(this->GetParam()); }
+  NewtonMethod M() const { return std::get<1>(this->GetParam()); }
 };
 
 TEST_P(NewtonNetwork, FiveHundredCellsToTolerance)
@@ -77,7 +103,7 @@ TEST_P(NewtonNetwork, FiveHundredCellsToTolerance)
   // hexagonal patch of 469 cells with target areas spread by 20%, and a Lloyd-relaxed periodic
   // foam of 500 cells with target areas spread by 10%.
   GeneratorOptions g;
-  g.boundary = GetParam();
+  g.boundary = this->B();
   g.seed = 3;
   if (g.boundary == Boundary::Free)
   {
@@ -94,8 +120,8 @@ TEST_P(NewtonNetwork, FiveHundredCellsToTolerance)
   Mesh m;
   std::string err;
   ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
-  EquilibriumOptions o; // 1e-9 relative area, 1e-7 rad
-  const EquilibriumReport r = RelaxNewton(m, o, 60);
+  const NewtonOptions o = Options(this->M(), 60); // 1e-9 relative area, 1e-7 rad
+  const EquilibriumReport r = RelaxNewton(m, o);
   ASSERT_TRUE(r.converged) << r.ToString();
   EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
   EXPECT_LE(r.maxAreaError, 1e-9);
@@ -111,8 +137,14 @@ TEST_P(NewtonNetwork, FiveHundredCellsToTolerance)
 }
 
 INSTANTIATE_TEST_SUITE_P(Boundaries, NewtonNetwork,
-  ::testing::Values(Boundary::Free, Boundary::Periodic),
-  [](const ::testing::TestParamInfo<Boundary>& p) { return std::string(BoundaryName(p.param)); });
+  ::testing::Combine(::testing::Values(Boundary::Free, Boundary::Periodic),
+    ::testing::Values(NewtonMethod::SaddlePoint, NewtonMethod::LevenbergMarquardt)),
+  [](const ::testing::TestParamInfo<std::tuple<Boundary, NewtonMethod>>& p) {
+    std::string name = std::string(BoundaryName(std::get<0>(p.param))) + "_" +
+      NewtonMethodName(std::get<1>(p.param));
+    std::replace(name.begin(), name.end(), '-', '_');
+    return name;
+  });
 
 
 
@@ -121,15 +153,14 @@ TEST_P(NewtonNetwork, RawVoronoiWithT1Flips)
   // A raw Poisson-Voronoi start has films that must vanish on the way: T1 flips them. Steps that
   // would make a cell's boundary loop are refused, so the end state is a foam.
   GeneratorOptions g;
-  g.boundary = GetParam();
+  g.boundary = this->B();
   g.cells = 500;
   g.seed = 1;
   Mesh m;
   std::string err;
   ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
-  EquilibriumOptions o;
-  o.t1Distance = 0.05;
-  const EquilibriumReport r = RelaxNewton(m, o, 150);
+  const NewtonOptions o = Options(this->M(), 150, 0.05);
+  const EquilibriumReport r = RelaxNewton(m, o);
   ASSERT_TRUE(r.converged) << r.ToString();
   EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
   EXPECT_GT(r.t1Flips, 0);
@@ -167,7 +198,7 @@ TEST(FoamNewton, TurningIdentityIsPartOfTheReport)
   Mesh m;
   std::string err;
   ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, m, &err)) << err;
-  EquilibriumOptions o;
+  SolveOptions o;
   EquilibriumReport r = Measure(m, o);
   EXPECT_TRUE(r.converged) << r.ToString();
   EXPECT_LT(r.maxTurningError, 1e-9);
@@ -189,7 +220,7 @@ TEST_P(NewtonNetwork, PerturbedEquilibriumReturns)
   // Relax, push every junction by up to 0.01 and every pressure by up to gamma, straighten the
   // films, relax again: the same equilibrium (up to a rigid motion and, periodic, the gauge).
   GeneratorOptions g;
-  g.boundary = GetParam();
+  g.boundary = this->B();
   g.seed = 5;
   g.lloyd = 10;
   g.cells = 200;
@@ -197,8 +228,8 @@ TEST_P(NewtonNetwork, PerturbedEquilibriumReturns)
   Mesh a;
   std::string err;
   ASSERT_TRUE(GenerateNetwork(g, a, &err)) << err;
-  EquilibriumOptions o;
-  const EquilibriumReport ra = RelaxNewton(a, o, 60);
+  const NewtonOptions o = Options(this->M(), 60);
+  const EquilibriumReport ra = RelaxNewton(a, o);
   ASSERT_TRUE(ra.converged) << ra.ToString();
   Mesh b = a;
   std::mt19937_64 random(11);
@@ -217,7 +248,7 @@ TEST_P(NewtonNetwork, PerturbedEquilibriumReturns)
   }
   std::fill(b.bulges.begin(), b.bulges.end(), 0.0);
   ASSERT_FALSE(Measure(b, o).converged);
-  const EquilibriumReport rb = RelaxNewton(b, o, 60);
+  const EquilibriumReport rb = RelaxNewton(b, o);
   ASSERT_TRUE(rb.converged) << rb.ToString();
   EXPECT_EQ(rb.t1Flips, 0);
   EXPECT_NEAR(rb.energy / ra.energy, 1.0, 1e-9);
@@ -276,14 +307,15 @@ TEST(FoamNewton, ImpossibleArcsAndCrossingFilmsEndCleanly)
   }
   for (auto& [name, start] : cases)
   {
-    for (int solver = 0; solver < 2; ++solver)
+    for (int solver = 0; solver < 3; ++solver)
     {
-      SCOPED_TRACE(name + (solver ? " (Gauss-Seidel)" : " (Newton)"));
+      const std::string which = solver == 0 ? " (Gauss-Seidel)" : (" (" + Name(Methods[solver - 1]) + ")");
+      SCOPED_TRACE(name + which);
       Mesh m = start;
-      EquilibriumOptions o;
-      o.maxSweeps = 300;
-      o.t1Distance = solver ? 0.0 : 0.05;
-      const EquilibriumReport r = solver ? RelaxGaussSeidel(m, o) : RelaxNewton(m, o, 100);
+      GaussSeidelOptions paper;
+      paper.maxSweeps = 300;
+      const EquilibriumReport r = solver == 0 ? RelaxGaussSeidel(m, paper)
+                                              : RelaxNewton(m, Options(Methods[solver - 1], 100, 0.05));
       EXPECT_TRUE(r.converged || !r.failure.empty()) << r.ToString();
       for (double x : { r.maxAreaError, r.meanAreaError, r.maxAngleError, r.meanAngleError,
              r.maxLaplaceError, r.energy })
@@ -309,7 +341,7 @@ TEST(FoamNewton, ImpossibleArcsAndCrossingFilmsEndCleanly)
           EXPECT_TRUE(std::isfinite(t));
         }
       }
-      std::cout << name << (solver ? " (Gauss-Seidel): " : " (Newton): ") << r.failure << "\n";
+      std::cout << name << which << ": " << r.failure << "\n";
     }
   }
 }
@@ -318,26 +350,28 @@ TEST(FoamNewton, RawFreeClustersOfManySeedsRelax)
 {
   // Before the generator capped its boundary arcs at 120 degrees, 3 of these 20 did not relax
   // (a boundary cell folded over its neighbours).
-  int failed = 0;
-  std::string which;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed)
+  for (NewtonMethod method : Methods)
   {
-    GeneratorOptions g;
-    g.cells = 80;
-    g.seed = seed;
-    Mesh m;
-    std::string err;
-    ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
-    EquilibriumOptions o;
-    o.t1Distance = 0.05;
-    const EquilibriumReport r = RelaxNewton(m, o, 200);
-    if (!r.converged || !Validate(m).Ok())
+    SCOPED_TRACE(Name(method));
+    int failed = 0;
+    std::string which;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed)
     {
-      ++failed;
-      which += " " + std::to_string(seed) + ": " + r.failure;
+      GeneratorOptions g;
+      g.cells = 80;
+      g.seed = seed;
+      Mesh m;
+      std::string err;
+      ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+      const EquilibriumReport r = RelaxNewton(m, Options(method, 200, 0.05));
+      if (!r.converged || !Validate(m).Ok())
+      {
+        ++failed;
+        which += " " + std::to_string(seed) + ": " + r.failure;
+      }
     }
+    EXPECT_EQ(failed, 0) << which;
   }
-  EXPECT_EQ(failed, 0) << which;
 }
 
 TEST(FoamNewton, ClosedFormJacobianMatchesDifferences)
@@ -356,11 +390,10 @@ TEST(FoamNewton, ClosedFormJacobianMatchesDifferences)
       Mesh m;
       std::string err;
       ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
-      EquilibriumOptions o;
-      o.t1Distance = 0.05;
+      const NewtonOptions o = Options(NewtonMethod::LevenbergMarquardt, 100, 0.05);
       if (relaxed)
       {
-        ASSERT_TRUE(RelaxNewton(m, o, 100).converged);
+        ASSERT_TRUE(RelaxNewton(m, o).converged);
       }
       else
       {
@@ -396,10 +429,10 @@ TEST(FoamNewton, ClosedFormAndDifferenceJacobiansReachTheSameEquilibrium)
   std::string err;
   ASSERT_TRUE(GenerateNetwork(g, a, &err)) << err;
   Mesh b = a;
-  EquilibriumOptions o;
-  const EquilibriumReport ra = RelaxNewton(a, o, 60);
-  o.analyticJacobian = false;
-  const EquilibriumReport rb = RelaxNewton(b, o, 60);
+  NewtonOptions o = Options(NewtonMethod::LevenbergMarquardt, 60);
+  const EquilibriumReport ra = RelaxNewton(a, o);
+  o.closedFormJacobian = false;
+  const EquilibriumReport rb = RelaxNewton(b, o);
   ASSERT_TRUE(ra.converged) << ra.ToString();
   ASSERT_TRUE(rb.converged) << rb.ToString();
   EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-10);

@@ -38,9 +38,7 @@ Mesh Voronoi(Boundary b, long long cells, std::uint64_t seed, int lloyd = 0)
 Mesh NearEquilibrium(Boundary b, long long cells, std::uint64_t seed)
 {
   Mesh m = Voronoi(b, cells, seed, 3);
-  EquilibriumOptions o;
-  o.t1Distance = 0.05;
-  const EquilibriumReport r = RelaxNewton(m, o, 200);
+  const EquilibriumReport r = RelaxNewton(m, foamtest::Newton(200, 0.05));
   EXPECT_TRUE(r.converged) << r.ToString();
   ApplyPolydispersity(m, 0.02, seed + 100);
   return m;
@@ -49,7 +47,7 @@ Mesh NearEquilibrium(Boundary b, long long cells, std::uint64_t seed)
 /** Both equilibria agree: energies, pressures (relative to the ghost or the mean), positions. */
 void ExpectSameEquilibrium(const Mesh& a, const Mesh& b, double positionTolerance)
 {
-  const EquilibriumOptions o;
+  const SolveOptions o;
   EXPECT_NEAR(Measure(a, o).energy / Measure(b, o).energy, 1.0, 1e-9);
   double meanA = 0.0, meanB = 0.0;
   if (a.IsPeriodic())
@@ -125,11 +123,11 @@ TEST(FoamParallel, ThreeSolversSameEquilibriumOnTheReferenceCases)
   {
     SCOPED_TRACE("case " + std::to_string(k));
     Mesh gs = cases[k], coloured = cases[k], newton = cases[k];
-    EquilibriumOptions o;
+    GaussSeidelOptions o;
     const EquilibriumReport a = RelaxGaussSeidel(gs, o);
-    o.colouredSweeps = true;
+    o.coloured = true;
     const EquilibriumReport b = RelaxGaussSeidel(coloured, o);
-    const EquilibriumReport c = RelaxNewton(newton, o, 100);
+    const EquilibriumReport c = RelaxNewton(newton, foamtest::Newton(100));
     ASSERT_TRUE(a.converged) << a.ToString();
     ASSERT_TRUE(b.converged) << b.ToString();
     ASSERT_TRUE(c.converged) << c.ToString();
@@ -148,11 +146,11 @@ TEST(FoamParallel, ThreeSolversSameEquilibriumOnRandomNetworks)
     SCOPED_TRACE(b == Boundary::Free ? "free" : "periodic");
     const Mesh start = NearEquilibrium(b, 20, 11);
     Mesh gs = start, coloured = start, newton = start;
-    EquilibriumOptions o;
+    GaussSeidelOptions o;
     const EquilibriumReport ra = RelaxGaussSeidel(gs, o);
-    o.colouredSweeps = true;
+    o.coloured = true;
     const EquilibriumReport rb = RelaxGaussSeidel(coloured, o);
-    const EquilibriumReport rc = RelaxNewton(newton, o, 100); // no T1: the same topology
+    const EquilibriumReport rc = RelaxNewton(newton, foamtest::Newton(100)); // no T1: the same topology
     ASSERT_TRUE(ra.converged) << ra.ToString();
     ASSERT_TRUE(rb.converged) << rb.ToString();
     ASSERT_TRUE(rc.converged) << rc.ToString();
@@ -170,29 +168,31 @@ TEST(FoamParallel, ResultsDoNotDependOnTheNumberOfThreads)
   // colours of more than 64 junctions: each thread count must give the same bits.
   const int saved = omp_get_max_threads();
   const Mesh start = Voronoi(Boundary::Periodic, 2600, 5);
-  Mesh newton[2], coloured[2];
-  EquilibriumReport rn[2], rc[2];
-  for (int t = 0; t < 2; ++t)
+  for (NewtonMethod method : { NewtonMethod::SaddlePoint, NewtonMethod::LevenbergMarquardt })
   {
-    omp_set_num_threads(t + 1);
-    EquilibriumOptions o;
-    o.t1Distance = 0.05;
-    newton[t] = start;
-    rn[t] = RelaxNewton(newton[t], o, 6);
-    o.t1Distance = 0.0;
-    o.colouredSweeps = true;
-    o.maxSweeps = 3;
-    coloured[t] = start;
-    rc[t] = RelaxGaussSeidel(coloured[t], o);
+    SCOPED_TRACE(NewtonMethodName(method));
+    Mesh newton[2], coloured[2];
+    EquilibriumReport rn[2], rc[2];
+    for (int t = 0; t < 2; ++t)
+    {
+      omp_set_num_threads(t + 1);
+      newton[t] = start;
+      rn[t] = RelaxNewton(newton[t], foamtest::Newton(6, 0.05, method));
+      GaussSeidelOptions o;
+      o.coloured = true;
+      o.maxSweeps = 3;
+      coloured[t] = start;
+      rc[t] = RelaxGaussSeidel(coloured[t], o);
+    }
+    omp_set_num_threads(saved);
+    std::string why;
+    EXPECT_TRUE(SameNetwork(newton[0], newton[1], &why)) << why;
+    EXPECT_TRUE(SameNetwork(coloured[0], coloured[1], &why)) << why;
+    EXPECT_EQ(rn[0].t1Flips, rn[1].t1Flips);
+    EXPECT_EQ(rn[0].maxAngleError, rn[1].maxAngleError);
+    EXPECT_EQ(rc[0].maxAngleError, rc[1].maxAngleError);
+    // And the runs did move the network (a comparison of two untouched copies proves nothing).
+    EXPECT_FALSE(SameNetwork(start, newton[0]));
+    EXPECT_FALSE(SameNetwork(start, coloured[0]));
   }
-  omp_set_num_threads(saved);
-  std::string why;
-  EXPECT_TRUE(SameNetwork(newton[0], newton[1], &why)) << why;
-  EXPECT_TRUE(SameNetwork(coloured[0], coloured[1], &why)) << why;
-  EXPECT_EQ(rn[0].t1Flips, rn[1].t1Flips);
-  EXPECT_EQ(rn[0].maxAngleError, rn[1].maxAngleError);
-  EXPECT_EQ(rc[0].maxAngleError, rc[1].maxAngleError);
-  // And the runs did move the network (a comparison of two untouched copies proves nothing).
-  EXPECT_FALSE(SameNetwork(start, newton[0]));
-  EXPECT_FALSE(SameNetwork(start, coloured[0]));
 }

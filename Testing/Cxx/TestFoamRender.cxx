@@ -5,6 +5,7 @@
 #include "FoamGeometry.h"
 #include "FoamNewton.h"
 #include "FoamRender.h"
+#include "FoamTestUtilities.h"
 
 #include <cairo.h>
 #include <vtkNew.h>
@@ -140,7 +141,7 @@ TEST(FoamRender, DoubleBubbleColoursOfKnownPressures)
   Mesh m;
   std::string err;
   ASSERT_TRUE(MakeDoubleBubble(2.0, 1.0, 0.00025, m, &err)) << err;
-  ASSERT_TRUE(RelaxNewton(m, EquilibriumOptions(), 50).converged);
+  ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(50)).converged);
   RenderOptions o;
   o.width = 700;
   const std::string png = Temp("double.png");
@@ -179,9 +180,8 @@ TEST(FoamRender, SvgParsesWithOnePathPerCell)
   Mesh m;
   std::string err;
   ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
-  EquilibriumOptions e;
-  e.t1Distance = 0.05; // a raw Voronoi start: short films flip
-  ASSERT_TRUE(RelaxNewton(m, e, 100).converged);
+  // A raw Voronoi start: short films flip.
+  ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(100, 0.05)).converged);
   RenderOptions o;
   o.ids = true;
   const std::string svg = Temp("cells.svg");
@@ -227,7 +227,7 @@ TEST(FoamRender, PeriodicTileRepeatsSeamlessly)
   Mesh m;
   std::string err;
   ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
-  ASSERT_TRUE(RelaxNewton(m, EquilibriumOptions(), 60).converged);
+  ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(60)).converged);
   RenderOptions o;
   o.width = 400;
   o.colorBy = "Sides";
@@ -324,7 +324,7 @@ TEST(FoamRender, SvgArcsRunThroughTheFilmsMidpoints)
   Mesh m;
   std::string err;
   ASSERT_TRUE(MakeDoubleBubble(2.0, 1.0, 0.00025, m, &err)) << err;
-  ASSERT_TRUE(RelaxNewton(m, EquilibriumOptions(), 50).converged);
+  ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(50)).converged);
   RenderOptions o;
   o.legend = 0;
   const std::string svg = Temp("arcs.svg");

@@ -297,7 +297,7 @@ TEST(vtkFoamSource, ATorusRunEndsAtItsLastEquilibrium)
   EXPECT_NE(r.blocked.find("on both sides of the new film"), std::string::npos) << r.blocked;
   EXPECT_NE(r.blocked.find("torus"), std::string::npos) << r.blocked;
   EXPECT_TRUE(foam::Validate(m).Ok());
-  EXPECT_TRUE(foam::Measure(last, o.equilibrium).converged);
+  EXPECT_TRUE(foam::Measure(last, o.newton).converged);
   // The source stops there: any later time gives that last equilibrium.
   vtkNew<vtkFoamSource> s;
   s->SetFileName(path.c_str());

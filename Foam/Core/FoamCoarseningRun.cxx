@@ -1,0 +1,93 @@
+#include "FoamCoarseningRun.h"
+
+#include "FoamText.h"
+#include "FoamValidate.h"
+
+namespace foam
+{
+
+CoarseningRun::CoarseningRun(const CoarseningOptions& options)
+  : O(options)
+{
+}
+
+bool CoarseningRun::Start(
+  Mesh mesh, int step, double time, long long t1Total, long long t2Total, std::string* why)
+{
+  const std::string options = CheckCoarseningOptions(this->O);
+  if (!options.empty())
+  {
+    return Fail(why, options);
+  }
+  const std::string solvable = CheckSolvable(mesh, this->O.newton);
+  if (!solvable.empty())
+  {
+    return Fail(why, "the start network cannot be relaxed: " + solvable);
+  }
+  this->M = std::move(mesh);
+  this->StepNumber = step;
+  this->T = time;
+  this->T1Total = t1Total;
+  this->T2Total = t2Total;
+  this->Last = StepReport();
+  this->Last.equilibrium = PrepareStart(this->M, this->O);
+  if (!this->Last.equilibrium.converged)
+  {
+    return Fail(why, "the start network does not reach equilibrium: " +
+        (this->Last.equilibrium.failure.empty() ? this->Last.equilibrium.ToString()
+                                                : this->Last.equilibrium.failure));
+  }
+  this->T1Total += this->Last.T1(); // the flips of its relaxation, if it needed one
+  this->Invalid = false;
+  this->Reason.clear();
+  this->Over = CoarseningEnded(this->M, &this->Reason);
+  return true;
+}
+
+CoarseningRun::Status CoarseningRun::Advance()
+{
+  if (this->Over)
+  {
+    return Status::Ended;
+  }
+  CoarseningOptions o = this->O;
+  o.collapse.swap(this->Collapse);
+  this->Collapse.clear();
+  this->Previous = this->M;
+  StepReport report = CoarseningStep(this->M, o);
+  if (!report.equilibrium.converged && !report.blocked.empty())
+  {
+    // The end of what this model can coarsen (e.g. a cell that would have to wrap around the
+    // torus): the run ends at the last equilibrium, which stays the state.
+    this->Reason = Cat(this->Previous.NumberOfCells(),
+      " cells are left and the foam cannot coarsen further (in step ", this->StepNumber + 1, ", ",
+      report.blocked, "; the solve: ", report.equilibrium.failure, ")");
+    std::swap(this->M, this->Previous);
+    this->Over = true;
+    return Status::Ended;
+  }
+  this->Last = report;
+  ++this->StepNumber;
+  this->T += o.dt;
+  this->T1Total += report.T1();
+  this->T2Total += report.T2();
+  const ValidationReport v = Validate(this->M);
+  if (!v.Ok())
+  {
+    this->Reason = Cat("step ", this->StepNumber, " left an invalid network: ", v.Summary());
+    this->Invalid = true;
+    this->Over = true;
+    return Status::Failed;
+  }
+  if (!report.equilibrium.converged)
+  {
+    this->Reason = Cat("step ", this->StepNumber, " did not reach equilibrium: ",
+      report.equilibrium.failure);
+    this->Over = true;
+    return Status::Failed;
+  }
+  this->Over = CoarseningEnded(this->M, &this->Reason);
+  return Status::Stepped;
+}
+
+} // namespace foam

@@ -1,0 +1,81 @@
+/**
+ * @file FoamCoarseningRun.h
+ * @brief A coarsening run: it starts from a network, advances one step at a time and says whether
+ * the step was made, the run has ended (and why), or the step failed (and why).
+ *
+ * The one loop behind `foam simulate` and vtkFoamSource (cellGPU's orchestrator: the program and
+ * the VTK source both drive it). A run is fully described by its state (the network, the step,
+ * the time and the run's T1/T2 totals) and its options: a run started from a saved frame repeats
+ * the run that wrote it exactly.
+ */
+#ifndef FoamCoarseningRun_h
+#define FoamCoarseningRun_h
+
+#include "FoamCoarsening.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace foam
+{
+
+class CoarseningRun
+{
+public:
+  enum class Status
+  {
+    Stepped, ///< a new equilibrium (Ended() tells whether the run is over after it)
+    Ended,   ///< nothing was done: the run had ended, or cannot coarsen further (Why())
+    Failed   ///< the step did not reach equilibrium, or left an invalid network (Why())
+  };
+
+  explicit CoarseningRun(const CoarseningOptions& options);
+
+  /**
+   * Starts from a network at the given step and time, with the run's totals so far: brings it to
+   * equilibrium unless it is one (PrepareStart). False, with the reason, when the options are
+   * impossible or the start does not reach equilibrium.
+   */
+  bool Start(Mesh mesh, int step, double time, long long t1Total, long long t2Total,
+    std::string* why);
+
+  /** BubbleIds to collapse in the next step only (the paper's Figure 7). */
+  void CollapseNext(const std::vector<std::int64_t>& ids) { this->Collapse = ids; }
+
+  /** One step. */
+  Status Advance();
+
+  const Mesh& State() const { return this->M; }
+  int Step() const { return this->StepNumber; }
+  double Time() const { return this->T; }
+  /** The step that led to the current state (for the start: its solve). */
+  const StepReport& LastReport() const { return this->Last; }
+  long long TotalT1() const { return this->T1Total; }
+  long long TotalT2() const { return this->T2Total; }
+  const CoarseningOptions& Options() const { return this->O; }
+  /** Nothing is left to coarsen, the run cannot go on, or its last step failed. */
+  bool Ended() const { return this->Over; }
+  /** The last step failed and its network is invalid: the state must not be written. */
+  bool InvalidState() const { return this->Invalid; }
+  /** Why the run ended or failed (empty while it runs). */
+  const std::string& Why() const { return this->Reason; }
+
+private:
+  CoarseningOptions O;
+  Mesh M;
+  Mesh Previous;
+  StepReport Last;
+  int StepNumber = 0;
+  double T = 0.0;
+  long long T1Total = 0;
+  long long T2Total = 0;
+  std::vector<std::int64_t> Collapse;
+  bool Over = false;
+  bool Invalid = false;
+  std::string Reason;
+};
+
+} // namespace foam
+
+#endif

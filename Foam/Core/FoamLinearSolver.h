@@ -1,0 +1,107 @@
+/**
+ * @file FoamLinearSolver.h
+ * @brief Sparse symmetric linear solvers behind one interface: analyse a pattern once, factorize
+ * its values many times, solve; say what the factor will cost before it is made, and why a
+ * factorization failed (not positive definite, too large).
+ *
+ * The shape of Eigen's sparse solvers (analyzePattern / factorize / solve / info) with libigl's
+ * split between precomputation and solve. A matrix is given by its lower triangle (the diagonal
+ * included) in compressed columns, as Eigen::SparseMatrix<double>; its pattern must not change
+ * between Analyse and the factorizations that use that analysis.
+ *
+ * Back-ends:
+ *  - MUMPS (Debian libmumps-seq-dev; multifrontal LDL^T with two-by-two pivots): symmetric
+ *    indefinite matrices, with the inertia (the number of negative eigenvalues) of each
+ *    factorization; the saddle-point Newton solver's default.
+ *  - CHOLMOD (SuiteSparse): supernodal or simplicial Cholesky of positive definite matrices (the
+ *    normal equations of Levenberg-Marquardt); its simplicial LDL^T for symmetric quasi-definite
+ *    matrices when MUMPS is missing (no pivoting: the inertia is read from D).
+ *  - Eigen's SimplicialLDLT: always there; the fallback of both kinds.
+ */
+#ifndef FoamLinearSolver_h
+#define FoamLinearSolver_h
+
+#include <Eigen/SparseCore>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace foam
+{
+
+/** The lower triangle of a sparse symmetric matrix, compressed columns. */
+using SymmetricMatrix = Eigen::SparseMatrix<double>;
+
+enum class LinearStatus
+{
+  Ok,
+  NotPositiveDefinite, ///< a positive definite solver met a matrix that is not
+  TooLarge,            ///< the factor would exceed the memory limit (see PredictedBytes)
+  Failed               ///< anything else (numerically singular, out of memory, ...): see Message
+};
+
+/** The matrices a solver is asked to factor. */
+enum class MatrixKind
+{
+  PositiveDefinite, ///< e.g. the damped normal equations of Levenberg-Marquardt
+  Indefinite        ///< symmetric indefinite, e.g. a saddle-point (KKT) system; inertia wanted
+};
+
+/** Which back-end (Auto: the best one built in for the kind). */
+enum class LinearBackend
+{
+  Auto,
+  Mumps,
+  Cholmod,
+  Eigen
+};
+
+const char* LinearBackendName(LinearBackend b);
+/** Parses "auto", "mumps", "cholmod", "eigen"; false otherwise. */
+bool ParseLinearBackend(const std::string& text, LinearBackend& out);
+/** Whether the back-end was built in (Auto and Eigen always are). */
+bool LinearBackendAvailable(LinearBackend b);
+
+class LinearSolver
+{
+public:
+  virtual ~LinearSolver() = default;
+  /** Back-end and method, e.g. "MUMPS LDL^T (AMF ordering)". */
+  virtual std::string Name() const = 0;
+  /**
+   * Orders and analyses the pattern of a (values unused). With a memory limit (bytes, 0: none),
+   * TooLarge when the predicted factor exceeds it; nothing is allocated for it then.
+   */
+  virtual LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes) = 0;
+  /** Bytes of the factor (and the working memory of the back-end) the analysis predicts. */
+  virtual double PredictedBytes() const = 0;
+  /** Factorizes a, whose pattern is the analysed one. */
+  virtual LinearStatus Factorize(const SymmetricMatrix& a) = 0;
+  /** The number of negative eigenvalues of the factorized matrix (-1 if this back-end cannot tell). */
+  virtual int NegativeEigenvalues() const = 0;
+  /** Solves with the last factorization: b in, x out. False on failure. */
+  virtual bool Solve(Eigen::VectorXd& x) = 0;
+  /** Why the last call failed, in one line. */
+  const std::string& Message() const { return this->Why; }
+
+protected:
+  std::string Why;
+};
+
+/**
+ * A solver for the kind from the back-end (Auto: indefinite MUMPS, else CHOLMOD's LDL^T, else
+ * Eigen; positive definite CHOLMOD, else Eigen). Null, with the reason, when the back-end is not
+ * built in or cannot handle the kind.
+ */
+std::unique_ptr<LinearSolver> MakeLinearSolver(
+  MatrixKind kind, LinearBackend backend = LinearBackend::Auto, std::string* why = nullptr);
+
+// The back-ends (each returns null when it is not built in).
+std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind);
+std::unique_ptr<LinearSolver> MakeCholmodSolver(MatrixKind kind);
+std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind);
+
+} // namespace foam
+
+#endif

@@ -1,0 +1,204 @@
+// The MUMPS back-end of FoamLinearSolver.h (built when Debian's sequential MUMPS is found).
+#include "FoamLinearSolver.h"
+
+#ifdef FOAMVTK_HAVE_MUMPS
+#include <dmumps_c.h>
+#endif
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+namespace foam
+{
+
+#ifdef FOAMVTK_HAVE_MUMPS
+namespace
+{
+/** ICNTL(7): AMF. Measured on saddle-point systems of 9,000 and 100,000 cells (one core): AMF's
+ *  factor needs 5.5e8 and 2.8e10 flops, AMD's 7.5e8 and 3.4e10, SCOTCH's and PORD's 6.4e8 and
+ *  2.4e10, but their analysis takes 6 to 10 times as long (0.35-0.6 s and 5-7.5 s, against 0.06
+ *  and 1.0 s), and the analysis is repeated after every change of topology. */
+constexpr int Ordering = 2;
+
+class MumpsSolver final : public LinearSolver
+{
+public:
+  explicit MumpsSolver(MatrixKind kind)
+  {
+    this->Id.comm_fortran = -987654; // MPI_COMM_WORLD of the sequential library's stub
+    this->Id.par = 1;
+    this->Id.sym = kind == MatrixKind::Indefinite ? 2 : 1;
+    this->Id.job = -1;
+    dmumps_c(&this->Id);
+    this->Alive = this->Id.infog[0] >= 0;
+    this->Quiet();
+  }
+  ~MumpsSolver() override
+  {
+    if (this->Alive)
+    {
+      this->Id.job = -2;
+      dmumps_c(&this->Id);
+    }
+  }
+  MumpsSolver(const MumpsSolver&) = delete;
+  MumpsSolver& operator=(const MumpsSolver&) = delete;
+
+  std::string Name() const override
+  {
+    return this->Id.sym == 2 ? "MUMPS LDL^T (AMF ordering)" : "MUMPS Cholesky (AMF ordering)";
+  }
+
+  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes) override
+  {
+    if (!this->Alive)
+    {
+      this->Why = "MUMPS did not start";
+      return LinearStatus::Failed;
+    }
+    const int n = static_cast<int>(a.cols());
+    const int* outer = a.outerIndexPtr();
+    const int* inner = a.innerIndexPtr();
+    this->Row.resize(outer[n]);
+    this->Column.resize(outer[n]);
+    for (int c = 0; c < n; ++c)
+    {
+      for (int p = outer[c]; p < outer[c + 1]; ++p)
+      {
+        this->Row[p] = inner[p] + 1;
+        this->Column[p] = c + 1;
+      }
+    }
+    this->Values.assign(a.valuePtr(), a.valuePtr() + outer[n]);
+    this->Id.n = n;
+    this->Id.nnz = outer[n];
+    this->Id.irn = this->Row.data();
+    this->Id.jcn = this->Column.data();
+    this->Id.a = this->Values.data();
+    this->Id.icntl[6] = Ordering;
+    // No maximum-weight matching and no compressed ordering: the analysis sees the pattern only
+    // (the values are not assembled yet), and the matching doubled its time (measured at 10,000
+    // cells: 0.2 against 0.09 s) without a faster factorization.
+    this->Id.icntl[5] = 0;
+    this->Id.icntl[11] = 1;
+    this->Id.job = 1;
+    dmumps_c(&this->Id);
+    if (this->Id.infog[0] < 0)
+    {
+      this->Why = "MUMPS's analysis failed (INFOG(1) = " + std::to_string(this->Id.infog[0]) + ")";
+      return LinearStatus::Failed;
+    }
+    this->Analysed = true;
+    if (maxBytes > 0.0 && this->PredictedBytes() > maxBytes)
+    {
+      this->Why = "the factor would exceed the memory limit";
+      return LinearStatus::TooLarge;
+    }
+    return LinearStatus::Ok;
+  }
+
+  /** MUMPS's estimates: INFOG(16), its in-core memory for the factorization in MB (rounded), and
+   *  INFOG(3), the reals of the factor (negative: millions), whichever is larger. */
+  double PredictedBytes() const override
+  {
+    if (!this->Analysed)
+    {
+      return 0.0;
+    }
+    const double reals = this->Id.infog[2] < 0 ? -1e6 * this->Id.infog[2] : this->Id.infog[2];
+    return std::max(1e6 * static_cast<double>(this->Id.infog[15]), 8.0 * reals);
+  }
+
+  LinearStatus Factorize(const SymmetricMatrix& a) override
+  {
+    if (!this->Analysed || static_cast<std::size_t>(a.nonZeros()) != this->Values.size())
+    {
+      this->Why = "MUMPS: factorization without a matching analysis";
+      return LinearStatus::Failed;
+    }
+    std::copy(a.valuePtr(), a.valuePtr() + a.nonZeros(), this->Values.begin());
+    this->Id.a = this->Values.data();
+    // More working space when the pivots delayed by two-by-two pivoting need it (INFOG(1) = -8,
+    // -9: the estimate was too small).
+    this->Id.icntl[13] = 30;
+    for (int attempt = 0; attempt < 4; ++attempt)
+    {
+      this->Id.job = 2;
+      dmumps_c(&this->Id);
+      const int info = this->Id.infog[0];
+      if (info >= 0)
+      {
+        return LinearStatus::Ok;
+      }
+      if (info != -8 && info != -9 && info != -14 && info != -15 && info != -17 && info != -20)
+      {
+        break;
+      }
+      this->Id.icntl[13] *= 2;
+    }
+    const int info = this->Id.infog[0];
+    if (info == -10)
+    {
+      this->Why = "MUMPS: the matrix is numerically singular";
+    }
+    else if (info == -13)
+    {
+      this->Why = "MUMPS: out of memory";
+    }
+    else
+    {
+      this->Why = "MUMPS's factorization failed (INFOG(1) = " + std::to_string(info) + ")";
+    }
+    return this->Id.sym == 1 && info == -10 ? LinearStatus::NotPositiveDefinite
+                                            : LinearStatus::Failed;
+  }
+
+  /** INFOG(12): the negative pivots (two-by-two pivots counted by their eigenvalues). */
+  int NegativeEigenvalues() const override { return this->Id.sym == 2 ? this->Id.infog[11] : 0; }
+
+  bool Solve(Eigen::VectorXd& x) override
+  {
+    this->Id.nrhs = 1;
+    this->Id.lrhs = static_cast<int>(x.size());
+    this->Id.rhs = x.data();
+    this->Id.job = 3;
+    dmumps_c(&this->Id);
+    if (this->Id.infog[0] < 0)
+    {
+      this->Why = "MUMPS's solve failed (INFOG(1) = " + std::to_string(this->Id.infog[0]) + ")";
+      return false;
+    }
+    return x.allFinite();
+  }
+
+private:
+  void Quiet()
+  {
+    this->Id.icntl[0] = -1; // no error messages
+    this->Id.icntl[1] = -1; // no diagnostics
+    this->Id.icntl[2] = -1; // no global information
+    this->Id.icntl[3] = 0;
+  }
+
+  DMUMPS_STRUC_C Id{};
+  bool Alive = false;
+  bool Analysed = false;
+  std::vector<int> Row, Column;
+  std::vector<double> Values;
+};
+} // namespace
+
+std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind)
+{
+  return std::make_unique<MumpsSolver>(kind);
+}
+#else
+std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind)
+{
+  return nullptr;
+}
+#endif
+
+} // namespace foam

@@ -1,0 +1,695 @@
+// The saddle-point (KKT) Newton system of FoamNewton.h.
+#include "FoamNewtonSystem.h"
+
+#include "FoamEquations.h"
+#include "FoamGeometry.h"
+#include "FoamText.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace foam
+{
+
+namespace
+{
+/** The smallest shift of H (times its diagonal): it makes the rigid motions, which leave every
+ *  equation unchanged, definite without changing any other step measurably. */
+constexpr double DeltaMin = 1e-10;
+/** The first shift when the inertia is wrong and no shift was needed before (IPOPT's delta_0),
+ *  and the factors by which it grows and shrinks from one iteration to the next. */
+constexpr double DeltaFirst = 1e-4;
+constexpr double DeltaGrow = 8.0;
+constexpr double DeltaShrink = 1.0 / 3.0;
+constexpr double DeltaMax = 1e12;
+/** The constraint block's diagonal: -this. Tiny, so that the matrix is quasi-definite for the
+ *  back-ends without pivoting once H is shifted. */
+constexpr double ConstraintShift = 1e-14;
+/** Armijo's sufficient decrease, and the penalty rule's rho (Nocedal & Wright, eq. 18.36). */
+constexpr double Armijo = 1e-4;
+constexpr double PenaltyRho = 0.1;
+/** Chord steps (FoamNewton.h): after a Newton step of at most this shift that left at most
+ *  ChordRatio of the residual, the next step reuses its factorization while each such step
+ *  leaves at most ChordRatio of the residual again. */
+constexpr double ChordShift = 1e-6;
+constexpr double ChordRatio = 0.25;
+/** A step that leaves more than this fraction of the residual counts as stalled. */
+constexpr double StalledRatio = 0.9;
+/** A step may not leave a cell less than this fraction of its target area. */
+constexpr double MinimumAreaFraction = 1e-3;
+/** Trial steps of one factorization: 1, 1/2, 1/4 (then the shift grows). */
+constexpr int LineSearchSteps = 3;
+
+/**
+ * Unknowns: junction v's x and y at 2v, 2v + 1; film e's bulge at 2 V + e (y, ny in all); then
+ * one multiplier per constrained cell (the real cells but, on a torus, the reference cell, whose
+ * constraint follows from the others). Multipliers: mu_f = A*_f lambda_f with lambda_f =
+ * (p_f - p_ref) / gamma; the pressures are the stored state, lambda is read from them.
+ */
+class SaddlePointSystem final : public NewtonSystem
+{
+public:
+  SaddlePointSystem(Mesh& m, const NewtonOptions& o, LinearSolver& s)
+    : M(m)
+    , O(o)
+    , Solver(s)
+  {
+    for (const Cell& c : m.cells)
+    {
+      this->StartMeanPressure += c.pressure / m.NumberOfFaces();
+    }
+  }
+
+  bool Rebuild(IterationResult& out) override;
+  IterationResult Iterate() override;
+  std::string Worst() const override;
+  void Finish() override;
+
+  /** Assembles K (if `matrix`), the gradient and the constraint residuals at the current state. */
+  void Assemble(bool matrix);
+  /** Sets H's shift delta (times its diagonal) and factorizes. */
+  LinearStatus FactorizeShifted(double delta);
+  /** out = B dy (the constraint rows of K times the primal part of a step). */
+  void ConstraintProduct(const Eigen::VectorXd& dy, Eigen::VectorXd& out) const;
+  int Constraints() const { return this->N - this->Ny; }
+  int PrimalUnknowns() const { return this->Ny; }
+  double Lambda(Index f) const
+  {
+    return this->Row[f] < 0 ? 0.0 : (this->M.cells[f].pressure - this->ReferencePressure()) / this->O.gamma;
+  }
+  double ReferencePressure() const
+  {
+    return this->M.IsPeriodic() ? this->M.cells[this->Reference].pressure
+                                : this->M.cells[this->M.ghost].pressure;
+  }
+  const SymmetricMatrix& Matrix() const { return this->K; }
+  const Eigen::VectorXd& Gradient() const { return this->G; }
+  const Eigen::VectorXd& ConstraintResiduals() const { return this->C; }
+  double LagrangianValue() const;
+
+private:
+  int Column(int kind, Index i) const { return kind == 2 ? 2 * this->Nv + i : 2 * i + kind; }
+  double Energy() const; ///< 2 * total film length (E / gamma)
+  double AbsoluteConstraints() const;
+  double ResidualNorm() const { return std::sqrt(this->G.squaredNorm() + this->C.squaredNorm()); }
+  void SetTrial(double alpha);
+  /** A step with the last factorization (see Iterate); false if it was not taken. */
+  bool ChordStep(IterationResult& out);
+  /** Step = the solution for the right-hand side (-g, -c) with the current factorization. */
+  bool SolveStep()
+  {
+    this->Step.resize(this->N);
+    this->Step.head(this->Ny) = -this->G;
+    this->Step.tail(this->N - this->Ny) = -this->C;
+    return this->Solver.Solve(this->Step);
+  }
+
+  Mesh& M;
+  const NewtonOptions& O;
+  LinearSolver& Solver;
+  int Nv = 0, Ne = 0, Ny = 0, N = 0;
+  Index Reference = None;
+  std::vector<int> Row; ///< per face: its multiplier's row, or -1
+  SymmetricMatrix K;
+  std::vector<int> FilmSlot;      ///< 15 per film
+  std::vector<int> CellSlot;      ///< the entries of CellAreaGradient, cell after cell
+  std::vector<int> CellSlotStart; ///< per face
+  std::vector<int> DiagonalSlot;  ///< per unknown
+  std::vector<double> Diagonal;   ///< H's diagonal before the shift
+  Eigen::VectorXd Bdy;
+  Eigen::VectorXd G, EnergyGradient, C, Step;
+  double Nu = 0.0;        ///< penalty of the merit function
+  double PenaltyFloor = 0.0; ///< 2 x the mean perimeter of the cells at the start of the solve
+  double LastDelta = 0.0; ///< the last shift that gave the right inertia (0: DeltaMin was enough)
+  bool ChordReady = false; ///< the last factorization may serve the next step (see Iterate)
+  double StartMeanPressure = 0.0;
+  StateCopy Saved;
+  std::vector<char> Simple;
+};
+
+bool SaddlePointSystem::Rebuild(IterationResult& out)
+{
+  Mesh& m = this->M;
+  this->Nv = m.NumberOfJunctions();
+  this->Ne = m.NumberOfFilms();
+  this->Ny = 2 * this->Nv + this->Ne;
+  this->Reference = m.IsPeriodic() ? m.NumberOfFaces() - 1 : None;
+  this->Row.assign(m.NumberOfFaces(), -1);
+  int k = this->Ny;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f) && f != this->Reference)
+    {
+      this->Row[f] = k++;
+    }
+  }
+  this->N = k;
+  this->ChordReady = false;
+  if (this->PenaltyFloor == 0.0)
+  {
+    double perimeter = 0.0;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      perimeter += m.IsGhost(f) ? 0.0 : CellPerimeter(m, f);
+    }
+    this->PenaltyFloor = m.NumberOfCells() > 0 ? 2.0 * perimeter / m.NumberOfCells() : 0.0;
+  }
+  // The pattern: every entry the assembly will add, in its order, then the diagonal.
+  std::vector<int> entryRow, entryColumn;
+  entryRow.reserve(15 * this->Ne + 24 * m.NumberOfFaces() + this->N);
+  entryColumn.reserve(entryRow.capacity());
+  auto add = [&](int r, int c) {
+    entryRow.push_back(std::max(r, c));
+    entryColumn.push_back(std::min(r, c));
+  };
+  for (Index e = 0; e < this->Ne; ++e)
+  {
+    const int idx[5] = { 2 * m.Origin(2 * e), 2 * m.Origin(2 * e) + 1, 2 * m.Dest(2 * e),
+      2 * m.Dest(2 * e) + 1, 2 * this->Nv + e };
+    for (int i = 0; i < 5; ++i)
+    {
+      for (int j = 0; j <= i; ++j)
+      {
+        add(idx[i], idx[j]);
+      }
+    }
+  }
+  const std::size_t cellEntries = entryRow.size();
+  this->CellSlotStart.assign(m.NumberOfFaces() + 1, 0);
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    this->CellSlotStart[f] = static_cast<int>(entryRow.size() - cellEntries);
+    if (this->Row[f] >= 0)
+    {
+      CellAreaGradient(m, f, [&](int kind, Index i, double) { add(this->Row[f], this->Column(kind, i)); });
+    }
+  }
+  this->CellSlotStart[m.NumberOfFaces()] = static_cast<int>(entryRow.size() - cellEntries);
+  for (int i = 0; i < this->N; ++i)
+  {
+    add(i, i);
+  }
+  // Compressed columns: count, fill, sort each column and merge duplicates.
+  std::vector<int> start(this->N + 1, 0);
+  for (int c : entryColumn)
+  {
+    ++start[c + 1];
+  }
+  for (int c = 0; c < this->N; ++c)
+  {
+    start[c + 1] += start[c];
+  }
+  std::vector<int> rows(entryRow.size());
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (std::size_t p = 0; p < entryRow.size(); ++p)
+    {
+      rows[fill[entryColumn[p]]++] = entryRow[p];
+    }
+  }
+  std::vector<int> outer(this->N + 1, 0), inner;
+  inner.reserve(rows.size());
+  for (int c = 0; c < this->N; ++c)
+  {
+    std::sort(rows.begin() + start[c], rows.begin() + start[c + 1]);
+    const auto end = std::unique(rows.begin() + start[c], rows.begin() + start[c + 1]);
+    inner.insert(inner.end(), rows.begin() + start[c], end);
+    outer[c + 1] = static_cast<int>(inner.size());
+  }
+  this->K.resize(this->N, this->N);
+  this->K.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), this->K.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), this->K.innerIndexPtr());
+  std::fill(this->K.valuePtr(), this->K.valuePtr() + inner.size(), 0.0);
+  auto find = [&](int r, int c) {
+    const int* b = this->K.innerIndexPtr() + outer[c];
+    const int* e = this->K.innerIndexPtr() + outer[c + 1];
+    return static_cast<int>(std::lower_bound(b, e, r) - this->K.innerIndexPtr());
+  };
+  this->FilmSlot.resize(cellEntries);
+  for (std::size_t p = 0; p < cellEntries; ++p)
+  {
+    this->FilmSlot[p] = find(entryRow[p], entryColumn[p]);
+  }
+  this->CellSlot.resize(entryRow.size() - cellEntries - this->N);
+  for (std::size_t p = 0; p < this->CellSlot.size(); ++p)
+  {
+    this->CellSlot[p] = find(entryRow[cellEntries + p], entryColumn[cellEntries + p]);
+  }
+  this->DiagonalSlot.resize(this->N);
+  for (int i = 0; i < this->N; ++i)
+  {
+    this->DiagonalSlot[i] = outer[i]; // rows ascend from the diagonal
+  }
+  this->Diagonal.assign(this->N, 0.0);
+  ++this->Analyses;
+  const LinearStatus status = this->Solver.Analyse(this->K, this->O.maxFactorBytes);
+  if (status == LinearStatus::TooLarge)
+  {
+    out.failure = Cat("the factorization of ", this->N, " unknowns would need ",
+      std::round(this->Solver.PredictedBytes() / 1048576.0), " MiB, more than the limit of ",
+      std::round(this->O.maxFactorBytes / 1048576.0), " MiB");
+    out.limit = true;
+    return false;
+  }
+  if (status != LinearStatus::Ok)
+  {
+    out.failure = this->Solver.Message();
+    return false;
+  }
+  return true;
+}
+
+void SaddlePointSystem::Assemble(bool matrix)
+{
+  const Mesh& m = this->M;
+  this->G.setZero(this->Ny);
+  this->EnergyGradient.setZero(this->Ny);
+  this->C.setZero(this->N - this->Ny);
+  double* value = this->K.valuePtr();
+  if (matrix)
+  {
+    std::fill(value, value + this->K.nonZeros(), 0.0);
+  }
+  FilmTerms t;
+  for (Index e = 0; e < this->Ne; ++e)
+  {
+    const double w = this->Lambda(m.Face(2 * e)) - this->Lambda(m.Face(2 * e + 1));
+    FilmLagrangianTerms(m, e, w, t);
+    const int idx[5] = { 2 * m.Origin(2 * e), 2 * m.Origin(2 * e) + 1, 2 * m.Dest(2 * e),
+      2 * m.Dest(2 * e) + 1, 2 * this->Nv + e };
+    for (int i = 0; i < 5; ++i)
+    {
+      this->EnergyGradient[idx[i]] += t.lengthGradient[i];
+    }
+    if (matrix)
+    {
+      const int* slot = this->FilmSlot.data() + 15 * e;
+      for (int q = 0; q < 15; ++q)
+      {
+        value[slot[q]] += t.hessian[q];
+      }
+    }
+  }
+  this->G = this->EnergyGradient;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (this->Row[f] < 0)
+    {
+      continue;
+    }
+    const double lambda = this->Lambda(f);
+    const double scale = 1.0 / m.cells[f].targetArea;
+    const int* slot = this->CellSlot.data() + this->CellSlotStart[f];
+    int q = 0;
+    CellAreaGradient(m, f, [&](int kind, Index i, double v) {
+      this->G[this->Column(kind, i)] -= lambda * v;
+      if (matrix)
+      {
+        value[slot[q++]] += scale * v;
+      }
+    });
+    this->C[this->Row[f] - this->Ny] = AreaResidual(m, f);
+  }
+  if (matrix)
+  {
+    for (int i = 0; i < this->N; ++i)
+    {
+      this->Diagonal[i] = value[this->DiagonalSlot[i]];
+    }
+  }
+}
+
+LinearStatus SaddlePointSystem::FactorizeShifted(double delta)
+{
+  double* value = this->K.valuePtr();
+  // delta times |H_ii| (Marquardt's scaling: stiff films get a stiff shift), at least delta times
+  // a small fraction of the mean, so that no unknown goes without.
+  double mean = 0.0;
+  for (int i = 0; i < this->Ny; ++i)
+  {
+    mean += std::abs(this->Diagonal[i]) / std::max(this->Ny, 1);
+  }
+  for (int i = 0; i < this->Ny; ++i)
+  {
+    value[this->DiagonalSlot[i]] =
+      this->Diagonal[i] + delta * std::max(std::abs(this->Diagonal[i]), 1e-3 * mean);
+  }
+  for (int i = this->Ny; i < this->N; ++i)
+  {
+    value[this->DiagonalSlot[i]] = -ConstraintShift;
+  }
+  ++this->Factorizations;
+  return this->Solver.Factorize(this->K);
+}
+
+void SaddlePointSystem::ConstraintProduct(const Eigen::VectorXd& dy, Eigen::VectorXd& out) const
+{
+  out.setZero(this->N - this->Ny);
+  const int* outer = this->K.outerIndexPtr();
+  const int* inner = this->K.innerIndexPtr();
+  const double* value = this->K.valuePtr();
+  for (int j = 0; j < this->Ny; ++j)
+  {
+    for (int p = outer[j]; p < outer[j + 1]; ++p)
+    {
+      if (inner[p] >= this->Ny)
+      {
+        out[inner[p] - this->Ny] += value[p] * dy[j];
+      }
+    }
+  }
+}
+
+double SaddlePointSystem::Energy() const
+{
+  double length = 0.0;
+  for (Index e = 0; e < this->Ne; ++e)
+  {
+    const Vec2 c = this->M.Chord(2 * e);
+    length += ArcLength(this->M.bulges[e], std::hypot(c.x, c.y));
+  }
+  return 2.0 * length;
+}
+
+double SaddlePointSystem::AbsoluteConstraints() const
+{
+  // A cell that a step empties (or turns inside out) is no foam: the merit is infinite there.
+  double sum = 0.0;
+  for (Index f = 0; f < this->M.NumberOfFaces(); ++f)
+  {
+    if (!this->M.IsGhost(f))
+    {
+      const double c = AreaResidual(this->M, f);
+      if (!(c > -1.0 + MinimumAreaFraction))
+      {
+        return std::numeric_limits<double>::infinity();
+      }
+      sum += this->Row[f] >= 0 ? std::abs(c) : 0.0;
+    }
+  }
+  return sum;
+}
+
+double SaddlePointSystem::LagrangianValue() const
+{
+  double value = this->Energy();
+  for (Index f = 0; f < this->M.NumberOfFaces(); ++f)
+  {
+    if (this->Row[f] >= 0)
+    {
+      value -= this->Lambda(f) * (CellArea(this->M, f) - this->M.cells[f].targetArea);
+    }
+  }
+  return value;
+}
+
+void SaddlePointSystem::SetTrial(double alpha)
+{
+  Mesh& m = this->M;
+  this->Saved.Restore(m);
+  for (Index v = 0; v < this->Nv; ++v)
+  {
+    m.junctions[v].pos.x += alpha * this->Step[2 * v];
+    m.junctions[v].pos.y += alpha * this->Step[2 * v + 1];
+  }
+  for (Index e = 0; e < this->Ne; ++e)
+  {
+    m.bulges[e] += alpha * this->Step[2 * this->Nv + e];
+  }
+  // dmu_f = -w_f, lambda = mu / A*: the pressures move by gamma * dlambda.
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (this->Row[f] >= 0)
+    {
+      m.cells[f].pressure -= alpha * this->O.gamma * this->Step[this->Row[f]] / m.cells[f].targetArea;
+    }
+  }
+}
+
+IterationResult SaddlePointSystem::Iterate()
+{
+  IterationResult out;
+  Mesh& m = this->M;
+  if (this->ChordReady && this->ChordStep(out))
+  {
+    return out;
+  }
+  this->Assemble(true);
+  const double residual0 = this->ResidualNorm();
+  if (!std::isfinite(residual0))
+  {
+    out.failure = Cat("the equations are not finite: ", this->Worst());
+    return out;
+  }
+  const int constraints = this->Constraints();
+  this->Saved.Save(m);
+  SimpleCells(m, this->Simple);
+  const Eigen::VectorXd energyGradient = this->EnergyGradient;
+  const Eigen::VectorXd gradient0 = this->G;
+  const Eigen::VectorXd constraint0 = this->C;
+  const double c1 = constraint0.lpNorm<1>();
+  const double energy0 = this->Energy();
+  // The shift of H is both the inertia correction and the step control: it starts where the last
+  // iteration left it, grows until the matrix has the inertia of a stable foam (one negative
+  // eigenvalue per constraint) and the step is taken, and falls after a good step (as
+  // Levenberg-Marquardt's damping does). A step is only ever taken with the right inertia: it is
+  // a descent direction of the merit, and no saddle attracts it.
+  double delta = std::max(DeltaMin, this->LastDelta);
+  for (; delta <= DeltaMax; delta = delta <= DeltaMin ? DeltaFirst : DeltaGrow * delta)
+  {
+    const LinearStatus status = this->FactorizeShifted(delta);
+    if (status != LinearStatus::Ok && status != LinearStatus::Failed)
+    {
+      out.failure = this->Solver.Message();
+      return out;
+    }
+    const int negative = status == LinearStatus::Ok ? this->Solver.NegativeEigenvalues() : -2;
+    if (!(negative == constraints || negative == -1) || !this->SolveStep())
+    {
+      continue;
+    }
+    // The merit E / gamma + nu |c|_1 and its slope along the step (the slope of |c|_1 from B dy,
+    // which is -c up to the constraint block's tiny shift); the curvature dy^T (H + delta D) dy
+    // from the first block row, (H + delta D) dy = -g - B^T w.
+    const Eigen::VectorXd dy = this->Step.head(this->Ny);
+    const Eigen::VectorXd w = this->Step.tail(this->N - this->Ny);
+    this->ConstraintProduct(dy, this->Bdy);
+    const double slopeE = energyGradient.dot(dy);
+    const double curvature = -gradient0.dot(dy) - w.dot(this->Bdy);
+    double slopeC = 0.0, muPlusMax = 0.0;
+    for (int i = 0; i < this->Bdy.size(); ++i)
+    {
+      slopeC += constraint0[i] != 0.0 ? (constraint0[i] > 0.0 ? this->Bdy[i] : -this->Bdy[i])
+                                      : std::abs(this->Bdy[i]);
+    }
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (this->Row[f] >= 0)
+      {
+        muPlusMax = std::max(muPlusMax,
+          std::abs(m.cells[f].targetArea * this->Lambda(f) - this->Step[this->Row[f]]));
+      }
+    }
+    // Exact penalty: nu above the multipliers, and Nocedal & Wright's rule (18.36) where the step
+    // lowers the violation; at least the energy of a cell's boundary, the scale at which a cell's
+    // area is worth its films (a raw start has no pressures yet, and a tiny nu would trade whole
+    // cells for length).
+    this->Nu = std::max({ this->Nu, 1.1 * muPlusMax, this->PenaltyFloor });
+    if (slopeC < 0.0)
+    {
+      this->Nu = std::max(
+        this->Nu, (slopeE + 0.5 * std::max(curvature, 0.0)) / ((1.0 - PenaltyRho) * -slopeC));
+    }
+    const double slope = slopeE + this->Nu * slopeC;
+    const double merit0 = energy0 + this->Nu * c1;
+    double alpha = 1.0;
+    for (int halving = 0; halving < LineSearchSteps; ++halving, alpha *= 0.5)
+    {
+      this->SetTrial(alpha);
+      if (StepBreaksCells(m, this->Simple))
+      {
+        continue;
+      }
+      const double violation = this->AbsoluteConstraints();
+      const double merit = this->Energy() + this->Nu * violation;
+      const bool armijo = std::isfinite(merit) && slope < 0.0 && merit <= merit0 + Armijo * alpha * slope;
+      this->Assemble(false);
+      const double ratio = this->ResidualNorm() / residual0;
+      // A step that lowers the residual of the equations and at most doubles the area errors is
+      // taken too: near the solution the merit can refuse full Newton steps (the Maratos effect),
+      // and on raw starts the residual finds stable equilibria in far fewer steps (measured: an
+      // 80-cell raw cluster in 20 iterations instead of more than 200); trading a cell's area for
+      // angles is no progress. Either way the step has the inertia of a stable foam, which drives
+      // it away from saddles.
+      const bool lowers = std::isfinite(ratio) && ratio < 1.0 &&
+        violation <= 2.0 * c1 + 1e-12 * constraint0.size();
+      if (armijo || lowers)
+      {
+        out.accepted = true;
+        out.step = alpha;
+        // Little progress: e.g. a film creeping towards collapse in a topology whose stationary
+        // point is a saddle (the shift keeps the inertia right and the steps short).
+        out.stalled = ratio > StalledRatio;
+        const double cut = alpha < 1.0 ? 4.0 : (ratio < 0.1 ? 1e-3 : (ratio < 0.5 ? 0.1 : 0.5));
+        this->LastDelta = delta * cut < 1e-9 ? 0.0 : delta * cut;
+        this->ChordReady = alpha == 1.0 && delta <= ChordShift && ratio <= ChordRatio;
+        return out;
+      }
+    }
+    this->Saved.Restore(m);
+    this->Assemble(false);
+  }
+  this->Saved.Restore(m);
+  out.stalled = true;
+  return out;
+}
+
+bool SaddlePointSystem::ChordStep(IterationResult& out)
+{
+  // Near an equilibrium (the last step was a full, unshifted Newton step that cut the residual
+  // well): a step with the last factorization costs a solve, not a factorization. Taken if it
+  // cuts the residual by ChordRatio again; otherwise a fresh Newton step follows.
+  Mesh& m = this->M;
+  this->ChordReady = false;
+  this->Assemble(false);
+  const double before = this->ResidualNorm();
+  this->Saved.Save(m);
+  SimpleCells(m, this->Simple);
+  if (!std::isfinite(before) || !this->SolveStep())
+  {
+    return false;
+  }
+  this->SetTrial(1.0);
+  if (!StepBreaksCells(m, this->Simple))
+  {
+    this->Assemble(false);
+    if (this->ResidualNorm() <= ChordRatio * before)
+    {
+      out.accepted = true;
+      out.step = 1.0;
+      this->ChordReady = true;
+      ++this->ChordSteps;
+      return true;
+    }
+  }
+  this->Saved.Restore(m);
+  return false;
+}
+
+std::string SaddlePointSystem::Worst() const
+{
+  int worst = -1;
+  double value = -1.0;
+  for (int i = 0; i < this->G.size(); ++i)
+  {
+    const double x = std::isfinite(this->G[i]) ? std::abs(this->G[i]) : 1e300;
+    if (x > value)
+    {
+      value = x;
+      worst = i;
+    }
+  }
+  for (int i = 0; i < this->C.size(); ++i)
+  {
+    const double x = std::isfinite(this->C[i]) ? std::abs(this->C[i]) : 1e300;
+    if (x > value)
+    {
+      value = x;
+      worst = this->Ny + i;
+    }
+  }
+  if (worst < 0)
+  {
+    return "no equations";
+  }
+  const Mesh& m = this->M;
+  if (worst < 2 * this->Nv)
+  {
+    const Index v = worst / 2;
+    return Cat("largest residual ", value, " in the force balance at junction ", v, " (",
+      m.junctions[v].pos.x, ", ", m.junctions[v].pos.y, ")");
+  }
+  if (worst < this->Ny)
+  {
+    const Index e = worst - 2 * this->Nv;
+    return Cat("largest residual ", value, " in the curvature of film ", e, " between junctions ",
+      m.Origin(2 * e), " and ", m.Dest(2 * e));
+  }
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (this->Row[f] == worst)
+    {
+      return Cat("largest residual ", value, " in the area of cell ", f, " (BubbleId ", m.cells[f].id, ")");
+    }
+  }
+  return "?";
+}
+
+void SaddlePointSystem::Finish()
+{
+
+  if (!this->M.IsPeriodic())
+  {
+    return;
+  }
+  // Pressures on a torus are defined up to a constant: keep the start's mean.
+  double mean = 0.0;
+  for (const Cell& c : this->M.cells)
+  {
+    mean += c.pressure / this->M.NumberOfFaces();
+  }
+  const double shift = this->StartMeanPressure - mean;
+  for (Cell& c : this->M.cells)
+  {
+    c.pressure += shift;
+  }
+}
+} // namespace
+
+std::unique_ptr<NewtonSystem> MakeSaddlePointSystem(
+  Mesh& mesh, const NewtonOptions& options, LinearSolver& solver)
+{
+  return std::make_unique<SaddlePointSystem>(mesh, options, solver);
+}
+
+SaddlePointInertia InertiaOf(const Mesh& mesh, double gamma)
+{
+  SaddlePointInertia out;
+  Mesh m = mesh;
+  NewtonOptions o;
+  o.gamma = gamma;
+  std::unique_ptr<LinearSolver> solver = MakeLinearSolver(MatrixKind::Indefinite);
+  SaddlePointSystem s(m, o, *solver);
+  IterationResult r;
+  if (!s.Rebuild(r))
+  {
+    out.negative = -1;
+    return out;
+  }
+  s.Assemble(true);
+  out.unknowns = s.PrimalUnknowns();
+  out.constraints = s.Constraints();
+  out.negative = s.FactorizeShifted(DeltaMin) == LinearStatus::Ok ? solver->NegativeEigenvalues() : -1;
+  return out;
+}
+
+void SaddlePointPieces(const Mesh& mesh, double gamma, Eigen::VectorXd& gradient,
+  Eigen::SparseMatrix<double>& lowerK, Eigen::VectorXd& constraints, double& lagrangian)
+{
+  Mesh m = mesh;
+  NewtonOptions o;
+  o.gamma = gamma;
+  std::unique_ptr<LinearSolver> solver = MakeLinearSolver(MatrixKind::Indefinite);
+  SaddlePointSystem s(m, o, *solver);
+  IterationResult r;
+  s.Rebuild(r);
+  s.Assemble(true);
+  gradient = s.Gradient();
+  lowerK = s.Matrix();
+  constraints = s.ConstraintResiduals();
+  lagrangian = s.LagrangianValue();
+}
+
+} // namespace foam

@@ -1,0 +1,237 @@
+#include "FoamT1Policy.h"
+
+#include "FoamEquations.h"
+#include "FoamGeometry.h"
+#include "FoamText.h"
+#include "FoamTopology.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace foam
+{
+
+const char* T1ScheduleName(T1Schedule s)
+{
+  return s == T1Schedule::Batch ? "batch" : "each-iteration";
+}
+
+bool ParseT1Schedule(const std::string& text, T1Schedule& out)
+{
+  if (text == "batch")
+  {
+    out = T1Schedule::Batch;
+    return true;
+  }
+  if (text == "each-iteration")
+  {
+    out = T1Schedule::EachIteration;
+    return true;
+  }
+  return false;
+}
+
+T1Policy::T1Policy(const T1Options& options, const Mesh& m, double gamma)
+  : Options(options)
+  , Gamma(gamma)
+  , LastLength(m.NumberOfFilms())
+  , StartLength(m.NumberOfFilms())
+  , Shrinks(m.NumberOfFilms(), 0)
+  , FlipsOf(m.NumberOfFilms(), 0)
+  , BornAt(m.NumberOfFilms(), -1000000)
+{
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    this->LastLength[e] = this->Length(m, e);
+    this->StartLength[e] = this->LastLength[e];
+  }
+}
+
+double T1Policy::Length(const Mesh& m, Index e) const
+{
+  const Vec2 c = m.Chord(2 * e);
+  return std::hypot(c.x, c.y);
+}
+
+bool T1Policy::Due(Index e, double length) const
+{
+  // Hysteresis: a film that a flip made flips back only below half the distance.
+  const double threshold = this->FlipsOf[e] > 0 ? 0.5 * this->Options.distance : this->Options.distance;
+  // Batch: a film below half the distance, or one that this solve (or its flip) has shortened
+  // by a fifth of the distance; a short film at rest (e.g. one that a flip of an earlier
+  // solve made, which relaxed to 0.9 T_dist) does not flip back and forth from solve to solve.
+  if (this->Options.schedule != T1Schedule::Batch || length < 0.5 * this->Options.distance)
+  {
+    return length < threshold;
+  }
+  return length < threshold && length < this->StartLength[e] - ShrinkFraction * this->Options.distance;
+}
+
+bool T1Policy::TryFlip(Mesh& m, Index e, int iteration)
+{
+  this->BornAt[e] = iteration;
+  if (this->FlipsOf[e] >= MaxFlipsPerFilm)
+  {
+    ++this->RefusedCount; // it flipped back and forth: it stays
+    return false;
+  }
+  const Index around[4] = { m.Face(2 * e), m.Face(2 * e + 1),
+    m.Face(m.NextAround(m.NextAround(2 * e))), m.Face(m.NextAround(m.NextAround(2 * e + 1))) };
+  for (double scale : { 1.0, 0.5, 2.0 })
+  {
+    const double length = scale * this->Options.newLength * this->Options.distance;
+    T1Undo undo;
+    if (T1Flip(m, e, length, &undo) != T1Refusal::Done)
+    {
+      break;
+    }
+    if (this->Options.schedule == T1Schedule::Batch && this->Gamma > 0.0)
+    {
+      // The films that moved keep their curvature (the pressures did not change): each bulge
+      // from Laplace's law over its new chord, on its branch; the new film too.
+      for (Index f : undo.film5)
+      {
+        const Vec2 c = m.Chord(2 * f);
+        const double L = std::hypot(c.x, c.y);
+        const double dp = m.cells[m.Face(2 * f)].pressure - m.cells[m.Face(2 * f + 1)].pressure;
+        const double s = std::max(-1.0, std::min(1.0, L * dp / (4.0 * this->Gamma)));
+        const double minor = std::asin(s);
+        m.bulges[f] = std::abs(m.bulges[f]) > Pi / 2 ? (s >= 0 ? Pi - minor : -Pi - minor) : minor;
+      }
+    }
+    bool simple = true;
+    for (Index f : around)
+    {
+      simple = simple && (m.IsGhost(f) || std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi);
+    }
+    if (simple)
+    {
+      this->LastLength[e] = length;
+      this->StartLength[e] = length;
+      this->Shrinks[e] = 0;
+      ++this->FlipCount;
+      this->FlipBackCount += this->FlipsOf[e]++ > 0;
+      return true;
+    }
+    UndoT1(m, undo); // that flip would tangle the cells
+  }
+  ++this->RefusedCount;
+  return false;
+}
+
+int T1Policy::Update(Mesh& m, const IterationState& state)
+{
+  if (!this->Active())
+  {
+    return 0;
+  }
+  const Index films = m.NumberOfFilms();
+  std::vector<std::pair<double, Index>> due;
+  for (Index e = 0; e < films; ++e)
+  {
+    const double length = this->Length(m, e);
+    const bool shrank = length < this->LastLength[e];
+    this->Shrinks[e] = shrank ? this->Shrinks[e] + 1 : 0;
+    this->LastLength[e] = length;
+    if (!this->Due(e, length))
+    {
+      continue;
+    }
+    if (this->Options.schedule == T1Schedule::EachIteration)
+    {
+      // Only films seen shrinking in two successive iterations, and not just made.
+      if (this->Shrinks[e] < 2 || state.iteration - this->BornAt[e] < this->Options.cooldown)
+      {
+        continue;
+      }
+    }
+    if (this->Options.schedule == T1Schedule::Batch && !state.converged)
+    {
+      // Before convergence only the films that are collapsing (or all shrinking ones when the
+      // solve is stuck): their topology has no equilibrium with them.
+      // (A stall right after a batch is the batch's: the residual has only just jumped.)
+      const bool stuck = state.stalled && state.iteration - this->LastBatch > 2;
+      const double limit = (stuck ? 1.0 : CollapsingFraction) * this->Options.distance;
+      if (!(shrank && length < limit))
+      {
+        continue;
+      }
+    }
+    due.emplace_back(length, e);
+  }
+  if (due.empty())
+  {
+    return 0;
+  }
+  // Shortest first; a flip moves its neighbours' junctions, so each film is checked again.
+  std::sort(due.begin(), due.end());
+  int flipped = 0;
+  for (const auto& [length, e] : due)
+  {
+    (void)length;
+    if (!this->Due(e, this->Length(m, e)))
+    {
+      continue;
+    }
+    if (this->Options.schedule == T1Schedule::EachIteration && this->FlipsOf[e] >= 2)
+    {
+      // The earlier rule: a film that flipped and flipped back stays.
+      ++this->RefusedCount;
+      this->BornAt[e] = state.iteration;
+      continue;
+    }
+    flipped += this->TryFlip(m, e, state.iteration);
+  }
+  if (flipped > 0)
+  {
+    ++this->BatchCount;
+    this->LastBatch = state.iteration;
+  }
+  return flipped;
+}
+
+bool T1Policy::Repair(Mesh& m, Index v, int iteration)
+{
+  std::vector<std::pair<double, Index>> films;
+  Index h = m.junctions[v].halfEdge;
+  for (int k = 0; k < 3; ++k)
+  {
+    films.emplace_back(this->Length(m, Mesh::FilmOf(h)), Mesh::FilmOf(h));
+    h = m.NextAround(h);
+  }
+  std::sort(films.begin(), films.end());
+  for (const auto& [length, e] : films)
+  {
+    (void)length;
+    if (this->FlipsOf[e] < 2 && this->TryFlip(m, e, iteration))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string T1Policy::Stuck(const Mesh& m) const
+{
+  if (!this->Active())
+  {
+    return {};
+  }
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    const double length = this->Length(m, e);
+    if (length < 1e-3 * this->Options.distance)
+    {
+      const T1Refusal why = CheckT1(m, e);
+      if (why != T1Refusal::Done || this->FlipsOf[e] >= MaxFlipsPerFilm)
+      {
+        return Cat("film ", e, " between junctions ", m.Origin(2 * e), " and ", m.Dest(2 * e),
+          " has collapsed to ", length, " and cannot flip (",
+          why != T1Refusal::Done ? T1RefusalName(why) : "it has flipped too often", ")");
+      }
+    }
+  }
+  return {};
+}
+
+} // namespace foam

@@ -1,0 +1,122 @@
+/**
+ * @file FoamT1Policy.h
+ * @brief When films flip (T1) during a relaxation, and how a flip that would tangle the network
+ * is undone.
+ *
+ * A film whose junctions come closer than T_dist flips (FOAM-PHYSICS.md). During a relaxation
+ * films shorten and lengthen, so when the rule is applied decides how many films flip:
+ *  - Batch (the default, as Surface Evolver is used: relax, then `t1_edgeswap` every short edge,
+ *    relax again): the solve converges in its topology, or cannot (a film collapses towards zero
+ *    length, which no equilibrium of that topology has), and then every film shorter than T_dist
+ *    flips at once; the solve converges again. A film between T_dist / 2 and T_dist is due only
+ *    once the solve has shortened it (by ShrinkFraction T_dist): a film that rests there (e.g.
+ *    one a flip made in an earlier solve, which relaxed to 0.9 T_dist) is not flipped back and
+ *    forth from one coarsening step to the next. A film of the start that is short but lengthens
+ *    on the way to equilibrium never flips, and a flip never lands in the middle of a converging
+ *    solve.
+ *  - EachIteration (the earlier rule, kept for the Levenberg-Marquardt reference): after every
+ *    iteration a film shorter than T_dist that has shrunk in two successive iterations flips; a
+ *    new film rests `cooldown` iterations.
+ * In both, a film that a flip of the same solve made flips back only below T_dist / 2
+ * (hysteresis) and at most MaxFlipsPerFilm times in all (no film flips back and forth for ever);
+ * the report counts flip-backs and refusals. In the batch schedule the five films a flip moves
+ * keep their curvature (their bulges follow Laplace's law over their new chords, the new film's
+ * too), a better start than straight or stale arcs. A flip that would make one of its four cells loop
+ * (CellTurning other than 2 pi) is undone from a local snapshot (T1Undo) and retried with a new
+ * film of half and of twice the length.
+ */
+#ifndef FoamT1Policy_h
+#define FoamT1Policy_h
+
+#include "FoamMesh.h"
+
+#include <string>
+#include <vector>
+
+namespace foam
+{
+
+enum class T1Schedule
+{
+  Batch,        ///< converge (or stall on a collapsing film), flip every due film, converge again
+  EachIteration ///< flip due films that shrank in two successive iterations, after every iteration
+};
+
+const char* T1ScheduleName(T1Schedule s);
+/** Parses "batch" or "each-iteration"; false otherwise. */
+bool ParseT1Schedule(const std::string& text, T1Schedule& out);
+
+struct T1Options
+{
+  double distance = 0.0; ///< T_dist: films shorter than this flip (0: no flips)
+  double newLength = 1.5; ///< length of a new film, in units of the distance (> 1)
+  int cooldown = 5;      ///< EachIteration: iterations during which a new film may not flip
+  T1Schedule schedule = T1Schedule::Batch;
+};
+
+/** What the solver says of its last iteration. */
+struct IterationState
+{
+  int iteration = 0;
+  bool converged = false; ///< the tolerances hold in this topology
+  bool stalled = false;   ///< no progress: the step was cut far back or refused
+};
+
+/** The T1 flips of one relaxation (see above). */
+class T1Policy
+{
+public:
+  static constexpr int MaxFlipsPerFilm = 4;
+
+  /** With gamma > 0 (Batch), the films a flip moves take their bulges from Laplace's law. */
+  T1Policy(const T1Options& options, const Mesh& mesh, double gamma = 0.0);
+
+  bool Active() const { return this->Options.distance > 0.0; }
+
+  /** After an iteration: flips the films that are due now; returns how many flipped. */
+  int Update(Mesh& mesh, const IterationState& state);
+
+  /** Batch: a film between T_dist / 2 and T_dist is due once the solve has shortened it by this
+   *  fraction of T_dist. */
+  static constexpr double ShrinkFraction = 0.2;
+
+  /** Batch: a due film below this fraction of T_dist that is still shrinking is collapsing (its
+   *  topology has no equilibrium with it) and flips without waiting for convergence. */
+  static constexpr double CollapsingFraction = 0.25;
+
+  /** A stuck junction: flips its shortest film that may flip. False if none could. */
+  bool Repair(Mesh& mesh, Index junction, int iteration);
+
+  int Flips() const { return this->FlipCount; }
+  int Refused() const { return this->RefusedCount; }
+  int FlipBacks() const { return this->FlipBackCount; }
+  int Batches() const { return this->BatchCount; }
+
+  /** A film below 1e-3 T_dist that can no longer flip (its flips are used up, or a rule refuses
+   *  it): the relaxation cannot converge in this topology. A description, or empty. */
+  std::string Stuck(const Mesh& mesh) const;
+
+private:
+  double Length(const Mesh& mesh, Index e) const;
+  bool Due(Index e, double length) const;
+  /** The T1 of film e if it leaves its four cells simple loops (retried at half and double
+   *  length, undone otherwise); counts it. */
+  bool TryFlip(Mesh& mesh, Index e, int iteration);
+
+  T1Options Options;
+  double Gamma = 0.0;
+  std::vector<double> LastLength;
+  std::vector<double> StartLength; ///< at the start of the solve, or when its flip made it
+  std::vector<int> Shrinks;
+  std::vector<int> FlipsOf;
+  std::vector<int> BornAt;
+  int FlipCount = 0;
+  int RefusedCount = 0;
+  int FlipBackCount = 0;
+  int BatchCount = 0;
+  int LastBatch = -1000000; ///< the iteration of the last batch
+};
+
+} // namespace foam
+
+#endif
