@@ -82,7 +82,9 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "levenberg-marquardt's Jacobian: closed-form | differences (central differences, for "
      "comparison)")
     ("max-memory", po::value<double>()->default_value(0.0)->value_name("MIB"),
-     "Newton: refuse systems whose factorization would need more (0: 80% of the memory)");
+     "Newton: refuse systems whose factorization would need more (0: 80% of the memory)")
+    ("no-fallback", "newton: when the saddle point fails, do not solve again with "
+     "levenberg-marquardt (for benchmarks)");
   if (relax)
   {
     opts.add_options()(
@@ -147,6 +149,7 @@ SolverChoice SolverOptionsFrom(const po::variables_map& vm, SolverUse use)
     throw UsageError{ "unknown --jacobian '" + jacobian + "' (closed-form or differences)" };
   }
   o.closedFormJacobian = jacobian == "closed-form";
+  o.fallback = vm.count("no-fallback") == 0;
   const int iterations = vm["max-iterations"].as<int>();
   auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
   if (!positive(o.gamma))

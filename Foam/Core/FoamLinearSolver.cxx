@@ -96,7 +96,7 @@ public:
   {
   }
   std::string Name() const override { return "Eigen SimplicialLDLT (AMD ordering)"; }
-  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes) override
+  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool) override
   {
     this->Ldlt.analyzePattern(a);
     // The simplicial factor's column counts are known after the analysis: 12 bytes an entry.

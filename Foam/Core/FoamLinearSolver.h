@@ -71,9 +71,12 @@ public:
   virtual std::string Name() const = 0;
   /**
    * Orders and analyses the pattern of a (values unused). With a memory limit (bytes, 0: none),
-   * TooLarge when the predicted factor exceeds it; nothing is allocated for it then.
+   * TooLarge when the predicted factor exceeds it; nothing is allocated for it then. With
+   * `reuseOrdering`, the unknowns are those of the last analysis and the pattern has changed only
+   * locally (e.g. after T1 flips): a back-end may keep its fill-reducing ordering and redo only
+   * the symbolic factorization.
    */
-  virtual LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes) = 0;
+  virtual LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering = false) = 0;
   /** Bytes of the factor (and the working memory of the back-end) the analysis predicts. */
   virtual double PredictedBytes() const = 0;
   /** Factorizes a, whose pattern is the analysed one. */

@@ -31,7 +31,7 @@ public:
       : (this->Supernodal ? "CHOLMOD supernodal Cholesky" : "CHOLMOD simplicial Cholesky");
   }
 
-  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes) override
+  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool) override
   {
     this->Supernodal = this->Kind == MatrixKind::PositiveDefinite && a.rows() >= SupernodalUnknowns;
     this->Factor.setMode(this->Kind == MatrixKind::Indefinite

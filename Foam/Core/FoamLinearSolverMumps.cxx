@@ -21,6 +21,8 @@ namespace
  *  2.4e10, but their analysis takes 6 to 10 times as long (0.35-0.6 s and 5-7.5 s, against 0.06
  *  and 1.0 s), and the analysis is repeated after every change of topology. */
 constexpr int Ordering = 2;
+/** Analyses that may keep an ordering before a fresh one is computed. */
+constexpr int FreshOrderings = 8;
 
 class MumpsSolver final : public LinearSolver
 {
@@ -51,7 +53,7 @@ public:
     return this->Id.sym == 2 ? "MUMPS LDL^T (AMF ordering)" : "MUMPS Cholesky (AMF ordering)";
   }
 
-  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes) override
+  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering) override
   {
     if (!this->Alive)
     {
@@ -77,7 +79,13 @@ public:
     this->Id.irn = this->Row.data();
     this->Id.jcn = this->Column.data();
     this->Id.a = this->Values.data();
-    this->Id.icntl[6] = Ordering;
+    // The last ordering, when asked to keep it (the fill of a few T1 flips later is within a few
+    // per cent; AMF took a quarter of the analysis), refreshed every FreshOrderings analyses.
+    const bool keep = reuseOrdering && this->Analysed && this->Id.n == n &&
+      this->Permutation.size() == static_cast<std::size_t>(n) && this->Kept < FreshOrderings;
+    this->Id.icntl[6] = keep ? 1 : Ordering;
+    this->Id.perm_in = keep ? this->Permutation.data() : nullptr;
+    this->Kept = keep ? this->Kept + 1 : 0;
     // No maximum-weight matching and no compressed ordering: the analysis sees the pattern only
     // (the values are not assembled yet), and the matching doubled its time (measured at 10,000
     // cells: 0.2 against 0.09 s) without a faster factorization.
@@ -91,6 +99,10 @@ public:
       return LinearStatus::Failed;
     }
     this->Analysed = true;
+    if (this->Id.sym_perm)
+    {
+      this->Permutation.assign(this->Id.sym_perm, this->Id.sym_perm + n);
+    }
     if (maxBytes > 0.0 && this->PredictedBytes() > maxBytes)
     {
       this->Why = "the factor would exceed the memory limit";
@@ -187,6 +199,8 @@ private:
   bool Analysed = false;
   std::vector<int> Row, Column;
   std::vector<double> Values;
+  std::vector<int> Permutation; ///< the last analysis's ordering (SYM_PERM, 1-based)
+  int Kept = 0;                 ///< analyses since the last fresh ordering
 };
 } // namespace
 

@@ -38,6 +38,8 @@ constexpr double ChordRatio = 0.25;
 constexpr double StalledRatio = 0.9;
 /** A step may not leave a cell less than this fraction of its target area. */
 constexpr double MinimumAreaFraction = 1e-3;
+/** A trial step is cut back locally around tangling cells this many times before globally. */
+constexpr int LocalHalvings = 4;
 /** Trial steps of one factorization: 1, 1/2, 1/4 (then the shift grows). */
 constexpr int LineSearchSteps = 3;
 
@@ -94,6 +96,9 @@ private:
   double AbsoluteConstraints() const;
   double ResidualNorm() const { return std::sqrt(this->G.squaredNorm() + this->C.squaredNorm()); }
   void SetTrial(double alpha);
+  /** Films longer than T_dist (or 1e-3 if none) whose chord the trial step turns by more than a
+   *  right angle (a fold the turning test can miss); with `mark`, their cells are marked. */
+  bool ReversedFilms(bool all, std::vector<char>* mark = nullptr) const;
   /** A step with the last factorization (see Iterate); false if it was not taken. */
   bool ChordStep(IterationResult& out);
   /** Step = the solution for the right-hand side (-g, -c) with the current factorization. */
@@ -124,8 +129,10 @@ private:
   double LastDelta = 0.0; ///< the last shift that gave the right inertia (0: DeltaMin was enough)
   bool ChordReady = false; ///< the last factorization may serve the next step (see Iterate)
   double StartMeanPressure = 0.0;
+  int LastN = 0; ///< the size of the last analysed system
   StateCopy Saved;
   std::vector<char> Simple;
+  std::vector<double> Local; ///< per junction: the share of the step it takes (empty: all of it)
 };
 
 bool SaddlePointSystem::Rebuild(IterationResult& out)
@@ -244,7 +251,10 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
   }
   this->Diagonal.assign(this->N, 0.0);
   ++this->Analyses;
-  const LinearStatus status = this->Solver.Analyse(this->K, this->O.maxFactorBytes);
+  // The unknowns are the same after T1 flips (a flip keeps every index): the ordering may stay.
+  const bool same = this->Analyses > 1 && this->N == this->LastN;
+  this->LastN = this->N;
+  const LinearStatus status = this->Solver.Analyse(this->K, this->O.maxFactorBytes, same);
   if (status == LinearStatus::TooLarge)
   {
     out.failure = Cat("the factorization of ", this->N, " unknowns would need ",
@@ -409,14 +419,17 @@ void SaddlePointSystem::SetTrial(double alpha)
 {
   Mesh& m = this->M;
   this->Saved.Restore(m);
+  const bool local = !this->Local.empty();
   for (Index v = 0; v < this->Nv; ++v)
   {
-    m.junctions[v].pos.x += alpha * this->Step[2 * v];
-    m.junctions[v].pos.y += alpha * this->Step[2 * v + 1];
+    const double a = local ? alpha * this->Local[v] : alpha;
+    m.junctions[v].pos.x += a * this->Step[2 * v];
+    m.junctions[v].pos.y += a * this->Step[2 * v + 1];
   }
   for (Index e = 0; e < this->Ne; ++e)
   {
-    m.bulges[e] += alpha * this->Step[2 * this->Nv + e];
+    const double a = local ? alpha * std::min(this->Local[m.Origin(2 * e)], this->Local[m.Dest(2 * e)]) : alpha;
+    m.bulges[e] += a * this->Step[2 * this->Nv + e];
   }
   // dmu_f = -w_f, lambda = mu / A*: the pressures move by gamma * dlambda.
   for (Index f = 0; f < m.NumberOfFaces(); ++f)
@@ -507,14 +520,66 @@ IterationResult SaddlePointSystem::Iterate()
     double alpha = 1.0;
     for (int halving = 0; halving < LineSearchSteps; ++halving, alpha *= 0.5)
     {
+      this->Local.clear();
       this->SetTrial(alpha);
-      if (StepBreaksCells(m, this->Simple))
+      // A step that would tangle a few cells is cut back there only (halving the step of their
+      // junctions and films, up to LocalHalvings times): on a large network some cell somewhere
+      // almost always tangles at the full step, and a global cut slowed everything down.
+      bool broken = StepBreaksCells(m, this->Simple) || this->ReversedFilms(false);
+      for (int local = 0; broken && local < LocalHalvings; ++local)
+      {
+        if (this->Local.empty())
+        {
+          this->Local.assign(this->Nv, 1.0);
+        }
+        // The cells that tangle, or that border a film the step turns round: their junctions and
+        // those of their neighbours take a smaller share.
+        std::vector<char> cut(m.NumberOfFaces(), 0);
+        for (Index f = 0; f < m.NumberOfFaces(); ++f)
+        {
+          cut[f] = this->Simple[f] && !(std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi);
+        }
+        this->ReversedFilms(true, &cut);
+        bool found = false;
+        for (Index f = 0; f < m.NumberOfFaces(); ++f)
+        {
+          if (!cut[f])
+          {
+            continue;
+          }
+          found = true;
+          const Index start = m.cells[f].halfEdge;
+          Index h = start;
+          do
+          {
+            // The cell's junctions, and the third cell at each (its neighbours' junctions next to
+            // it) through the film leaving it.
+            for (Index v : { m.Origin(h), m.Dest(m.NextAround(h)) })
+            {
+              this->Local[v] = std::min(this->Local[v], 0.5);
+            }
+            h = m.Next(h);
+          } while (h != start);
+        }
+        if (!found)
+        {
+          break; // a bulge left (-pi, pi): cut everything
+        }
+        for (double& x : this->Local)
+        {
+          x = x < 1.0 ? std::pow(0.5, local + 1) : 1.0;
+        }
+        this->SetTrial(alpha);
+        broken = StepBreaksCells(m, this->Simple) || this->ReversedFilms(false);
+      }
+      if (broken)
       {
         continue;
       }
       const double violation = this->AbsoluteConstraints();
       const double merit = this->Energy() + this->Nu * violation;
-      const bool armijo = std::isfinite(merit) && slope < 0.0 && merit <= merit0 + Armijo * alpha * slope;
+      const bool armijo = std::isfinite(merit) && slope < 0.0 &&
+        merit <= merit0 + (this->Local.empty() ? Armijo * alpha * slope : 0.0);
       this->Assemble(false);
       const double ratio = this->ResidualNorm() / residual0;
       // A step that lowers the residual of the equations and at most doubles the area errors is
@@ -544,6 +609,33 @@ IterationResult SaddlePointSystem::Iterate()
   this->Saved.Restore(m);
   out.stalled = true;
   return out;
+}
+
+bool SaddlePointSystem::ReversedFilms(bool all, std::vector<char>* mark) const
+{
+  const Mesh& m = this->M;
+  const double shortest = this->O.t1.distance > 0.0 ? this->O.t1.distance : 1e-3;
+  bool any = false;
+  for (Index e = 0; e < this->Ne; ++e)
+  {
+    const Index a = m.Origin(2 * e), b = m.Dest(2 * e);
+    const Vec2 now = m.Chord(2 * e);
+    const Vec2 before = this->Saved.positions[b] + m.OffsetVector(2 * e) - this->Saved.positions[a];
+    if (Dot(now, before) <= 0.0 && Dot(before, before) > shortest * shortest)
+    {
+      any = true;
+      if (mark)
+      {
+        (*mark)[m.Face(2 * e)] = 1;
+        (*mark)[m.Face(2 * e + 1)] = 1;
+      }
+      if (!all)
+      {
+        return true;
+      }
+    }
+  }
+  return any;
 }
 
 bool SaddlePointSystem::ChordStep(IterationResult& out)

@@ -77,6 +77,17 @@ bool T1Policy::TryFlip(Mesh& m, Index e, int iteration)
   }
   const Index around[4] = { m.Face(2 * e), m.Face(2 * e + 1),
     m.Face(m.NextAround(m.NextAround(2 * e))), m.Face(m.NextAround(m.NextAround(2 * e + 1))) };
+  const bool batch = this->Options.schedule == T1Schedule::Batch;
+  auto simple = [&]() {
+    for (Index f : around)
+    {
+      if (!m.IsGhost(f) && !(std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
   for (double scale : { 1.0, 0.5, 2.0 })
   {
     const double length = scale * this->Options.newLength * this->Options.distance;
@@ -85,26 +96,33 @@ bool T1Policy::TryFlip(Mesh& m, Index e, int iteration)
     {
       break;
     }
-    if (this->Options.schedule == T1Schedule::Batch && this->Gamma > 0.0)
+    // Batch: the films that moved keep their curvature (the pressures did not change): each
+    // bulge from Laplace's law over its new chord, on its branch, the new film's too; if that
+    // tangles a cell, the five films straight. (The earlier rule keeps the neighbours' bulges
+    // and a straight new film.)
+    bool ok = simple();
+    if (batch && this->Gamma > 0.0)
     {
-      // The films that moved keep their curvature (the pressures did not change): each bulge
-      // from Laplace's law over its new chord, on its branch; the new film too.
       for (Index f : undo.film5)
       {
         const Vec2 c = m.Chord(2 * f);
         const double L = std::hypot(c.x, c.y);
         const double dp = m.cells[m.Face(2 * f)].pressure - m.cells[m.Face(2 * f + 1)].pressure;
-        const double s = std::max(-1.0, std::min(1.0, L * dp / (4.0 * this->Gamma)));
-        const double minor = std::asin(s);
-        m.bulges[f] = std::abs(m.bulges[f]) > Pi / 2 ? (s >= 0 ? Pi - minor : -Pi - minor) : minor;
+        const double sine = std::max(-1.0, std::min(1.0, L * dp / (4.0 * this->Gamma)));
+        const double minor = std::asin(sine);
+        m.bulges[f] = std::abs(m.bulges[f]) > Pi / 2 ? (sine >= 0 ? Pi - minor : -Pi - minor) : minor;
+      }
+      ok = simple();
+      if (!ok)
+      {
+        for (Index f : undo.film5)
+        {
+          m.bulges[f] = 0.0;
+        }
+        ok = simple();
       }
     }
-    bool simple = true;
-    for (Index f : around)
-    {
-      simple = simple && (m.IsGhost(f) || std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi);
-    }
-    if (simple)
+    if (ok)
     {
       this->LastLength[e] = length;
       this->StartLength[e] = length;
@@ -149,10 +167,12 @@ int T1Policy::Update(Mesh& m, const IterationState& state)
     {
       // Before convergence only the films that are collapsing (or all shrinking ones when the
       // solve is stuck): their topology has no equilibrium with them.
-      // (A stall right after a batch is the batch's: the residual has only just jumped.)
+      // (A stall right after a batch is the batch's: the residual has only just jumped.) A film
+      // that has collapsed (CollapsedFraction) flips whether it still shrinks or not.
       const bool stuck = state.stalled && state.iteration - this->LastBatch > 2;
       const double limit = (stuck ? 1.0 : CollapsingFraction) * this->Options.distance;
-      if (!(shrank && length < limit))
+      const bool collapsed = length < CollapsedFraction * this->Options.distance;
+      if (!(shrank && length < limit) && !collapsed)
       {
         continue;
       }

@@ -83,6 +83,8 @@ public:
   /** Batch: a due film below this fraction of T_dist that is still shrinking is collapsing (its
    *  topology has no equilibrium with it) and flips without waiting for convergence. */
   static constexpr double CollapsingFraction = 0.25;
+  /** A film below this fraction of T_dist has collapsed and flips at once, shrinking or not. */
+  static constexpr double CollapsedFraction = 1e-3;
 
   /** A stuck junction: flips its shortest film that may flip. False if none could. */
   bool Repair(Mesh& mesh, Index junction, int iteration);
