@@ -4,6 +4,7 @@ add_library(FoamCore
   Core/FoamCoarseningRun.cxx
   Core/FoamEquations.cxx
   Core/FoamEquilibrium.cxx
+  Core/FoamEvolver.cxx
   Core/FoamGasExchange.cxx
   Core/FoamGeometry.cxx
   Core/FoamGenerators.cxx

@@ -7,6 +7,7 @@ add_executable(FoamCoreTests
   Cxx/TestFoamMesh.cxx
   Cxx/TestFoamNewton.cxx
   Cxx/TestFoamParallel.cxx
+  Cxx/TestFoamSaddlePoint.cxx
   Cxx/TestFoamEquilibrium.cxx
   Cxx/TestFoamGeometry.cxx
   Cxx/TestFoamGenerators.cxx

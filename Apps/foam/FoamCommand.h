@@ -90,6 +90,7 @@ int RelaxCommand(int argc, char** argv);
 int SimulateCommand(int argc, char** argv);
 int AnalyzeCommand(int argc, char** argv);
 int RenderCommand(int argc, char** argv);
+int ExportCommand(int argc, char** argv);
 
 } // namespace app
 } // namespace foam

@@ -54,6 +54,8 @@ int GenerateCommand(int argc, char** argv)
     ("from", po::value<std::string>()->value_name("FILE.vtp"),
      "rebuild the network from a .vtp file (ours, or plain polygons from any program)")
     ("rescale", "with --from: scale lengths so that the mean cell area is 1")
+    ("straighten", "with --from: straight films and equal pressures (the straight-film start of "
+     "the network's topology; its target areas stay)")
     ("tile", po::value<std::string>()->value_name("NX,NY"),
      "with --from a periodic network: NX by NY copies side by side (an equilibrium stays one; "
      "large warm frames for benchmarks)")
@@ -114,6 +116,21 @@ int GenerateCommand(int argc, char** argv)
     {
       ScaleToUnitMeanArea(mesh);
     }
+    if (vm.count("straighten"))
+    {
+      const double reference = mesh.ghost != None ? mesh.cells[mesh.ghost].pressure : 1.0;
+      std::fill(mesh.bulges.begin(), mesh.bulges.end(), 0.0);
+      for (Cell& c : mesh.cells)
+      {
+        c.pressure = reference;
+      }
+      const ValidationReport straight = Validate(mesh);
+      if (!straight.Ok())
+      {
+        throw UsageError{ "--straighten: with straight films the network is invalid: " +
+          straight.Summary() };
+      }
+    }
     if (vm.count("tile"))
     {
       const std::string t = vm["tile"].as<std::string>();
@@ -141,9 +158,9 @@ int GenerateCommand(int argc, char** argv)
   }
   else
   {
-    if (vm.count("rescale") || vm.count("tile"))
+    if (vm.count("rescale") || vm.count("tile") || vm.count("straighten"))
     {
-      throw UsageError{ "--rescale and --tile only apply with --from" };
+      throw UsageError{ "--rescale, --tile and --straighten only apply with --from" };
     }
     GeneratorOptions g;
     if (!ParseNetworkKind(vm["kind"].as<std::string>(), g.kind))

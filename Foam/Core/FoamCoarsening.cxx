@@ -192,20 +192,8 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
       m.cells[f].targetArea = floor; // a refused or shrinking cell keeps a valid target
     }
   }
-  if (m.IsPeriodic())
-  {
-    // Keep the sum exactly Lx*Ly (rounding, and the floor above).
-    double sum = 0.0;
-    for (const Cell& c : m.cells)
-    {
-      sum += c.targetArea;
-    }
-    const double s = m.lx * m.ly / sum;
-    for (Cell& c : m.cells)
-    {
-      c.targetArea *= s;
-    }
-  }
+  // Keep the sum exactly Lx*Ly on a torus (rounding, and the floor above).
+  BalancePeriodicTargets(m);
   // 3. Equilibrium.
   r.equilibrium = RelaxNewton(m, o.newton);
   if (!r.equilibrium.converged && !r.equilibrium.stoppedByLimit)

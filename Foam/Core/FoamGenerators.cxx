@@ -134,6 +134,7 @@ void ApplyPolydispersity(Mesh& mesh, double cv, std::uint64_t seed)
       mesh.cells[f].targetArea *= k;
     }
   }
+  BalancePeriodicTargets(mesh);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -277,4 +277,35 @@ double TotalCellArea(const Mesh& m)
   return sum;
 }
 
+void BalancePeriodicTargets(Mesh& m)
+{
+  if (!m.IsPeriodic())
+  {
+    return;
+  }
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    // Neumaier's compensated sum.
+    double sum = 0.0, compensation = 0.0;
+    for (const Cell& c : m.cells)
+    {
+      const double t = sum + c.targetArea;
+      compensation += std::abs(sum) >= std::abs(c.targetArea) ? (sum - t) + c.targetArea
+                                                              : (c.targetArea - t) + sum;
+      sum = t;
+    }
+    const double total = sum + compensation;
+    const double residual = std::fma(m.lx, m.ly, -total);
+    if (residual == 0.0 || !(total > 0.0))
+    {
+      return;
+    }
+    const double share = residual / total;
+    for (Cell& c : m.cells)
+    {
+      c.targetArea += share * c.targetArea;
+    }
+  }
+}
+
 } // namespace foam

@@ -72,6 +72,14 @@ Index SetTargetAreasToAreas(Mesh& mesh);
 /** Sum of the areas of the real cells. */
 double TotalCellArea(const Mesh& mesh);
 
+/**
+ * Periodic: scales the target areas so that their exact sum is Lx*Ly to rounding (a compensated
+ * sum and a fused residual; each target changes in proportion). A plain rescale by Lx*Ly over
+ * the computed sum leaves the exact sum off by about sqrt(N) rounding errors, 3e-9 at 10^5 cells:
+ * then no equilibrium meets every target to 1e-9. Free networks: nothing.
+ */
+void BalancePeriodicTargets(Mesh& mesh);
+
 } // namespace foam
 
 #endif

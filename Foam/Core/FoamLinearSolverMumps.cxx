@@ -142,6 +142,13 @@ public:
       const int info = this->Id.infog[0];
       if (info >= 0)
       {
+        // SYM = 1 assumes a positive definite matrix and does not pivot: a negative pivot
+        // (INFOG(12)) says the matrix was not.
+        if (this->Id.sym == 1 && this->Id.infog[11] > 0)
+        {
+          this->Why = "the matrix is not positive definite";
+          return LinearStatus::NotPositiveDefinite;
+        }
         return LinearStatus::Ok;
       }
       if (info != -8 && info != -9 && info != -14 && info != -15 && info != -17 && info != -20)

@@ -8,6 +8,8 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cstdio> // DEBUG
+#include <cstdlib> // DEBUG
 #include <cmath>
 #include <vector>
 
@@ -210,6 +212,9 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.seconds = elapsed();
     return r;
   }
+  // The saddle point drops one cell's area constraint on a torus (it follows from the others): its
+  // cell then carries any difference between Lx*Ly and the exact sum of the targets.
+  BalancePeriodicTargets(m);
   const SerialScope threads(2 * m.NumberOfJunctions() + m.NumberOfFaces() + m.NumberOfFilms() < ParallelUnknowns);
   std::unique_ptr<NewtonSystem> system = o.method == NewtonMethod::SaddlePoint
     ? MakeSaddlePointSystem(m, o, *solver)
@@ -253,6 +258,10 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
       m.WrapJunction(v);
     }
     r = Measure(m, o);
+    if (std::getenv("FOAM_DEBUG"))
+    {
+      std::fprintf(stderr, "it %d: step %g stalled %d accepted %d area %.2e angle %.2e energy %.12g fact %d flips %d\n", it, step.step, step.stalled, step.accepted, r.maxAreaError, r.maxAngleError, r.energy, system->Factorizations, t1.Flips());
+    }
     if (t1.Update(m, IterationState{ it, r.converged, step.stalled }) > 0)
     {
       rebuild = true;

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio> // DEBUG
+#include <cstdlib> // DEBUG
 #include <limits>
 
 namespace foam
@@ -29,11 +31,12 @@ constexpr double ConstraintShift = 1e-14;
 /** Armijo's sufficient decrease, and the penalty rule's rho (Nocedal & Wright, eq. 18.36). */
 constexpr double Armijo = 1e-4;
 constexpr double PenaltyRho = 0.1;
+constexpr double PenaltyCap = 1e3;
 /** Chord steps (FoamNewton.h): after a Newton step of at most this shift that left at most
  *  ChordRatio of the residual, the next step reuses its factorization while each such step
  *  leaves at most ChordRatio of the residual again. */
 constexpr double ChordShift = 1e-6;
-constexpr double ChordRatio = 0.25;
+constexpr double ChordRatio = 0.1;
 /** A step that leaves more than this fraction of the residual counts as stalled. */
 constexpr double StalledRatio = 0.9;
 /** A step may not leave a cell less than this fraction of its target area. */
@@ -505,15 +508,18 @@ IterationResult SaddlePointSystem::Iterate()
           std::abs(m.cells[f].targetArea * this->Lambda(f) - this->Step[this->Row[f]]));
       }
     }
-    // Exact penalty: nu above the multipliers, and Nocedal & Wright's rule (18.36) where the step
-    // lowers the violation; at least the energy of a cell's boundary, the scale at which a cell's
-    // area is worth its films (a raw start has no pressures yet, and a tiny nu would trade whole
-    // cells for length).
-    this->Nu = std::max({ this->Nu, 1.1 * muPlusMax, this->PenaltyFloor });
-    if (slopeC < 0.0)
+    // Exact penalty, chosen afresh for each step: above the multipliers, at least the energy of a
+    // cell's boundary (the scale at which a cell's area is worth its films: a raw start has no
+    // pressures yet, and a tiny nu would trade whole cells for length), and as Nocedal & Wright's
+    // rule (18.36) asks where the step lowers a violation worth the name (near feasibility the
+    // rule asks for ever larger penalties and, kept, they freeze the angles), capped at a
+    // thousand times the rest.
+    const double base = std::max(1.1 * muPlusMax, this->PenaltyFloor);
+    this->Nu = base;
+    if (slopeC < 0.0 && c1 > this->O.areaTolerance * static_cast<double>(constraint0.size()))
     {
-      this->Nu = std::max(
-        this->Nu, (slopeE + 0.5 * std::max(curvature, 0.0)) / ((1.0 - PenaltyRho) * -slopeC));
+      const double rule = (slopeE + 0.5 * std::max(curvature, 0.0)) / ((1.0 - PenaltyRho) * -slopeC);
+      this->Nu = std::max(base, std::min(rule, PenaltyCap * base));
     }
     const double slope = slopeE + this->Nu * slopeC;
     const double merit0 = energy0 + this->Nu * c1;
@@ -590,6 +596,7 @@ IterationResult SaddlePointSystem::Iterate()
       // it away from saddles.
       const bool lowers = std::isfinite(ratio) && ratio < 1.0 &&
         violation <= 2.0 * c1 + 1e-12 * constraint0.size();
+      if (std::getenv("FOAM_DEBUG2")) std::fprintf(stderr, "   trial delta %g alpha %g local %d armijo %d lowers %d ratio %.6g viol %g c1 %g merit %.10g -> %.10g slope %g nu %g\n", delta, alpha, (int)!this->Local.empty(), armijo, lowers, ratio, violation, c1, merit0, merit, slope, this->Nu);
       if (armijo || lowers)
       {
         out.accepted = true;

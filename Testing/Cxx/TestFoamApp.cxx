@@ -9,6 +9,7 @@
 
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
+#include <vtkStringArray.h>
 #include <vtkPolyData.h>
 
 #include <gtest/gtest.h>
@@ -494,6 +495,44 @@ TEST(FoamApp, SimulateResumedOrInterruptedRunsMatchAStraightRun)
   }
   EXPECT_EQ(std::system(("rm -rf '" + straight + "' '" + resumed + "' '" + fromFrame + "' '" +
                           killed + "'").c_str()), 0);
+}
+
+TEST(FoamApp, SimulateResumeKeepsTheSeriesParameters)
+{
+  // Every frame carries the run's gas model (name, kappa, its von Neumann slope); a resumed run
+  // takes the series' parameters, refuses different ones given explicitly, and its totals go on.
+  const std::string dir = Temp("sim-params"), straight = Temp("sim-params-straight");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "' '" + straight + "'").c_str()), 0);
+  const std::string common = " -q --cells 100 --seed 3 --gas diffusion --kappa 60 ";
+  ASSERT_EQ(Foam("simulate" + common + "--steps 12 -o '" + straight + "'").code, 0);
+  ASSERT_EQ(Foam("simulate" + common + "--steps 6 -o '" + dir + "'").code, 0);
+  for (const char* other : { "--kappa 30", "--gas imposed", "--dt 2", "--t-dist 0.04", "--gamma 0.001" })
+  {
+    const Result r = Foam("simulate -q --resume --steps 12 -o '" + dir + "' " + other);
+    EXPECT_EQ(r.code, 2) << other;
+    EXPECT_NE(r.err.find("differs from the series'"), std::string::npos) << other << ": " << r.err;
+    EXPECT_EQ(Lines(r.err), 1) << r.err;
+  }
+  // Without the options: the series' diffusion with kappa 60, the same frames as a straight run.
+  ASSERT_EQ(Foam("simulate -q --resume --steps 12 -o '" + dir + "'").code, 0);
+  CheckSeries(dir);
+  std::string err, why;
+  vtkSmartPointer<vtkPolyData> last = foam::ReadPolyDataFile(dir + "/foam_000012.vtp", &err);
+  vtkSmartPointer<vtkPolyData> reference = foam::ReadPolyDataFile(straight + "/foam_000012.vtp", &err);
+  ASSERT_TRUE(last && reference) << err;
+  vtkFieldData* fd = last->GetFieldData();
+  EXPECT_EQ(vtkStringArray::SafeDownCast(fd->GetAbstractArray("FoamGasModel"))->GetValue(0), "diffusion");
+  EXPECT_EQ(fd->GetArray("FoamKappa")->GetComponent(0, 0), 60.0);
+  EXPECT_NEAR(fd->GetArray("FoamVonNeumannSlope")->GetComponent(0, 0),
+    (2.0 * 3.14159265358979323846 / 3.0) * 0.00025 * 60.0, 1e-15);
+  for (const char* total : { "FoamTotalT1", "FoamTotalT2" })
+  {
+    EXPECT_EQ(fd->GetArray(total)->GetComponent(0, 0),
+      reference->GetFieldData()->GetArray(total)->GetComponent(0, 0)) << total;
+  }
+  EXPECT_TRUE(foam::SameNetwork(FrameMesh(dir + "/foam_000012.vtp"),
+    FrameMesh(straight + "/foam_000012.vtp"), &why)) << why;
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "' '" + straight + "'").c_str()), 0);
 }
 
 TEST(FoamApp, SimulateBadOptions)

@@ -1,6 +1,7 @@
 // Coarsening: hundreds of steps with both gas models, every step converged and every invariant
 // true; with diffusion, von Neumann's law for the cells whose side number did not change.
 #include "FoamCoarsening.h"
+#include "FoamCoarseningRun.h"
 #include "FoamGenerators.h"
 #include "FoamGeometry.h"
 #include "FoamNewton.h"
@@ -95,11 +96,11 @@ TEST(FoamCoarsening, DiffusionIsVonNeumannAtEquilibrium)
   }
 }
 
-class CoarseningRun : public ::testing::TestWithParam<std::tuple<GasModel, Boundary>>
+class CoarseningRuns : public ::testing::TestWithParam<std::tuple<GasModel, Boundary>>
 {
 };
 
-TEST_P(CoarseningRun, HundredsOfConvergedSteps)
+TEST_P(CoarseningRuns, HundredsOfConvergedSteps)
 {
   const auto [gas, boundary] = GetParam();
   Mesh m = RelaxedFoam(boundary, 300, 7);
@@ -160,7 +161,7 @@ TEST_P(CoarseningRun, HundredsOfConvergedSteps)
   EXPECT_GT(t2, 30);
 }
 
-INSTANTIATE_TEST_SUITE_P(Models, CoarseningRun,
+INSTANTIATE_TEST_SUITE_P(Models, CoarseningRuns,
   ::testing::Combine(::testing::Values(GasModel::Imposed, GasModel::Diffusion),
     ::testing::Values(Boundary::Free, Boundary::Periodic)),
   [](const ::testing::TestParamInfo<std::tuple<GasModel, Boundary>>& p) {
@@ -202,4 +203,90 @@ TEST(FoamCoarsening, APeriodicFoamOfHexagonsHasEnded)
   EXPECT_NE(why.find("hexagons"), std::string::npos) << why;
   ASSERT_EQ(T1Flip(m, 0, 0.3), T1Refusal::Done); // two pentagons, two heptagons: it coarsens
   EXPECT_FALSE(CoarseningEnded(m));
+}
+
+TEST(FoamCoarsening, GasModelsAndTheirVonNeumannSlope)
+{
+  GasExchange gas;
+  EXPECT_EQ(gas.Check(), "");
+  EXPECT_DOUBLE_EQ(gas.VonNeumannSlope(0.00025), (2.0 * Pi / 3.0) * 0.00025 * 100.0);
+  gas.model = GasModel::NoExchange;
+  EXPECT_EQ(gas.VonNeumannSlope(0.00025), 0.0);
+  gas.kappa = -1.0;
+  EXPECT_NE(gas.Check().find("kappa"), std::string::npos);
+  // Imposed: exactly eq. 14 for every cell; none: nothing.
+  const Mesh m = RelaxedFoam(Boundary::Periodic, 60, 2);
+  GasExchange imposed;
+  std::vector<double> change;
+  imposed.TargetChanges(m, 0.00025, 2.0, change);
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    EXPECT_DOUBLE_EQ(change[f], (2.0 * Pi / 3.0) * 0.00025 * 100.0 * (m.Sides(f) - 6) * 2.0);
+  }
+  gas.model = GasModel::NoExchange;
+  gas.kappa = 1.0;
+  gas.TargetChanges(m, 0.00025, 2.0, change);
+  for (double x : change)
+  {
+    EXPECT_EQ(x, 0.0);
+  }
+}
+
+TEST(FoamCoarsening, ARunStepsEndsAndRepeatsFromAnyOfItsStates)
+{
+  // The run object: it starts, steps and ends (a double bubble, with why); a run started from a
+  // state it passed through, with that state's step, time and totals, repeats it exactly.
+  const Mesh start = RelaxedFoam(Boundary::Free, 40, 5);
+  CoarseningOptions o;
+  o.gas.kappa = 100.0;
+  CoarseningRun whole(o);
+  std::string why;
+  ASSERT_TRUE(whole.Start(start, 0, 0.0, 0, 0, &why)) << why;
+  EXPECT_FALSE(whole.Ended());
+  Mesh middle;
+  int middleStep = -1;
+  double middleTime = 0.0;
+  long long middleT1 = 0, middleT2 = 0;
+  CoarseningRun::Status status = CoarseningRun::Status::Stepped;
+  while (!whole.Ended())
+  {
+    status = whole.Advance();
+    ASSERT_NE(status, CoarseningRun::Status::Failed) << whole.Why();
+    ASSERT_TRUE(Validate(whole.State()).Ok());
+    if (whole.Step() == 12)
+    {
+      middle = whole.State();
+      middleStep = whole.Step();
+      middleTime = whole.Time();
+      middleT1 = whole.TotalT1();
+      middleT2 = whole.TotalT2();
+    }
+    ASSERT_LT(whole.Step(), 5000);
+  }
+  EXPECT_EQ(status, CoarseningRun::Status::Stepped); // the step that left a double bubble
+  EXPECT_EQ(whole.State().NumberOfCells(), 2);
+  EXPECT_NE(whole.Why().find("double bubble"), std::string::npos) << whole.Why();
+  EXPECT_EQ(whole.Advance(), CoarseningRun::Status::Ended); // nothing more to do
+  EXPECT_EQ(whole.TotalT2(), 38);
+  EXPECT_DOUBLE_EQ(whole.Time(), whole.Step() * o.dt);
+  ASSERT_EQ(middleStep, 12);
+
+  CoarseningRun again(o);
+  ASSERT_TRUE(again.Start(middle, middleStep, middleTime, middleT1, middleT2, &why)) << why;
+  while (!again.Ended())
+  {
+    ASSERT_NE(again.Advance(), CoarseningRun::Status::Failed) << again.Why();
+  }
+  std::string differ;
+  EXPECT_TRUE(SameNetwork(again.State(), whole.State(), &differ)) << differ;
+  EXPECT_EQ(again.Step(), whole.Step());
+  EXPECT_EQ(again.TotalT1(), whole.TotalT1());
+  EXPECT_EQ(again.TotalT2(), whole.TotalT2());
+
+  // Impossible options and starts are refused with a reason.
+  CoarseningOptions bad = o;
+  bad.dt = -1.0;
+  CoarseningRun refused(bad);
+  EXPECT_FALSE(refused.Start(start, 0, 0.0, 0, 0, &why));
+  EXPECT_NE(why.find("dt"), std::string::npos) << why;
 }

@@ -1,0 +1,413 @@
+// The saddle-point Newton solver: its Lagrangian pieces against differences, stationarity at an
+// equilibrium, the same equilibria as Levenberg-Marquardt, the inertia of a stable foam and of a
+// known saddle, batch T1 flips without flip-flop; the linear-solver back-ends; T1 undo.
+#include "FoamEquations.h"
+#include "FoamGenerators.h"
+#include "FoamGeometry.h"
+#include "FoamLinearSolver.h"
+#include "FoamNewton.h"
+#include "FoamTestUtilities.h"
+#include "FoamTopology.h"
+#include "FoamValidate.h"
+
+#include <Eigen/Dense>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+using namespace foam;
+using foamtest::JunctionDistanceModuloRigidMotion;
+using foamtest::Problems;
+
+namespace
+{
+constexpr double Gamma = 0.00025;
+
+Mesh Voronoi(Boundary b, long long cells, std::uint64_t seed, int lloyd = 0, double spread = 0.0)
+{
+  GeneratorOptions g;
+  g.boundary = b;
+  g.cells = cells;
+  g.seed = seed;
+  g.lloyd = lloyd;
+  g.polydispersity = spread;
+  Mesh m;
+  std::string err;
+  EXPECT_TRUE(GenerateNetwork(g, m, &err)) << err;
+  return m;
+}
+
+/** A network with curved films, and pressures that match neither them nor each other. */
+Mesh Curved(Boundary b, std::uint64_t seed)
+{
+  Mesh m = Voronoi(b, 40, seed);
+  std::mt19937_64 random(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double& t : m.bulges)
+  {
+    t = 0.4 * u(random);
+  }
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      m.cells[f].pressure += 20.0 * Gamma * u(random);
+    }
+  }
+  for (auto& j : m.junctions)
+  {
+    j.pos.x += 0.02 * u(random);
+    j.pos.y += 0.02 * u(random);
+  }
+  return m;
+}
+
+/** The unknown i of the primal part (junction x, y, then bulges), by reference. */
+double& Primal(Mesh& m, int i)
+{
+  const int nv = 2 * m.NumberOfJunctions();
+  if (i < nv)
+  {
+    return (i & 1) ? m.junctions[i / 2].pos.y : m.junctions[i / 2].pos.x;
+  }
+  return m.bulges[i - nv];
+}
+
+/** Tolerances near rounding (relative areas of 1e-12 on coordinates of order 10). */
+NewtonOptions Tight(NewtonMethod method, int iterations = 100)
+{
+  NewtonOptions o = foamtest::Newton(iterations, 0.0, method);
+  o.areaTolerance = 1e-12;
+  o.angleTolerance = 1e-10;
+  return o;
+}
+
+/** Energy, pressures (periodic: up to the mean), junctions (up to a rigid motion). */
+void ExpectSameEquilibrium(const Mesh& a, const Mesh& b)
+{
+  const SolveOptions o;
+  EXPECT_NEAR(Measure(a, o).energy / Measure(b, o).energy, 1.0, 1e-10);
+  double meanA = 0.0, meanB = 0.0;
+  if (a.IsPeriodic())
+  {
+    for (Index f = 0; f < a.NumberOfFaces(); ++f)
+    {
+      meanA += a.cells[f].pressure / a.NumberOfFaces();
+      meanB += b.cells[f].pressure / b.NumberOfFaces();
+    }
+  }
+  double worst = 0.0;
+  for (Index f = 0; f < a.NumberOfFaces(); ++f)
+  {
+    worst = std::max(worst, std::abs((a.cells[f].pressure - meanA) - (b.cells[f].pressure - meanB)) / Gamma);
+  }
+  EXPECT_LT(worst, 1e-8) << "pressures differ by " << worst << " gamma";
+  EXPECT_LT(JunctionDistanceModuloRigidMotion(a, b), 1e-8);
+}
+} // namespace
+
+TEST(SaddlePoint, LagrangianPiecesMatchDifferences)
+{
+  // The gradient of L / gamma, its Hessian (the primal block of K) and the area rows B, each
+  // against central differences of the piece below it, on curved networks whose pressures match
+  // nothing (the film Hessian's pressure terms are then all at work).
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = Curved(b, 3);
+    Eigen::VectorXd g, c;
+    Eigen::SparseMatrix<double> K;
+    double L = 0.0;
+    SaddlePointPieces(m, Gamma, g, K, c, L);
+    const Eigen::MatrixXd Kd = Eigen::MatrixXd(K).selfadjointView<Eigen::Lower>();
+    const int ny = static_cast<int>(g.size());
+    const int nc = static_cast<int>(c.size());
+    ASSERT_EQ(Kd.rows(), ny + nc);
+    EXPECT_EQ(nc, m.IsPeriodic() ? m.NumberOfCells() - 1 : m.NumberOfCells()); // torus: one gauge
+    double gradError = 0.0, gradScale = 0.0, hessError = 0.0, hessScale = 0.0, bError = 0.0,
+           bScale = 0.0;
+    for (int i = 0; i < ny; ++i)
+    {
+      const double h = 1e-6;
+      Mesh p = m, q = m;
+      Primal(p, i) += h;
+      Primal(q, i) -= h;
+      Eigen::VectorXd gp, gq, cp, cq;
+      Eigen::SparseMatrix<double> Kp;
+      double Lp = 0.0, Lq = 0.0;
+      SaddlePointPieces(p, Gamma, gp, Kp, cp, Lp);
+      SaddlePointPieces(q, Gamma, gq, Kp, cq, Lq);
+      gradError = std::max(gradError, std::abs((Lp - Lq) / (2 * h) - g[i]));
+      gradScale = std::max(gradScale, std::abs(g[i]));
+      for (int j = 0; j < ny; ++j)
+      {
+        hessError = std::max(hessError, std::abs((gp[j] - gq[j]) / (2 * h) - Kd(j, i)));
+        hessScale = std::max(hessScale, std::abs(Kd(j, i)));
+      }
+      for (int k = 0; k < nc; ++k)
+      {
+        bError = std::max(bError, std::abs((cp[k] - cq[k]) / (2 * h) - Kd(ny + k, i)));
+        bScale = std::max(bScale, std::abs(Kd(ny + k, i)));
+      }
+    }
+    // Differences of L lose about |L| 1e-16 / h to rounding; of g and c far less.
+    EXPECT_LT(gradError, 1e-9 * std::abs(L) / 1e-6 + 1e-8 * gradScale) << "gradient";
+    EXPECT_LT(hessError, 1e-7 * hessScale) << "Hessian";
+    EXPECT_LT(bError, 1e-7 * bScale) << "area rows";
+    EXPECT_GT(hessScale, 0.0);
+  }
+}
+
+TEST(SaddlePoint, StationaryExactlyAtTheEquilibrium)
+{
+  // Stationarity of the Lagrangian is Laplace-Young and 120 degrees: at an equilibrium reached by
+  // the residual rows (Levenberg-Marquardt) its gradient and constraints vanish; away from it not.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = Voronoi(b, 150, 4, 5, 0.1);
+    ASSERT_TRUE(RelaxNewton(m, Tight(NewtonMethod::LevenbergMarquardt)).converged);
+    Eigen::VectorXd g, c;
+    Eigen::SparseMatrix<double> K;
+    double L = 0.0;
+    SaddlePointPieces(m, Gamma, g, K, c, L);
+    EXPECT_LT(g.lpNorm<Eigen::Infinity>(), 1e-9);
+    EXPECT_LT(c.lpNorm<Eigen::Infinity>(), 1e-12);
+    m.junctions[7].pos.x += 1e-3;
+    SaddlePointPieces(m, Gamma, g, K, c, L);
+    EXPECT_GT(g.lpNorm<Eigen::Infinity>(), 1e-4);
+  }
+}
+
+TEST(SaddlePoint, SameEquilibriumAsLevenbergMarquardt)
+{
+  // The reference cases (FOAM-PHYSICS.md) from perturbed starts and random networks near
+  // equilibrium, without T1 flips (the same topology): energy to 1e-10, pressures to 1e-8 gamma,
+  // junctions to 1e-8 (up to a rigid motion and, periodic, the pressure gauge).
+  std::vector<std::pair<std::string, Mesh>> cases;
+  std::string err;
+  Mesh m;
+  ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, m, &err)) << err;
+  m.junctions[1].pos.y += 0.03;
+  cases.emplace_back("symmetric double bubble", m);
+  ASSERT_TRUE(MakeDoubleBubble(2.5, 1.0, Gamma, m, &err)) << err;
+  m.junctions[0].pos.x -= 0.02;
+  cases.emplace_back("unequal double bubble", m);
+  ASSERT_TRUE(MakeTripleBubble(1.0, Gamma, m, &err)) << err;
+  m.junctions[0].pos.x += 0.02;
+  cases.emplace_back("triple bubble", m);
+  ASSERT_TRUE(MakeFlower(5, 1.0, m, &err)) << err;
+  cases.emplace_back("flower (straight start)", m);
+  ASSERT_TRUE(MakePeriodicHoneycomb(4, 4, m, &err)) << err;
+  ApplyPolydispersity(m, 0.05, 3);
+  cases.emplace_back("perturbed periodic honeycomb", m);
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    // A relaxed random foam (T1 flips on the way) with its targets spread by 2%: an equilibrium
+    // in its topology exists (a raw start without flips has none: films collapse). Without
+    // two-sided cells: a lens on a film can slide along it (a neutral mode: equilibria that
+    // differ in the lens's place only).
+    Mesh r;
+    for (std::uint64_t seed = 9;; ++seed)
+    {
+      r = Voronoi(b, 300, seed, 3);
+      EXPECT_TRUE(RelaxNewton(r, foamtest::Newton(200, 0.05)).converged);
+      bool lens = false;
+      for (Index f = 0; f < r.NumberOfFaces(); ++f)
+      {
+        lens = lens || (!r.IsGhost(f) && r.Sides(f) == 2);
+      }
+      if (!lens || seed > 30)
+      {
+        break;
+      }
+    }
+    ApplyPolydispersity(r, 0.02, 17);
+    cases.emplace_back(std::string("random ") + BoundaryName(b), r);
+  }
+  for (const auto& [name, start] : cases)
+  {
+    SCOPED_TRACE(name);
+    Mesh a = start, b = start;
+    const EquilibriumReport ra = RelaxNewton(a, Tight(NewtonMethod::SaddlePoint));
+    const EquilibriumReport rb = RelaxNewton(b, Tight(NewtonMethod::LevenbergMarquardt));
+    ASSERT_TRUE(ra.converged) << ra.ToString();
+    ASSERT_TRUE(rb.converged) << rb.ToString();
+    EXPECT_FALSE(ra.fallback);
+    ExpectSameEquilibrium(a, b);
+    std::cout << name << ": saddle point " << ra.sweeps << " iterations (" << ra.factorizations
+              << " factorizations), Levenberg-Marquardt " << rb.sweeps << " ("
+              << rb.factorizations << ")\n";
+  }
+}
+
+TEST(SaddlePoint, InertiaTellsAStableFoamFromASaddle)
+{
+  // Stable: equilibria of the honeycomb, the 6-flower, a relaxed random foam. A known saddle: the
+  // 12-flower (a 12-sided cell in a ring of twelve 4-sided cells), whose equilibrium the residual
+  // rows reach but which nine motions at fixed areas take downhill; from it, perturbed, the saddle
+  // point's steps go downhill to a lower energy and a stable state.
+  std::string err;
+  Mesh honeycomb;
+  ASSERT_TRUE(MakePeriodicHoneycomb(4, 4, honeycomb, &err)) << err;
+  EXPECT_TRUE(InertiaOf(honeycomb, Gamma).Stable());
+  Mesh six;
+  ASSERT_TRUE(MakeFlower(6, 1.0, six, &err)) << err;
+  ASSERT_TRUE(RelaxNewton(six, Tight(NewtonMethod::LevenbergMarquardt)).converged);
+  EXPECT_TRUE(InertiaOf(six, Gamma).Stable());
+  Mesh random = Voronoi(Boundary::Free, 200, 6);
+  ASSERT_TRUE(RelaxNewton(random, foamtest::Newton(200, 0.05)).converged);
+  EXPECT_TRUE(InertiaOf(random, Gamma).Stable());
+
+  Mesh twelve;
+  ASSERT_TRUE(MakeFlower(12, 1.0, twelve, &err)) << err;
+  const EquilibriumReport saddle = RelaxNewton(twelve, Tight(NewtonMethod::LevenbergMarquardt));
+  ASSERT_TRUE(saddle.converged) << saddle.ToString();
+  const SaddlePointInertia inertia = InertiaOf(twelve, Gamma);
+  EXPECT_FALSE(inertia.Stable());
+  EXPECT_GT(inertia.negative, inertia.constraints);
+  std::cout << "12-flower: " << inertia.negative - inertia.constraints
+            << " directions downhill at fixed areas\n";
+  Mesh escaped = twelve;
+  std::mt19937_64 random64(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& j : escaped.junctions)
+  {
+    j.pos.x += 1e-3 * u(random64);
+    j.pos.y += 1e-3 * u(random64);
+  }
+  NewtonOptions o = foamtest::Newton(300, 0.05); // downhill, films may have to flip
+  o.fallback = false;                             // the saddle point itself must leave the saddle
+  const EquilibriumReport r = RelaxNewton(escaped, o);
+  ASSERT_TRUE(r.converged) << r.ToString();
+  EXPECT_LT(r.energy, saddle.energy * (1.0 - 1e-6));
+  EXPECT_TRUE(InertiaOf(escaped, Gamma).Stable());
+  EXPECT_TRUE(Validate(escaped).Ok()) << Problems(Validate(escaped));
+}
+
+TEST(SaddlePoint, BatchFlipsNeverFlipBack)
+{
+  // Raw Poisson-Voronoi starts with T1: converged, no film flipped twice, and fewer flips than the
+  // earlier each-iteration rule (which also flips films the relaxation lengthens again).
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    const Mesh start = Voronoi(b, 500, 1);
+    Mesh batch = start, each = start;
+    NewtonOptions o = foamtest::Newton(200, 0.05);
+    o.fallback = false;
+    const EquilibriumReport rb = RelaxNewton(batch, o);
+    const EquilibriumReport re =
+      RelaxNewton(each, foamtest::Newton(200, 0.05, NewtonMethod::LevenbergMarquardt));
+    ASSERT_TRUE(rb.converged) << rb.ToString();
+    ASSERT_TRUE(re.converged) << re.ToString();
+    EXPECT_TRUE(Validate(batch).Ok()) << Problems(Validate(batch));
+    EXPECT_EQ(rb.t1FlipBacks, 0) << rb.ToString();
+    EXPECT_GT(rb.t1Flips, 0);
+    EXPECT_LT(rb.t1Flips, re.t1Flips);
+    std::cout << BoundaryName(b) << ": batch " << rb.t1Flips << " flips in " << rb.t1Batches
+              << " batches, " << rb.sweeps << " iterations; each iteration " << re.t1Flips
+              << " flips, " << re.sweeps << " iterations\n";
+  }
+}
+
+TEST(SaddlePoint, WarmFramesConvergeQuadratically)
+{
+  // A relaxed foam with its targets changed by 1% (a coarsening step's change): Newton's
+  // quadratic convergence, a handful of iterations, no fallback.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = Voronoi(b, 400, 2, 3);
+    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
+    ApplyPolydispersity(m, 0.01, 8);
+    const EquilibriumReport r = RelaxNewton(m, foamtest::Newton(50, 0.05));
+    ASSERT_TRUE(r.converged) << r.ToString();
+    EXPECT_FALSE(r.fallback);
+    EXPECT_LE(r.sweeps, 8) << r.ToString();
+  }
+}
+
+TEST(LinearSolver, BackEndsSolveAndCountTheInertia)
+{
+  // A small symmetric saddle-point matrix (two positive, one negative eigenvalue) and a positive
+  // definite one, through every back-end built in: the same solutions, the right inertia.
+  SymmetricMatrix kkt(3, 3), spd(3, 3);
+  std::vector<Eigen::Triplet<double>> t = { { 0, 0, 2.0 }, { 1, 1, 1.0 }, { 2, 0, 1.0 },
+    { 2, 1, 1.0 }, { 2, 2, -1e-14 } };
+  kkt.setFromTriplets(t.begin(), t.end());
+  t = { { 0, 0, 4.0 }, { 1, 0, 1.0 }, { 1, 1, 3.0 }, { 2, 1, 1.0 }, { 2, 2, 2.0 } };
+  spd.setFromTriplets(t.begin(), t.end());
+  const Eigen::Vector3d b(1.0, 2.0, 3.0);
+  for (LinearBackend backend : { LinearBackend::Mumps, LinearBackend::Cholmod, LinearBackend::Eigen })
+  {
+    if (!LinearBackendAvailable(backend))
+    {
+      std::cout << LinearBackendName(backend) << " is not built in\n";
+      continue;
+    }
+    SCOPED_TRACE(LinearBackendName(backend));
+    for (MatrixKind kind : { MatrixKind::Indefinite, MatrixKind::PositiveDefinite })
+    {
+      const SymmetricMatrix& a = kind == MatrixKind::Indefinite ? kkt : spd;
+      std::unique_ptr<LinearSolver> s = MakeLinearSolver(kind, backend);
+      ASSERT_TRUE(s) << "no solver";
+      ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+      EXPECT_GT(s->PredictedBytes(), 0.0);
+      ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+      if (kind == MatrixKind::Indefinite)
+      {
+        EXPECT_EQ(s->NegativeEigenvalues(), 1) << s->Name();
+      }
+      Eigen::VectorXd x = b;
+      ASSERT_TRUE(s->Solve(x));
+      const Eigen::Matrix3d dense = Eigen::MatrixXd(a).selfadjointView<Eigen::Lower>();
+      EXPECT_LT((dense * x - b).norm(), 1e-12) << s->Name();
+      // A limit below the factor: refused before anything is factorized.
+      std::unique_ptr<LinearSolver> small = MakeLinearSolver(kind, backend);
+      EXPECT_EQ(small->Analyse(a, 1.0), LinearStatus::TooLarge);
+    }
+    // A positive definite solver given an indefinite matrix says so.
+    std::unique_ptr<LinearSolver> pd = MakeLinearSolver(MatrixKind::PositiveDefinite, backend);
+    ASSERT_EQ(pd->Analyse(kkt, 0.0), LinearStatus::Ok);
+    EXPECT_NE(pd->Factorize(kkt), LinearStatus::Ok);
+  }
+}
+
+TEST(FoamTopology, UndoT1RestoresTheNetworkExactly)
+{
+  // Flips of random films, free and periodic, each undone from its local snapshot: the very same
+  // network (also after the caller changed the neighbours' bulges, as the batch policy does).
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = Voronoi(b, 120, 12);
+    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
+    const Mesh original = m;
+    std::mt19937_64 random(4);
+    int made = 0;
+    for (int k = 0; k < 300; ++k)
+    {
+      const Index e = static_cast<Index>(random() % m.NumberOfFilms());
+      T1Undo undo;
+      if (T1Flip(m, e, 0.07, &undo) != T1Refusal::Done)
+      {
+        continue;
+      }
+      ++made;
+      ASSERT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+      for (Index f : undo.film5)
+      {
+        m.bulges[f] += 0.1;
+      }
+      EXPECT_FALSE(SameNetwork(m, original));
+      UndoT1(m, undo);
+      std::string why;
+      ASSERT_TRUE(SameNetwork(m, original, &why)) << "film " << e << ": " << why;
+    }
+    EXPECT_GT(made, 100);
+  }
+}
