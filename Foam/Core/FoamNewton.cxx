@@ -8,8 +8,6 @@
 #include <omp.h>
 
 #include <chrono>
-#include <cstdio> // DEBUG
-#include <cstdlib> // DEBUG
 #include <cmath>
 #include <vector>
 
@@ -258,10 +256,6 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
       m.WrapJunction(v);
     }
     r = Measure(m, o);
-    if (std::getenv("FOAM_DEBUG"))
-    {
-      std::fprintf(stderr, "it %d: step %g stalled %d accepted %d area %.2e angle %.2e energy %.12g fact %d flips %d\n", it, step.step, step.stalled, step.accepted, r.maxAreaError, r.maxAngleError, r.energy, system->Factorizations, t1.Flips());
-    }
     if (t1.Update(m, IterationState{ it, r.converged, step.stalled }) > 0)
     {
       rebuild = true;

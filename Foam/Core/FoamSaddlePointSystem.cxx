@@ -7,8 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio> // DEBUG
-#include <cstdlib> // DEBUG
 #include <limits>
 
 namespace foam
@@ -596,7 +594,6 @@ IterationResult SaddlePointSystem::Iterate()
       // it away from saddles.
       const bool lowers = std::isfinite(ratio) && ratio < 1.0 &&
         violation <= 2.0 * c1 + 1e-12 * constraint0.size();
-      if (std::getenv("FOAM_DEBUG2")) std::fprintf(stderr, "   trial delta %g alpha %g local %d armijo %d lowers %d ratio %.6g viol %g c1 %g merit %.10g -> %.10g slope %g nu %g\n", delta, alpha, (int)!this->Local.empty(), armijo, lowers, ratio, violation, c1, merit0, merit, slope, this->Nu);
       if (armijo || lowers)
       {
         out.accepted = true;
