@@ -20,6 +20,10 @@ int ExportCommand(int argc, char** argv)
      "Surface Evolver datafile: string model in arc mode (quadratic, circular_arc_length and "
      "circular_arc_area), one edge per film, one body per cell with its target area; "
      "total_energy is the total film length (required)")
+    ("model", po::value<std::string>()->default_value("quadratic")->value_name("M"),
+     "quadratic (arcs through each film's midpoint: the network as it is) | linear (chords: a "
+     "straight-film start whose tiny edges Evolver's gradient steps cannot balloon; its "
+     "'quadratic' command makes arcs later)")
     ("quiet,q", "print nothing on success");
   po::positional_options_description positional;
   positional.add("input", 1);
@@ -41,10 +45,15 @@ int ExportCommand(int argc, char** argv)
   {
     throw UsageError{ "the output file must end in .fe (Surface Evolver; got '" + output + "')" };
   }
+  const std::string model = vm["model"].as<std::string>();
+  if (model != "quadratic" && model != "linear")
+  {
+    throw UsageError{ "unknown --model '" + model + "' (quadratic or linear)" };
+  }
   Mesh mesh;
   std::string error;
   if (!ReadNetworkFile(vm["input"].as<std::string>(), mesh, &error) ||
-    !WriteEvolverDatafile(mesh, output, &error))
+    !WriteEvolverDatafile(mesh, output, &error, model == "quadratic"))
   {
     throw UsageError{ error };
   }

@@ -18,13 +18,13 @@ char Wrap(int offset)
 }
 } // namespace
 
-bool WriteEvolverDatafile(const Mesh& m, const std::string& path, std::string* error)
+bool WriteEvolverDatafile(const Mesh& m, const std::string& path, std::string* error, bool quadratic)
 {
   std::ostringstream out;
   out.precision(17);
   out << "// FoamVTK network: " << m.NumberOfCells() << " cells, " << BoundaryName(m.boundary)
       << "; total_energy is the total film length\n";
-  out << "STRING\nSPACE_DIMENSION 2\nQUADRATIC\n";
+  out << "STRING\nSPACE_DIMENSION 2\n" << (quadratic ? "QUADRATIC\n" : "");
   out << "length_method_name \"circular_arc_length\"\n";
   out << "area_method_name \"circular_arc_area\"\n";
   if (m.IsPeriodic())
@@ -47,6 +47,10 @@ bool WriteEvolverDatafile(const Mesh& m, const std::string& path, std::string* e
       return Fail(error, Cat("film ", e, " wraps more than once around the torus: Evolver's edges "
                                          "wrap at most once"));
     }
+    if (!quadratic)
+    {
+      continue;
+    }
     const Vec2 a = m.junctions[m.Origin(h)].pos;
     const Vec2 mid = ArcPoint(a, a + m.Chord(h), m.bulges[e], 0.5);
     out << nv + e + 1 << " " << mid.x << " " << mid.y << "\n";
@@ -55,7 +59,11 @@ bool WriteEvolverDatafile(const Mesh& m, const std::string& path, std::string* e
   for (Index e = 0; e < m.NumberOfFilms(); ++e)
   {
     const Index h = 2 * e;
-    out << e + 1 << " " << m.Origin(h) + 1 << " " << m.Dest(h) + 1 << " " << nv + e + 1;
+    out << e + 1 << " " << m.Origin(h) + 1 << " " << m.Dest(h) + 1;
+    if (quadratic)
+    {
+      out << " " << nv + e + 1;
+    }
     if (m.IsPeriodic())
     {
       out << " " << Wrap(m.halfEdges[h].ox) << " " << Wrap(m.halfEdges[h].oy);

@@ -21,8 +21,14 @@
 namespace foam
 {
 
-/** Writes the datafile; false with a one-line reason (e.g. a film that wraps twice). */
-bool WriteEvolverDatafile(const Mesh& mesh, const std::string& path, std::string* error);
+/**
+ * Writes the datafile; false with a one-line reason (e.g. a film that wraps twice). With
+ * `quadratic` false the datafile is in Evolver's linear model (no midpoints: every film its
+ * chord, which the `quadratic` command turns into arcs later; the arc methods are declared all
+ * the same): a raw network's tiny edges are then no free arcs whose midpoints can balloon.
+ */
+bool WriteEvolverDatafile(
+  const Mesh& mesh, const std::string& path, std::string* error, bool quadratic = true);
 
 } // namespace foam
 
