@@ -601,7 +601,30 @@ IterationResult SaddlePointSystem::Iterate()
         // Little progress: e.g. a film creeping towards collapse in a topology whose stationary
         // point is a saddle (the shift keeps the inertia right and the steps short).
         out.stalled = ratio > StalledRatio;
-        const double cut = alpha < 1.0 ? 4.0 : (ratio < 0.1 ? 1e-3 : (ratio < 0.5 ? 0.1 : 0.5));
+        double cut = alpha < 1.0 ? 4.0 : (ratio < 0.1 ? 1e-3 : (ratio < 0.5 ? 0.1 : 0.5));
+        if (alpha == 1.0 && this->Local.empty() && ratio < 1.0)
+        {
+          // Trust-region test on the merit: when the full step achieved more than 3/4 of the
+          // reduction its quadratic model predicted, the model is good and the shift drops
+          // faster (measured: 10,000-cell coarsening steps 31/23/28 Newton iterations instead
+          // of 35/27/28, a raw 3,000-cell start 33 instead of 35; cutting to 0.03 or 0.01 was
+          // worse on raw starts).
+          double shift = 0.0; // dy' (K - D) dy: the shift added to the diagonal
+          for (int i = 0; i < this->Ny; ++i)
+          {
+            shift += (this->K.valuePtr()[this->DiagonalSlot[i]] - this->Diagonal[i]) * dy[i] * dy[i];
+          }
+          double after = 0.0; // |c + B dy|_1: the linearised constraints after the step
+          for (int i = 0; i < this->Bdy.size(); ++i)
+          {
+            after += std::abs(constraint0[i] + this->Bdy[i]);
+          }
+          const double predicted = -(slopeE + 0.5 * (curvature - shift)) + this->Nu * (c1 - after);
+          if (predicted > 0.0 && merit0 - merit > 0.75 * predicted)
+          {
+            cut = std::min(cut, 0.1);
+          }
+        }
         this->LastDelta = delta * cut < 1e-9 ? 0.0 : delta * cut;
         this->ChordReady = alpha == 1.0 && delta <= ChordShift && ratio <= ChordRatio;
         return out;
