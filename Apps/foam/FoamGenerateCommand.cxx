@@ -55,7 +55,8 @@ int GenerateCommand(int argc, char** argv)
      "rebuild the network from a .vtp file (ours, or plain polygons from any program)")
     ("rescale", "with --from: scale lengths so that the mean cell area is 1")
     ("straighten", "with --from: straight films and equal pressures (the straight-film start of "
-     "the network's topology; its target areas stay)")
+     "the network's topology; its target areas stay; the films of two-sided cells keep their "
+     "arcs)")
     ("tile", po::value<std::string>()->value_name("NX,NY"),
      "with --from a periodic network: NX by NY copies side by side (an equilibrium stays one; "
      "large warm frames for benchmarks)")
@@ -118,12 +119,7 @@ int GenerateCommand(int argc, char** argv)
     }
     if (vm.count("straighten"))
     {
-      const double reference = mesh.ghost != None ? mesh.cells[mesh.ghost].pressure : 1.0;
-      std::fill(mesh.bulges.begin(), mesh.bulges.end(), 0.0);
-      for (Cell& c : mesh.cells)
-      {
-        c.pressure = reference;
-      }
+      StraightenFilms(mesh);
       const ValidationReport straight = Validate(mesh);
       if (!straight.Ok())
       {

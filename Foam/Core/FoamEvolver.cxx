@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace foam
 {
@@ -33,6 +34,23 @@ bool WriteEvolverDatafile(const Mesh& m, const std::string& path, std::string* e
   }
   out << "\nVERTICES\n";
   const Index nv = m.NumberOfJunctions();
+  // Linear model: the films of a two-sided cell (a lens) are split at their arc's midpoint, or
+  // its two chords would coincide and enclose nothing (Evolver: "constraint adjustment matrix
+  // singular"). The second half of film e is edge NumberOfFilms() + e + 1.
+  std::vector<char> split(m.NumberOfFilms(), 0);
+  if (!quadratic)
+  {
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (!m.IsGhost(f) && m.Sides(f) == 2)
+      {
+        for (Index h : m.FaceHalfEdges(f))
+        {
+          split[Mesh::FilmOf(h)] = 1;
+        }
+      }
+    }
+  }
   for (Index v = 0; v < nv; ++v)
   {
     out << v + 1 << " " << m.junctions[v].pos.x << " " << m.junctions[v].pos.y << "\n";
@@ -47,7 +65,7 @@ bool WriteEvolverDatafile(const Mesh& m, const std::string& path, std::string* e
       return Fail(error, Cat("film ", e, " wraps more than once around the torus: Evolver's edges "
                                          "wrap at most once"));
     }
-    if (!quadratic)
+    if (!quadratic && !split[e])
     {
       continue;
     }
@@ -59,16 +77,32 @@ bool WriteEvolverDatafile(const Mesh& m, const std::string& path, std::string* e
   for (Index e = 0; e < m.NumberOfFilms(); ++e)
   {
     const Index h = 2 * e;
-    out << e + 1 << " " << m.Origin(h) + 1 << " " << m.Dest(h) + 1;
+    const Index end = split[e] ? nv + e : m.Dest(h);
+    out << e + 1 << " " << m.Origin(h) + 1 << " " << end + 1;
     if (quadratic)
     {
       out << " " << nv + e + 1;
     }
     if (m.IsPeriodic())
     {
-      out << " " << Wrap(m.halfEdges[h].ox) << " " << Wrap(m.halfEdges[h].oy);
+      // A split film wraps on its second half (its midpoint unwrapped from the start).
+      out << " " << (split[e] ? '*' : Wrap(m.halfEdges[h].ox)) << " "
+          << (split[e] ? '*' : Wrap(m.halfEdges[h].oy));
     }
     out << "\n";
+  }
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    if (split[e])
+    {
+      const Index h = 2 * e;
+      out << m.NumberOfFilms() + e + 1 << " " << nv + e + 1 << " " << m.Dest(h) + 1;
+      if (m.IsPeriodic())
+      {
+        out << " " << Wrap(m.halfEdges[h].ox) << " " << Wrap(m.halfEdges[h].oy);
+      }
+      out << "\n";
+    }
   }
   out << "\nFACES\n";
   int face = 0;
@@ -81,7 +115,20 @@ bool WriteEvolverDatafile(const Mesh& m, const std::string& path, std::string* e
     out << ++face;
     for (Index h : m.FaceHalfEdges(f))
     {
-      out << " " << ((h & 1) ? -(Mesh::FilmOf(h) + 1) : Mesh::FilmOf(h) + 1);
+      const Index e = Mesh::FilmOf(h);
+      const Index first = e + 1, second = m.NumberOfFilms() + e + 1;
+      if (!split[e])
+      {
+        out << " " << ((h & 1) ? -first : first);
+      }
+      else if (h & 1)
+      {
+        out << " " << -second << " " << -first;
+      }
+      else
+      {
+        out << " " << first << " " << second;
+      }
     }
     out << "\n";
   }

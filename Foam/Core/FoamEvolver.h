@@ -25,7 +25,9 @@ namespace foam
  * Writes the datafile; false with a one-line reason (e.g. a film that wraps twice). With
  * `quadratic` false the datafile is in Evolver's linear model (no midpoints: every film its
  * chord, which the `quadratic` command turns into arcs later; the arc methods are declared all
- * the same): a raw network's tiny edges are then no free arcs whose midpoints can balloon.
+ * the same): a raw network's tiny edges are then no free arcs whose midpoints can balloon. The
+ * films of a two-sided cell (a lens) are then two edges each, split at the arc's midpoint (edge
+ * NumberOfFilms() + e + 1 is film e's second half), or the lens would enclose no area.
  */
 bool WriteEvolverDatafile(
   const Mesh& mesh, const std::string& path, std::string* error, bool quadratic = true);

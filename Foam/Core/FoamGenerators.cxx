@@ -95,6 +95,33 @@ bool CheckGeneratorOptions(const GeneratorOptions& o, std::string* error)
   return true;
 }
 
+Index StraightenFilms(Mesh& mesh)
+{
+  std::vector<char> lens(mesh.NumberOfFilms(), 0);
+  for (Index f = 0; f < mesh.NumberOfFaces(); ++f)
+  {
+    if (!mesh.IsGhost(f) && mesh.Sides(f) == 2)
+    {
+      for (Index h : mesh.FaceHalfEdges(f))
+      {
+        lens[Mesh::FilmOf(h)] = 1;
+      }
+    }
+  }
+  Index kept = 0;
+  for (Index e = 0; e < mesh.NumberOfFilms(); ++e)
+  {
+    kept += lens[e];
+    mesh.bulges[e] = lens[e] ? mesh.bulges[e] : 0.0;
+  }
+  const double reference = mesh.ghost != None ? mesh.cells[mesh.ghost].pressure : 1.0;
+  for (Cell& c : mesh.cells)
+  {
+    c.pressure = reference;
+  }
+  return kept;
+}
+
 void ScaleToUnitMeanArea(Mesh& mesh)
 {
   const double total = TotalCellArea(mesh);

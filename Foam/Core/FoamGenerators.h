@@ -61,6 +61,14 @@ void ApplyPolydispersity(Mesh& mesh, double cv, std::uint64_t seed);
 /** Scales the lengths of a network so that the mean area of its real cells is 1. */
 void ScaleToUnitMeanArea(Mesh& mesh);
 
+/**
+ * The straight-film start of the network's topology (its target areas stay): every film
+ * straight and every pressure the ghost's (1 on a torus), except the films of two-sided cells
+ * (lenses), which keep their arcs: two straight films between the same junctions enclose
+ * nothing. Returns the number of films kept curved.
+ */
+Index StraightenFilms(Mesh& mesh);
+
 // The exact clusters (FOAM-PHYSICS.md), mean cell area 1, equilibrium geometry and pressures.
 /** Double bubble of areas 2/(1+r) and 2r/(1+r). */
 bool MakeDoubleBubble(double areaRatio, double ghostPressure, double gamma, Mesh& out,

@@ -302,6 +302,50 @@ TEST(FoamGenerators, SymmetricDoubleBubble)
   EXPECT_LT(foamtest::MaxTangentImbalance(m), 1e-14);
 }
 
+TEST(FoamGenerators, StraightenKeepsOnlyLensesCurved)
+{
+  // A relaxed random cluster (curved films, spread pressures): every film straight, every
+  // pressure the ghost's, the targets kept; a double bubble (two lenses): its arcs stay, as two
+  // straight films between the same junctions would enclose nothing.
+  GeneratorOptions g;
+  g.cells = 60;
+  g.seed = 7;
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+  ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
+  std::vector<double> targets;
+  bool curved = false;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    targets.push_back(m.cells[f].targetArea);
+    ASSERT_TRUE(m.IsGhost(f) || m.Sides(f) > 2) << "this seed has a lens";
+  }
+  for (double t : m.bulges)
+  {
+    curved = curved || t != 0.0;
+  }
+  ASSERT_TRUE(curved);
+  EXPECT_EQ(StraightenFilms(m), 0);
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  for (double t : m.bulges)
+  {
+    EXPECT_EQ(t, 0.0);
+  }
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    EXPECT_EQ(m.cells[f].pressure, m.cells[m.ghost].pressure);
+    EXPECT_EQ(m.cells[f].targetArea, targets[f]);
+  }
+  Mesh d;
+  ASSERT_TRUE(MakeDoubleBubble(2.0, 1.0, 0.00025, d, &err)) << err;
+  const std::vector<double> arcs = d.bulges;
+  EXPECT_EQ(StraightenFilms(d), 3);
+  EXPECT_EQ(d.bulges, arcs);
+  EXPECT_TRUE(Validate(d).Ok()) << Problems(Validate(d));
+  EXPECT_EQ(d.cells[0].pressure, d.cells[d.ghost].pressure);
+}
+
 TEST(FoamGenerators, UnequalDoubleBubble)
 {
   Mesh m;
