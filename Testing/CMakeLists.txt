@@ -16,13 +16,14 @@ target_link_libraries(FoamCoreTests PRIVATE FoamVTK::Core GTest::gtest_main foam
 gtest_discover_tests(FoamCoreTests DISCOVERY_TIMEOUT 60)
 
 add_executable(FoamVTKTests
+  Cxx/TestFoamEvolver.cxx
   Cxx/TestFoamPolyData.cxx
   Cxx/TestvtkFoamGenerator.cxx
   Cxx/TestvtkFoamSource.cxx)
 target_link_libraries(FoamVTKTests PRIVATE FoamVTK::VTK FoamVTK::Core GTest::gtest_main
   VTK::IOXML VTK::FiltersCore foamvtk_warnings)
 target_compile_definitions(FoamVTKTests PRIVATE
-  FOAMVTK_DATA_DIR="${FOAMVTK_DATA_DIR}")
+  FOAMVTK_DATA_DIR="${FOAMVTK_DATA_DIR}" FOAMVTK_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 vtk_module_autoinit(TARGETS FoamVTKTests MODULES VTK::IOXML VTK::CommonDataModel)
 gtest_discover_tests(FoamVTKTests DISCOVERY_TIMEOUT 60)
 
