@@ -147,14 +147,38 @@ std::vector<Vec2> Images(const Mesh& m, Vec2 start, const std::vector<Piece>& pi
   {
     return { Vec2{ 0.0, 0.0 } };
   }
+  // The cell's own extent: the ends of its films and, of an arc, the points where it is
+  // furthest left, right, down or up if it passes them (a whole-radius box made a nearly
+  // straight film, of huge radius, show in thousands of tiles).
   double x0 = start.x, x1 = start.x, y0 = start.y, y1 = start.y;
+  auto include = [&](Vec2 q) {
+    x0 = std::min(x0, q.x);
+    x1 = std::max(x1, q.x);
+    y0 = std::min(y0, q.y);
+    y1 = std::max(y1, q.y);
+  };
   for (const Piece& p : pieces)
   {
-    const double r = p.arc ? p.radius : 0.0;
-    x0 = std::min({ x0, p.b.x - r, p.a.x - r });
-    x1 = std::max({ x1, p.b.x + r, p.a.x + r });
-    y0 = std::min({ y0, p.b.y - r, p.a.y - r });
-    y1 = std::max({ y1, p.b.y + r, p.a.y + r });
+    include(p.a);
+    include(p.b);
+    if (!p.arc)
+    {
+      continue;
+    }
+    // Angles measured along the arc's own direction from its start.
+    auto along = [&](double to) {
+      const double d = p.clockwise ? p.angleA - to : to - p.angleA;
+      return d - 2.0 * Pi * std::floor(d / (2.0 * Pi));
+    };
+    const double span = along(p.angleB);
+    for (int k = 0; k < 4; ++k)
+    {
+      const double phi = 0.5 * Pi * k;
+      if (along(phi) <= span)
+      {
+        include(p.centre + p.radius * Vec2{ std::cos(phi), std::sin(phi) });
+      }
+    }
   }
   std::vector<Vec2> images;
   for (int i = static_cast<int>(std::floor(-x1 / m.lx)); i <= static_cast<int>(std::ceil((m.lx - x0) / m.lx)); ++i)

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <unistd.h>
@@ -214,6 +215,35 @@ TEST(FoamRender, SvgParsesWithOnePathPerCell)
   EXPECT_EQ(paths, m.NumberOfCells());
   EXPECT_EQ(ids.size(), static_cast<std::size_t>(m.NumberOfCells()));
   EXPECT_TRUE(ids.count("cell-" + std::to_string(m.cells[0].id)));
+  std::remove(svg.c_str());
+}
+
+TEST(FoamRender, PeriodicCellsDrawOnlyWhereTheyShow)
+{
+  // A relaxed 30-cell torus and one of its films made nearly straight (bulge 1e-6: a radius of
+  // 10^5 periods): each cell is drawn once per lattice image that meets the tile, at most four
+  // times for cells smaller than the period (the whole-radius box drew one cell 150,544 times).
+  GeneratorOptions g;
+  g.boundary = Boundary::Periodic;
+  g.cells = 30;
+  g.seed = 1;
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+  ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(100, 0.05)).converged);
+  m.bulges[0] = 1e-6;
+  const std::string svg = Temp("torus-images.svg");
+  ASSERT_TRUE(RenderSVG(m, RenderOptions{}, svg, &err)) << err;
+  std::ifstream in(svg);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  long long paths = 0;
+  for (std::size_t at = text.find("<path"); at != std::string::npos; at = text.find("<path", at + 1))
+  {
+    ++paths;
+  }
+  EXPECT_GE(paths, m.NumberOfCells());
+  EXPECT_LE(paths, 4LL * m.NumberOfCells() + 20) << "paths (the legend has a few)";
+  EXPECT_LT(text.size(), 200000u);
   std::remove(svg.c_str());
 }
 
