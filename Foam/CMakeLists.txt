@@ -60,6 +60,7 @@ add_library(FoamVTKLayer
   VTK/FoamPolyData.cxx
   VTK/FoamFrame.cxx
   VTK/FoamNetworkFile.cxx
+  VTK/FoamXMLCheck.cxx
   VTK/FoamTimeSeries.cxx
   VTK/vtkFoamGenerator.cxx
   VTK/vtkFoamSeriesReader.cxx
@@ -71,7 +72,7 @@ target_include_directories(FoamVTKLayer PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK>)
 target_link_libraries(FoamVTKLayer
   PUBLIC FoamCore VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel
-  PRIVATE VTK::FiltersCore VTK::IOXML $<BUILD_INTERFACE:foamvtk_warnings>)
+  PRIVATE VTK::FiltersCore VTK::IOXML EXPAT::EXPAT ZLIB::ZLIB $<BUILD_INTERFACE:foamvtk_warnings>)
 
 install(TARGETS FoamCore FoamVTKLayer EXPORT FoamVTKTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -18,6 +18,7 @@ gtest_discover_tests(FoamCoreTests DISCOVERY_TIMEOUT 60)
 add_executable(FoamVTKTests
   Cxx/TestFoamEvolver.cxx
   Cxx/TestFoamPolyData.cxx
+  Cxx/TestFoamXMLCheck.cxx
   Cxx/TestvtkFoamGenerator.cxx
   Cxx/TestvtkFoamSource.cxx)
 target_link_libraries(FoamVTKTests PRIVATE FoamVTK::VTK FoamVTK::Core GTest::gtest_main

@@ -66,6 +66,11 @@ def write(name, text):
         f.write(text)
 
 
+def write_bytes(name, data):
+    with open(os.path.join(HERE, name), "wb") as f:
+        f.write(data)
+
+
 def main():
     pts, polys = hexagon_patch(shared=True, flip=(2, 5))
     write("plain-hexagons.vtp", vtp(pts, polys))
@@ -97,6 +102,46 @@ def main():
              'format="ascii">1</DataArray>\n'
              '    </FieldData>')
     write("bad-foam-arrays.vtp", vtp(pts, polys, field=field))
+
+    # The inputs that crashed or hung VTK 9.1's reader (issue 14), now refused before VTK parses
+    # them (Foam/VTK/FoamXMLCheck.h): declared counts that no file can hold, missing or unknown
+    # types; and ids outside the points, which crashed `foam analyze`.
+    pts, polys = hexagon_patch()
+    good = vtp(pts, polys)
+    write("crash-strips-negative.vtp", good.replace('NumberOfStrips="0"', 'NumberOfStrips="-1"'))
+    field = ('    <FieldData>\n'
+             '      <DataArray type="Int32" Name="Extra" NumberOfTuples="-1" '
+             'format="ascii">1</DataArray>\n'
+             '    </FieldData>')
+    write("crash-tuples-negative.vtp", vtp(pts, polys, field=field))
+    write("crash-polys-huge.vtp", good.replace('NumberOfPolys="7"',
+                                               'NumberOfPolys="4611686018427387904"'))
+    write("crash-components-huge.vtp", good.replace('NumberOfComponents="3"',
+                                                    'NumberOfComponents="2147483648"'))
+    write("crash-array-no-type.vtp", good.replace('<DataArray type="Float64" ', '<DataArray ', 1))
+    write("crash-array-unknown-type.vtp",
+          good.replace('<DataArray type="Float64" ', '<DataArray type="Double" ', 1))
+    write("crash-file-no-type.vtp", good.replace('<VTKFile type="PolyData" ', '<VTKFile '))
+    bad = [list(c) for c in polys]
+    bad[0][0] = len(pts) + 5
+    write("crash-point-id.vtp", vtp(pts, bad))
+    bad = [list(c) for c in polys]
+    bad[3][2] = -1
+    write("bad-point-id-negative.vtp", vtp(pts, bad))
+    write("bad-offsets.vtp", good.replace('>6 12 18 ', '>6 18 12 '))
+    bad_pts = list(pts)
+    bad_pts[4] = (float("nan"), bad_pts[4][1])
+    write("bad-nan.vtp", vtp(bad_pts, polys))
+    bad_pts[4] = (float("inf"), bad_pts[4][1])
+    write("bad-inf.vtp", vtp(bad_pts, polys))
+    # Our own binary format (appended raw, zlib, UInt64 headers), edited: a negative count of a
+    # compressed array, the header type changed, the appended data cut short.
+    ours = open(os.path.join(HERE, "..", "Analysis", "honeycomb.vtp"), "rb").read()
+    write_bytes("crash-compressed-tuples-negative.vtp",
+                ours.replace(b'NumberOfTuples="1"', b'NumberOfTuples="-1"', 1))
+    write_bytes("crash-header-type.vtp",
+                ours.replace(b'header_type="UInt64"', b'header_type="UInt32"'))
+    write_bytes("bad-appended-truncated.vtp", ours[: len(ours) - 3000])
 
 
 if __name__ == "__main__":

@@ -1,6 +1,7 @@
 #include "FoamNetworkFile.h"
 
 #include "FoamText.h"
+#include "FoamXMLCheck.h"
 
 #include <vtkLogger.h>
 #include <vtkOutputWindow.h>
@@ -17,6 +18,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <random>
 #include <string>
 #include <sys/stat.h>
@@ -204,30 +206,56 @@ vtkSmartPointer<vtkPolyData> ReadPolyDataFile(const std::string& path, std::stri
     Fail(error, Cat("cannot read ", path, ": not a regular file"));
     return nullptr;
   }
+  std::string bytes;
   {
-    std::ifstream in(path);
+    std::ifstream in(path, std::ios::binary);
     if (!in)
     {
       Fail(error, Cat("cannot read ", path, ": permission denied"));
       return nullptr;
     }
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad())
+    {
+      Fail(error, Cat("cannot read ", path, ": a read error"));
+      return nullptr;
+    }
+  }
+  return ReadPolyDataBuffer(bytes, path, error);
+}
+
+vtkSmartPointer<vtkPolyData> ReadPolyDataBuffer(
+  const std::string& bytes, const std::string& name, std::string* error)
+{
+  // VTK's reader trusts the sizes a file declares; check them first (FoamXMLCheck.h).
+  std::string why;
+  if (bytes.compare(0, 5, "<?xml") != 0 && bytes.compare(0, 8, "<VTKFile") != 0)
+  {
+    Fail(error, Cat("cannot read ", name, ": not a VTK XML PolyData (.vtp) file"));
+    return nullptr;
+  }
+  if (!CheckPolyDataXML(bytes.data(), bytes.size(), &why))
+  {
+    Fail(error, Cat("cannot read ", name, ": ", why));
+    return nullptr;
   }
   CaptureVTK messages;
   vtkNew<vtkXMLPolyDataReader> reader;
-  if (!reader->CanReadFile(path.c_str()))
-  {
-    Fail(error, Cat("cannot read ", path, ": not a VTK XML PolyData (.vtp) file"));
-    return nullptr;
-  }
-  reader->SetFileName(path.c_str());
+  reader->ReadFromInputStringOn();
+  reader->SetInputString(bytes);
   reader->Update();
   if (messages.Errors() > 0)
   {
-    Fail(error, Cat("cannot read ", path, ": ", messages.First()));
+    Fail(error, Cat("cannot read ", name, ": ", messages.First()));
     return nullptr;
   }
   auto out = vtkSmartPointer<vtkPolyData>::New();
   out->ShallowCopy(reader->GetOutput());
+  if (!CheckPolyDataCells(out, &why))
+  {
+    Fail(error, Cat("cannot read ", name, ": ", why));
+    return nullptr;
+  }
   return out;
 }
 

@@ -43,6 +43,10 @@ bool WriteFileAtomically(const std::string& path,
 bool WriteTextFile(const std::string& path, const std::string& text, std::string* error);
 /** Reads a .vtp file; nullptr with a one-line reason on failure. */
 vtkSmartPointer<vtkPolyData> ReadPolyDataFile(const std::string& path, std::string* error);
+/** Reads the bytes of a .vtp file (checked by CheckPolyDataXML before VTK parses them, and by
+ *  CheckPolyDataCells after); `name` names it in messages. */
+vtkSmartPointer<vtkPolyData> ReadPolyDataBuffer(
+  const std::string& bytes, const std::string& name, std::string* error);
 
 /** Writes a network (MeshToPolyData) atomically. */
 bool WriteNetworkFile(const Mesh& mesh, const std::string& path, std::string* error,

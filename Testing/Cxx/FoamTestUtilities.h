@@ -18,6 +18,19 @@
 namespace foamtest
 {
 
+/** True in a sanitizer tree (FOAMVTK_SANITIZE), where the heaviest tests run smaller. */
+#ifdef FOAMVTK_SANITIZED
+constexpr bool Sanitized = true;
+#else
+constexpr bool Sanitized = false;
+#endif
+
+/** n, or `sanitized` in a sanitizer tree. */
+inline long long Scaled(long long n, long long sanitized)
+{
+  return Sanitized ? sanitized : n;
+}
+
 /** Newton options (the default saddle-point method unless given) with an iteration limit and
  *  T_dist (0: no T1 flips). */
 inline foam::NewtonOptions Newton(int iterations, double tDist = 0.0,
