@@ -12,7 +12,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <dirent.h>
+#include <csignal>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -42,6 +46,59 @@ std::string Attribute(const std::string& tag, const std::string& name)
   const auto start = at + key.size();
   const auto end = tag.find('"', start);
   return end == std::string::npos ? std::string() : tag.substr(start, end - start);
+}
+
+bool IsRegularFile(const std::string& path)
+{
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/** True for NAME_dddddd.vtp, the frames this writer makes. */
+bool IsFrameName(const std::string& file, const std::string& name)
+{
+  const std::string prefix = name + "_";
+  if (file.size() != prefix.size() + 10 || file.compare(0, prefix.size(), prefix) != 0 ||
+    file.compare(file.size() - 4, 4, ".vtp") != 0)
+  {
+    return false;
+  }
+  return std::all_of(file.begin() + static_cast<long>(prefix.size()), file.end() - 4,
+    [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/**
+ * Removes the temporary files that writes of this series left when their process was killed
+ * (NAME.pvd.tmp-PID-N, NAME_dddddd.vtp.tmp-PID-N: FoamNetworkFile's names) whose process is
+ * gone.
+ */
+void RemoveStaleTemporaryFiles(const std::string& folder, const std::string& name)
+{
+  DIR* d = ::opendir(folder.c_str());
+  if (!d)
+  {
+    return;
+  }
+  while (const dirent* e = ::readdir(d))
+  {
+    const std::string file = e->d_name;
+    const auto tmp = file.find(".tmp-");
+    if (tmp == std::string::npos || file.compare(0, name.size(), name) != 0)
+    {
+      continue;
+    }
+    const std::string base = file.substr(0, tmp);
+    if (base != name + ".pvd" && !IsFrameName(base, name))
+    {
+      continue;
+    }
+    const long pid = std::strtol(file.c_str() + tmp + 5, nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+    {
+      std::remove((folder + "/" + file).c_str());
+    }
+  }
+  ::closedir(d);
 }
 } // namespace
 
@@ -125,6 +182,7 @@ bool TimeSeriesWriter::Open(
     return Fail(error, Cat("the folder ", this->Folder, " is not writable"));
   }
   const std::string pvd = this->IndexPath();
+  RemoveStaleTemporaryFiles(this->Folder, this->Name);
   std::vector<Frame> old;
   if (Exists(pvd) && !ReadIndex(pvd, old, error))
   {
@@ -136,12 +194,28 @@ bool TimeSeriesWriter::Open(
     {
       return Fail(error, Cat("there is no series to resume in ", pvd));
     }
-    for (const Frame& f : old)
+    // Only an index this writer could have written: its own frame names, steps increasing.
+    for (std::size_t i = 0; i < old.size(); ++i)
     {
-      if (Exists(this->Folder + "/" + f.file))
+      const Frame& f = old[i];
+      if (!IsFrameName(f.file, this->Name))
+      {
+        return Fail(error, Cat(pvd, ": entry ", i + 1, " ('", f.file, "') is not a frame of the series '",
+          this->Name, "' (", this->Name, "_NNNNNN.vtp); cannot resume"));
+      }
+      if (i > 0 && f.step <= old[i - 1].step)
+      {
+        return Fail(error, Cat(pvd, ": entry ", i + 1, " (step ", f.step,
+          ") does not follow step ", old[i - 1].step, "; cannot resume"));
+      }
+      if (IsRegularFile(this->Folder + "/" + f.file))
       {
         this->List.push_back(f);
       }
+    }
+    if (this->List.empty())
+    {
+      return Fail(error, Cat(pvd, " lists no frame that is on disk; cannot resume"));
     }
     return this->WriteIndex(error);
   }

@@ -24,6 +24,7 @@
 #include <set>
 #include <vector>
 #include <sstream>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -495,6 +496,50 @@ TEST(FoamApp, SimulateResumedOrInterruptedRunsMatchAStraightRun)
   }
   EXPECT_EQ(std::system(("rm -rf '" + straight + "' '" + resumed + "' '" + fromFrame + "' '" +
                           killed + "'").c_str()), 0);
+}
+
+TEST(FoamApp, SimulateResumeRefusesAForeignIndexAndCleansStaleTemporaryFiles)
+{
+  const std::string dir = Temp("sim-resume-index");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const std::string common = " -q --cells 60 --seed 3 ";
+  ASSERT_EQ(Foam("simulate" + common + "--steps 4 -o '" + dir + "'").code, 0);
+  const std::string pvd = dir + "/foam.pvd";
+  const std::string good = Slurp(pvd);
+  auto withIndex = [&](const std::string& text) {
+    std::ofstream(pvd, std::ios::trunc) << text;
+    return Foam("simulate" + common + "--steps 6 --resume -o '" + dir + "'");
+  };
+  // An entry that names the index itself, one that names a folder, steps out of order.
+  const std::string first = "file=\"foam_000000.vtp\"";
+  ASSERT_NE(good.find(first), std::string::npos);
+  std::string self = good, folder = good;
+  self.replace(self.find(first), first.size(), "file=\"foam.pvd\"");
+  ASSERT_EQ(::mkdir((dir + "/foam_000077.vtp").c_str(), 0777), 0);
+  folder.replace(folder.find(first), first.size(), "file=\"foam_000077.vtp\"");
+  std::string order = good;
+  const std::string second = "file=\"foam_000001.vtp\"";
+  order.replace(order.find(second), second.size(), "file=\"foam_000000.vtp\"");
+  order.replace(order.find(first), first.size(), second);
+  for (const std::string& bad : { self, folder, order })
+  {
+    const Result r = withIndex(bad);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_NE(r.err.find("cannot resume"), std::string::npos) << r.err;
+    EXPECT_EQ(Slurp(pvd), bad) << "a refused resume leaves the index alone";
+  }
+  // A killed write's temporary files (of a process that is gone) are removed by the resume.
+  const std::string stale = dir + "/foam_000005.vtp.tmp-4194303-12345";
+  const std::string staleIndex = dir + "/foam.pvd.tmp-4194303-77";
+  std::ofstream(stale) << "partial";
+  std::ofstream(staleIndex) << "partial";
+  ASSERT_EQ(::rmdir((dir + "/foam_000077.vtp").c_str()), 0);
+  const Result r = withIndex(good);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(std::ifstream(stale).good());
+  EXPECT_FALSE(std::ifstream(staleIndex).good());
+  CheckSeries(dir);
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
 }
 
 TEST(FoamApp, SimulateResumeKeepsTheSeriesParameters)
