@@ -269,7 +269,16 @@ int SimulateCommand(int argc, char** argv)
     }
     if (run.InvalidState())
     {
-      throw UsageError{ run.Why() + " (not written)" };
+      // The invalid network is not written; the last valid state is the last frame.
+      if (written != run.Step())
+      {
+        write();
+        written = run.Step();
+      }
+      std::cerr << (quiet ? "" : "\n") << "foam simulate: " << run.Why()
+                << " (not written; the last valid state is the last frame)\n";
+      status = 3;
+      break;
     }
     const int now = run.Step();
     stepSeconds = elapsed() / (now - firstStep);

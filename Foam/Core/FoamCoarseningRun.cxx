@@ -66,19 +66,21 @@ CoarseningRun::Status CoarseningRun::Advance()
     this->Over = true;
     return Status::Ended;
   }
+  const ValidationReport v = Validate(this->M);
+  if (!v.Ok())
+  {
+    // The state stays the last valid one (the previous step's), which the caller can write.
+    this->Reason = Cat("step ", this->StepNumber + 1, " left an invalid network: ", v.Summary());
+    std::swap(this->M, this->Previous);
+    this->Invalid = true;
+    this->Over = true;
+    return Status::Failed;
+  }
   this->Last = report;
   ++this->StepNumber;
   this->T += o.dt;
   this->T1Total += report.T1();
   this->T2Total += report.T2();
-  const ValidationReport v = Validate(this->M);
-  if (!v.Ok())
-  {
-    this->Reason = Cat("step ", this->StepNumber, " left an invalid network: ", v.Summary());
-    this->Invalid = true;
-    this->Over = true;
-    return Status::Failed;
-  }
   if (!report.equilibrium.converged)
   {
     this->Reason = Cat("step ", this->StepNumber, " did not reach equilibrium: ",

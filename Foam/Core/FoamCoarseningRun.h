@@ -56,7 +56,8 @@ public:
   const CoarseningOptions& Options() const { return this->O; }
   /** Nothing is left to coarsen, the run cannot go on, or its last step failed. */
   bool Ended() const { return this->Over; }
-  /** The last step failed and its network is invalid: the state must not be written. */
+  /** The last step failed and left an invalid network: that network was dropped, and the state
+   *  (State(), Step(), Time(), the totals) is still the last valid one, before that step. */
   bool InvalidState() const { return this->Invalid; }
   /** Why the run ended or failed (empty while it runs). */
   const std::string& Why() const { return this->Reason; }

@@ -189,12 +189,14 @@ int vtkFoamSource::RequestData(
       at->second.ended = true;
       break;
     }
-    ++this->StepsComputed;
     if (run.InvalidState())
     {
-      vtkErrorMacro(<< run.Why());
-      return 0;
+      // The step's network was dropped; the last valid state (already cached) is the last frame.
+      vtkWarningMacro(<< run.Why() << "; the run stops at the last valid state");
+      at->second.ended = true;
+      break;
     }
+    ++this->StepsComputed;
     if (status == foam::CoarseningRun::Status::Failed)
     {
       vtkWarningMacro(<< run.Why() << "; the run stops there");
