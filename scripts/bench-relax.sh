@@ -21,8 +21,8 @@ for n in "${sizes[@]}"; do
         in="$dir/warm.vtp"
       fi
       line=$(build/bin/foam relax "$in" -o "$dir/relaxed.vtp" 2>&1 | head -1 || true)
-      it=$(sed -n 's/.*after \([0-9]*\) sweeps in \([0-9.e-]*\) s.*/\1/p' <<<"$line")
-      sec=$(sed -n 's/.*after \([0-9]*\) sweeps in \([0-9.e-]*\) s.*/\2/p' <<<"$line")
+      it=$(sed -n 's/.*after \([0-9]*\) \(sweeps\|iterations\) in \([0-9.e-]*\) s.*/\1/p' <<<"$line")
+      sec=$(sed -n 's/.*after \([0-9]*\) \(sweeps\|iterations\) in \([0-9.e-]*\) s.*/\3/p' <<<"$line")
       t1=$(sed -n 's/.*T1 flips \([0-9]*\).*/\1/p' <<<"$line")
       area=$(sed -n 's/.*area error max \([0-9.e+-]*\).*/\1/p' <<<"$line")
       angle=$(sed -n 's/.*angle error max \([0-9.e+-]*\) deg.*/\1/p' <<<"$line")

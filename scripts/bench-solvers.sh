@@ -87,9 +87,9 @@ relax() { # cells boundary frame solver IN OUT args...
   [ -n "$line" ] || conv=failed # e.g. Gauss-Seidel tangled the network: nothing written
   grep -q "would need" <<<"$line" && conv="refused:$(sed -n 's/.*would need \([0-9]*\) MiB.*/\1/p' <<<"$line")MiB"
   grep -q "Levenberg-Marquardt after" <<<"$line" && conv="$conv (fallback)"
-  it=$(sed -n 's/.*after \([0-9]*\) sweeps.*/\1/p' <<<"$line")
+  it=$(sed -n 's/.*after \([0-9]*\) \(sweeps\|iterations\) in.*/\1/p' <<<"$line")
   fac=$(sed -n 's/.*; \([0-9]*\) factorizations.*/\1/p' <<<"$line")
-  sec=$(sed -n 's/.*sweeps in \([0-9.e+-]*\) s.*/\1/p' <<<"$line")
+  sec=$(sed -n 's/.*\(sweeps\|iterations\) in \([0-9.e+-]*\) s.*/\2/p' <<<"$line")
   flips=$(sed -n 's/.*T1 flips \([0-9]*\).*/\1/p' <<<"$line")
   energy=$(sed -n 's/.*; energy \([0-9.e+-]*\);.*/\1/p' <<<"$line")
   area=$(sed -n 's/.*area error max \([0-9.e+-]*\).*/\1/p' <<<"$line")

@@ -15,7 +15,7 @@ namespace foam
 std::string EquilibriumReport::ToString() const
 {
   return Cat(this->converged ? "converged" : "not converged", " after ", this->sweeps,
-    " sweeps in ", this->seconds, " s; area error max ", this->maxAreaError, " mean ",
+    this->gaussSeidel ? " sweeps in " : " iterations in ", this->seconds, " s; area error max ", this->maxAreaError, " mean ",
     this->meanAreaError, "; angle error max ", this->maxAngleError, " deg mean ",
     this->meanAngleError, " deg; Laplace ", this->maxLaplaceError, "; turning ",
     this->maxTurningError, "; energy ", this->energy,
@@ -452,6 +452,7 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const GaussSeidelOptions& o)
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   EquilibriumReport r = Measure(m, o);
+  r.gaussSeidel = true;
   r.failure = CheckSolvable(m, o);
   if (!r.failure.empty())
   {
@@ -465,6 +466,7 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const GaussSeidelOptions& o)
     meanPressure += c.pressure / m.NumberOfFaces();
   }
   r = Measure(m, o);
+  r.gaussSeidel = true;
   // The coloured variant: junctions that share no real cell share no unknown and read none of
   // each other's, so the blocks of one colour are solved at once (in parallel) and in any order.
   std::vector<std::vector<Index>> colours;
@@ -519,6 +521,7 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const GaussSeidelOptions& o)
       {
         const int sweeps = r.sweeps;
         r = Measure(m, o);
+        r.gaussSeidel = true;
         r.sweeps = sweeps;
         const Vec2 p = m.junctions[failed].pos;
         r.failure = Cat("the equations at junction ", failed, " (", p.x, ", ", p.y,
@@ -543,6 +546,7 @@ EquilibriumReport RelaxGaussSeidel(Mesh& m, const GaussSeidelOptions& o)
     }
     const int sweeps = r.sweeps + 1;
     r = Measure(m, o);
+    r.gaussSeidel = true;
     r.sweeps = sweeps;
     if (o.maxSeconds > 0.0 && elapsed() > o.maxSeconds)
     {

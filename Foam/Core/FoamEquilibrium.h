@@ -49,7 +49,8 @@ struct GaussSeidelOptions : SolveOptions
 /** What a solve did and where it ended. */
 struct EquilibriumReport
 {
-  int sweeps = 0;
+  int sweeps = 0; ///< Newton iterations, or Gauss-Seidel sweeps (gaussSeidel)
+  bool gaussSeidel = false; ///< counted in sweeps of the paper's Gauss-Seidel
   double seconds = 0.0;
   double maxAreaError = 0.0;   ///< relative
   double meanAreaError = 0.0;  ///< relative

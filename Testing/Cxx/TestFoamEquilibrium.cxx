@@ -2,6 +2,7 @@
 #include "FoamEquilibrium.h"
 #include "FoamGenerators.h"
 #include "FoamGeometry.h"
+#include "FoamNewton.h"
 #include "FoamTestUtilities.h"
 #include "FoamValidate.h"
 
@@ -95,6 +96,21 @@ TEST(FoamEquilibrium, SymmetricDoubleBubbleFromAPerturbedStart)
     EXPECT_NEAR(CellArea(m, f), 1.0, 1e-9);
     EXPECT_NEAR((m.cells[f].pressure - 1.0) / (2 * Gamma / r0), 1.0, 1e-9);
   }
+}
+
+TEST(FoamEquilibrium, ReportsCountNewtonIterationsAndGaussSeidelSweeps)
+{
+  Mesh a, b;
+  std::string err;
+  ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, a, &err)) << err;
+  a.junctions[0].pos.x += 0.03;
+  b = a;
+  const std::string gs = RelaxGaussSeidel(a, Options()).ToString();
+  EXPECT_NE(gs.find(" sweeps in "), std::string::npos) << gs;
+  EXPECT_EQ(gs.find(" iterations in "), std::string::npos) << gs;
+  const std::string newton = RelaxNewton(b, foamtest::Newton(50)).ToString();
+  EXPECT_NE(newton.find(" iterations in "), std::string::npos) << newton;
+  EXPECT_EQ(newton.find("sweeps"), std::string::npos) << newton;
 }
 
 TEST(FoamEquilibrium, UnequalDoubleBubbleReturnsToItsAnalyticGeometry)
