@@ -20,6 +20,7 @@
 # rows of one run only.
 #
 # Usage: bash scripts/bench-solvers.sh [SIZES...]   (default: 1000 10000)
+#   BOUNDARIES="free periodic" (default) selects the networks of sizes below 100,000
 #   GS_SECONDS=30 EVOLVER=1 NEWTON_SECONDS=900 STEP_SIZES="1000 10000" STEPS=5 bash scripts/bench-solvers.sh 1000 10000 100000
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +32,7 @@ newtonLimit=${NEWTON_SECONDS:-900}
 stepSizes=${STEP_SIZES:-1000 10000}
 steps=${STEPS:-5}
 useEvolver=${EVOLVER:-1}
+boundaries=${BOUNDARIES:-free periodic}
 if [ "$useEvolver" = 1 ] && ! command -v evolver-nox-d > /dev/null; then
   echo "bench: installing Surface Evolver (evolver-nox)" >&2
   sudo=""
@@ -120,7 +122,7 @@ evolver() { # cells boundary frame IN.vtp cmdfile model
 tileSource=""
 for n in "${sizes[@]}"; do
   if [ "$n" -lt 100000 ]; then
-    for b in free periodic; do
+    for b in $boundaries; do
       "$foam" generate -q --cells "$n" --boundary "$b" --seed 1 -o "$dir/cold.vtp"
       relax "$n" "$b" cold newton "$dir/cold.vtp" "$dir/relaxed.vtp" --max-iterations 400 --no-fallback
       relax "$n" "$b" cold levenberg-marquardt "$dir/cold.vtp" "$dir/lm.vtp" --solver levenberg-marquardt --max-iterations 400
