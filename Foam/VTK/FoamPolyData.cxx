@@ -863,6 +863,29 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
     return Fail(error, Cat("polygon ", bad, " gives a cell of non-positive area ",
       CellArea(m, bad)));
   }
+  // A TargetArea cell array (one value per polygon) gives the targets; else they are the areas.
+  if (vtkDataArray* t = input->GetCellData()->GetArray("TargetArea"))
+  {
+    if (t->GetNumberOfComponents() != 1 || t->GetNumberOfTuples() != input->GetNumberOfPolys())
+    {
+      return Fail(error, "cell array TargetArea does not have one value per polygon");
+    }
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (m.IsGhost(f))
+      {
+        continue;
+      }
+      const std::int64_t id = m.cells[f].id;
+      const double a = (id >= 0 && id < t->GetNumberOfTuples()) ? t->GetComponent(id, 0) : NAN;
+      if (!std::isfinite(a) || a <= 0.0)
+      {
+        return Fail(error, Cat("cell array TargetArea: polygon ", id, " has target ", a,
+          " (a positive area is needed)"));
+      }
+      m.cells[f].targetArea = a;
+    }
+  }
   out = std::move(m);
   return true;
 }

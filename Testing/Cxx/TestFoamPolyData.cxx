@@ -539,6 +539,42 @@ INSTANTIATE_TEST_SUITE_P(Files, ReaderData, ::testing::ValuesIn(ReaderCases()),
     return n;
   });
 
+TEST(FoamPolyData, PlainPolygonsKeepTheirTargetAreaArray)
+{
+  std::string err;
+  vtkSmartPointer<vtkPolyData> pd =
+    ReadPolyDataFile(std::string(FOAMVTK_DATA_DIR) + "/Reader/plain-hexagons.vtp", &err);
+  ASSERT_TRUE(pd) << err;
+  Mesh plain;
+  ASSERT_TRUE(PlainPolyDataToMesh(pd, 1.0, plain, &err)) << err;
+  vtkNew<vtkDoubleArray> target;
+  target->SetName("TargetArea");
+  for (vtkIdType c = 0; c < pd->GetNumberOfPolys(); ++c)
+  {
+    target->InsertNextValue(2.0 + 0.25 * static_cast<double>(c));
+  }
+  pd->GetCellData()->AddArray(target);
+  Mesh m;
+  ASSERT_TRUE(PlainPolyDataToMesh(pd, 1.0, m, &err)) << err;
+  ASSERT_EQ(m.NumberOfCells(), 7);
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      EXPECT_EQ(m.cells[f].targetArea, 2.0 + 0.25 * static_cast<double>(m.cells[f].id)) << f;
+      // without the array the targets are the polygons' areas (3 sqrt(3) / 2 each)
+      EXPECT_NEAR(plain.cells[f].targetArea, 1.5 * std::sqrt(3.0), 1e-9) << f;
+    }
+  }
+  target->SetValue(3, -1.0);
+  EXPECT_FALSE(PlainPolyDataToMesh(pd, 1.0, m, &err));
+  EXPECT_NE(err.find("TargetArea: polygon 3"), std::string::npos) << err;
+  target->SetValue(3, 1.0);
+  target->InsertNextValue(1.0);
+  EXPECT_FALSE(PlainPolyDataToMesh(pd, 1.0, m, &err));
+  EXPECT_NE(err.find("one value per polygon"), std::string::npos) << err;
+}
+
 TEST(FoamPolyData, PlainHexagonsComeBackAsTheirNetwork)
 {
   Mesh m;
