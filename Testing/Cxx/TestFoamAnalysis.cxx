@@ -128,6 +128,21 @@ TEST(FoamAnalysis, OneT1InAHoneycombGivesTheCountedNeighbourhoods)
   EXPECT_NEAR(s.sumRule, 0.0, 1e-12);          // Weaire's sum rule, exactly
 }
 
+TEST(FoamAnalysis, PolygonsOutsideThePlaneOrNotFiniteAreRefused)
+{
+  CellNetwork net;
+  std::string err;
+  vtkSmartPointer<vtkPolyData> lifted = Squares(3, 3);
+  lifted->GetPoints()->SetPoint(5, 1.0, 1.0, 0.5);
+  EXPECT_FALSE(NetworkFromPolyData(lifted, net, &err));
+  EXPECT_NE(err.find("z = 0"), std::string::npos) << err;
+  vtkSmartPointer<vtkPolyData> nan = Squares(3, 3);
+  nan->GetPoints()->SetPoint(5, std::nan(""), 1.0, 0.0);
+  EXPECT_FALSE(NetworkFromPolyData(nan, net, &err));
+  EXPECT_NE(err.find("not finite"), std::string::npos) << err;
+  EXPECT_TRUE(NetworkFromPolyData(Squares(3, 3), net, &err)) << err;
+}
+
 TEST(FoamAnalysis, SquaresWithKnownAreasPerimetersAndNeighbours)
 {
   CellNetwork net;
