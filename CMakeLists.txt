@@ -15,6 +15,23 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(FOAMVTK_BUILD_TESTING "Build the FoamVTK tests" ON)
 option(FOAMVTK_BUILD_APPS "Build the foam command-line program" ON)
+set(FOAMVTK_SANITIZE "" CACHE STRING
+  "Sanitizers for every target of the project, e.g. address,undefined (a tree of its own)")
+if(FOAMVTK_SANITIZE)
+  add_compile_options(-fsanitize=${FOAMVTK_SANITIZE} -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${FOAMVTK_SANITIZE})
+endif()
+option(FOAMVTK_BUILD_FUZZERS
+  "Build the libFuzzer targets (clang; every target instrumented; a tree of its own)" OFF)
+if(FOAMVTK_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FOAMVTK_BUILD_FUZZERS needs clang++ (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -40,6 +57,11 @@ add_subdirectory(Analysis)
 add_subdirectory(Render)
 if(FOAMVTK_BUILD_APPS)
   add_subdirectory(Apps)
+endif()
+
+if(FOAMVTK_BUILD_FUZZERS)
+  enable_testing()
+  add_subdirectory(Testing/Fuzz)
 endif()
 
 if(FOAMVTK_BUILD_TESTING)

@@ -50,6 +50,18 @@ if(FOAMVTK_BUILD_APPS)
   gtest_discover_tests(FoamAppTests DISCOVERY_TIMEOUT 60)
 endif()
 
+# A sanitizer tree (FOAMVTK_SANITIZE, or the fuzzers' tree, which is instrumented with ASan and
+# UBSan too) runs the heaviest tests at a smaller size (FoamTestUtilities.h, Scaled).
+if(FOAMVTK_SANITIZE OR FOAMVTK_BUILD_FUZZERS)
+  foreach(t FoamCoreTests FoamVTKTests FoamAnalysisTests FoamRenderTests)
+    target_compile_definitions(${t} PRIVATE FOAMVTK_SANITIZED=1)
+  endforeach()
+  if(TARGET FoamAppTests)
+    target_compile_definitions(FoamAppTests PRIVATE FOAMVTK_SANITIZED=1)
+  endif()
+  return() # the install / find_package check runs in the plain tree
+endif()
+
 # Another project can find_package(FoamVTK) from an installed tree.
 add_test(NAME FoamVTK.InstallAndFindPackage
   COMMAND ${CMAKE_COMMAND}

@@ -126,13 +126,14 @@ INSTANTIATE_TEST_SUITE_P(Honeycomb, GeneratedNetwork,
 // ---------------------------------------------------------------------------------------------
 TEST(FoamGenerators, SameSeedSameNetworkOtherSeedOther)
 {
+  const long long n = foamtest::Scaled(3000, 600); // (a sanitizer tree: CGAL is slow there)
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
-    const Mesh a = Generate(NetworkKind::Voronoi, b, 3000, 77, 2);
-    const Mesh c = Generate(NetworkKind::Voronoi, b, 3000, 77, 2);
+    const Mesh a = Generate(NetworkKind::Voronoi, b, n, 77, 2);
+    const Mesh c = Generate(NetworkKind::Voronoi, b, n, 77, 2);
     std::string why;
     EXPECT_TRUE(SameNetwork(a, c, &why)) << why;
-    const Mesh d = Generate(NetworkKind::Voronoi, b, 3000, 78, 2);
+    const Mesh d = Generate(NetworkKind::Voronoi, b, n, 78, 2);
     EXPECT_FALSE(SameNetwork(a, d));
   }
 }
@@ -167,39 +168,49 @@ TEST(FoamGenerators, SmallPeriodicNetworks)
 TEST(FoamGenerators, PeriodicPoissonVoronoiStatistics)
 {
   // Hinde & Miles (1980): p(5..7) = 0.2594, 0.2945, 0.1989; mu2 = 1.781. With 200,000 cells the
-  // standard errors are about 0.001 for p(n) and 0.006 for mu2; the bounds are about 5 of them.
-  const Mesh m = Generate(NetworkKind::Voronoi, Boundary::Periodic, 200000, 2026);
+  // standard errors are about 0.001 for p(n) and 0.006 for mu2; the bounds are about 5 of them
+  // (a sanitizer tree: 20,000 cells, the bounds the same number of standard errors).
+  const long long n = foamtest::Scaled(200000, 20000);
+  const double k = std::sqrt(200000.0 / static_cast<double>(n));
+  const Mesh m = Generate(NetworkKind::Voronoi, Boundary::Periodic, n, 2026);
   const foamtest::SideStats s = foamtest::Sides(m);
   EXPECT_EQ(s.sumN, 6LL * s.cells); // <n> = 6 exactly
-  EXPECT_NEAR(s.P(4), 0.1068, 0.005);
-  EXPECT_NEAR(s.P(5), 0.2594, 0.006);
-  EXPECT_NEAR(s.P(6), 0.2945, 0.006);
-  EXPECT_NEAR(s.P(7), 0.1989, 0.005);
-  EXPECT_NEAR(s.P(8), 0.0902, 0.004);
-  EXPECT_NEAR(s.mu2, 1.781, 0.03);
+  EXPECT_NEAR(s.P(4), 0.1068, 0.005 * k);
+  EXPECT_NEAR(s.P(5), 0.2594, 0.006 * k);
+  EXPECT_NEAR(s.P(6), 0.2945, 0.006 * k);
+  EXPECT_NEAR(s.P(7), 0.1989, 0.005 * k);
+  EXPECT_NEAR(s.P(8), 0.0902, 0.004 * k);
+  EXPECT_NEAR(s.mu2, 1.781, 0.03 * k);
 }
 
 TEST(FoamGenerators, FreePoissonVoronoiInteriorStatistics)
 {
   // Interior cells of a large free cluster: the boundary is left out, as statistics do.
-  const Mesh m = Generate(NetworkKind::Voronoi, Boundary::Free, 100000, 5);
+  // (A sanitizer tree: 10,000 cells, the bounds the same number of standard errors.)
+  const long long n = foamtest::Scaled(100000, 10000);
+  const double k = std::sqrt(100000.0 / static_cast<double>(n));
+  const Mesh m = Generate(NetworkKind::Voronoi, Boundary::Free, n, 5);
   const foamtest::SideStats s = foamtest::Sides(m, true);
-  EXPECT_GT(s.cells, 95000);
-  EXPECT_NEAR(s.P(6), 0.2945, 0.008);
-  EXPECT_NEAR(s.mu2, 1.781, 0.04);
-  EXPECT_NEAR(s.mean, 6.0, 0.02);
+  // The boundary, about sqrt(n) cells: at most 5,000 of 100,000 (15.8 sqrt(n)).
+  EXPECT_GT(s.cells, static_cast<double>(n) - 5000.0 / k);
+  EXPECT_NEAR(s.P(6), 0.2945, 0.008 * k);
+  EXPECT_NEAR(s.mu2, 1.781, 0.04 * k);
+  EXPECT_NEAR(s.mean, 6.0, 0.02 * k);
 }
 
 TEST(FoamGenerators, LloydIterationsOrderTheFoam)
 {
-  const auto raw = foamtest::Sides(Generate(NetworkKind::Voronoi, Boundary::Periodic, 5000, 3));
+  // (A sanitizer tree: 500 cells, where the 90 Lloyd triangulations of 5,000 cells take many
+  // minutes; at 500 cells raw mu2 = 2.08, ordered 0.34 and p(6) = 0.66 periodic, free mu2 0.33.)
+  const long long n = foamtest::Scaled(5000, 500);
+  const auto raw = foamtest::Sides(Generate(NetworkKind::Voronoi, Boundary::Periodic, n, 3));
   const auto ordered =
-    foamtest::Sides(Generate(NetworkKind::Voronoi, Boundary::Periodic, 5000, 3, 30));
+    foamtest::Sides(Generate(NetworkKind::Voronoi, Boundary::Periodic, n, 3, 30));
   EXPECT_GT(raw.mu2, 1.5);
   EXPECT_LT(ordered.mu2, 0.5 * raw.mu2);
   EXPECT_GT(ordered.P(6), 0.6);
   const auto freeOrdered =
-    foamtest::Sides(Generate(NetworkKind::Voronoi, Boundary::Free, 5000, 3, 30), true);
+    foamtest::Sides(Generate(NetworkKind::Voronoi, Boundary::Free, n, 3, 30), true);
   EXPECT_LT(freeOrdered.mu2, 0.8);
 }
 
@@ -209,7 +220,7 @@ TEST(FoamGenerators, Polydispersity)
   {
     GeneratorOptions o;
     o.boundary = b;
-    o.cells = 20000;
+    o.cells = foamtest::Scaled(20000, 4000); // CV's standard error 0.0015 (0.0034 at 4,000)
     o.polydispersity = 0.3;
     Mesh poly;
     std::string err;
