@@ -1,6 +1,7 @@
 // foam: generate, relax, simulate, analyse and render two-dimensional dry foams.
 #include "FoamCommand.h"
 #include "FoamNetworkFile.h"
+#include "FoamText.h"
 
 #include <cstring>
 #include <malloc.h>
@@ -128,7 +129,7 @@ int main(int argc, char** argv)
   }
   catch (const foam::app::UsageError& e)
   {
-    std::cerr << "foam " << cmd << ": error: " << e.message << "\n";
+    std::cerr << "foam " << cmd << ": error: " << foam::OneLine(e.message) << "\n";
     return 2;
   }
   catch (const std::bad_alloc&)
@@ -138,7 +139,7 @@ int main(int argc, char** argv)
   }
   catch (const std::exception& e)
   {
-    std::cerr << "foam " << cmd << ": error: " << e.what() << "\n";
+    std::cerr << "foam " << cmd << ": error: " << foam::OneLine(e.what()) << "\n";
     return 1;
   }
   std::cerr << "foam: error: unknown command '" << cmd << "' (try 'foam --help')\n";

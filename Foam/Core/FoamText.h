@@ -20,12 +20,27 @@ std::string Cat(const T&... parts)
   return s.str();
 }
 
-/** Sets *error (if given) to the message and returns false: `return Fail(error, "...");`. */
+/** The message on one line: control characters (a newline in a file name or in a value read
+ *  from a file) become spaces. */
+inline std::string OneLine(std::string message)
+{
+  for (char& c : message)
+  {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+    {
+      c = ' ';
+    }
+  }
+  return message;
+}
+
+/** Sets *error (if given) to the message (on one line) and returns false:
+ *  `return Fail(error, "...");`. */
 inline bool Fail(std::string* error, const std::string& message)
 {
   if (error)
   {
-    *error = message;
+    *error = OneLine(message);
   }
   return false;
 }

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -112,9 +113,12 @@ struct State
   int polyData = 0;
   int pieces = 0;
   u64 points = 0, cells = 0, lineCells[4] = { 0, 0, 0, 0 };
-  bool inArray = false;
+  bool inArray = false;        // inside an inline array (its text is collected)
+  bool inAnyArray = false;     // inside any data array
+  std::size_t anyArrayDepth = 0;
   std::size_t arrayDepth = 0; // the depth of the open inline DataArray
   std::vector<Array> arrays;
+  std::set<std::string> names; // "piece/parent/name" of every named array, to find repeats
   bool appendedFound = false;
   std::string appendedEncoding;
   std::size_t appendedStart = 0; // byte index just after the AppendedData start tag
@@ -625,13 +629,32 @@ void XMLCALL Start(void* user, const XML_Char* name, const XML_Char** atts)
     XML_StopParser(s.parser, XML_FALSE); // what follows is data, not XML
     return;
   }
-  if (element != "DataArray" && element != "Array")
+  // VTK takes every element inside these as an array (and dereferences its type), and every
+  // element inside an array as an information key.
+  const bool arrayContainer = parent == "FieldData" || parent == "PointData" ||
+    parent == "CellData" || parent == "Points" || parent == "Verts" || parent == "Lines" ||
+    parent == "Strips" || parent == "Polys";
+  if (s.inAnyArray)
   {
+    const bool key = element == "InformationKey" && parent != "InformationKey";
+    if (!(key || (element == "Value" && parent == "InformationKey")))
+    {
+      s.Fail(Cat("<", element, "> inside <", parent, ">: a data array holds only its values and "
+        "<InformationKey> elements"));
+      return;
+    }
+    if (key && (!Attribute(atts, "name") || !Attribute(atts, "location")))
+    {
+      s.Fail("<InformationKey> without name or location");
+    }
     return;
   }
-  if (s.inArray)
+  if (element != "DataArray" && element != "Array")
   {
-    s.Fail("a data array inside a data array");
+    if (arrayContainer)
+    {
+      s.Fail(Cat("<", element, "> inside <", parent, ">: only data arrays belong there"));
+    }
     return;
   }
   Array a;
@@ -641,6 +664,16 @@ void XMLCALL Start(void* user, const XML_Char* name, const XML_Char** atts)
   a.piece = (parent == "FieldData") ? 0 : s.pieces;
   a.where = Cat(a.piece > 0 ? Cat("Piece ", a.piece, " ") : std::string(), parent, " <",
     element, ">", arrayName ? Cat(" '", arrayName, "'") : std::string());
+  if (arrayName)
+  {
+    // VTK finds an array's output by its name: two of one name in one place mix their types.
+    const std::string key = Cat(a.piece, "/", parent, "/", arrayName);
+    if (!s.names.insert(key).second)
+    {
+      s.Fail(Cat(a.where, ": a second array of that name in <", parent, ">"));
+      return;
+    }
+  }
   const char* type = Attribute(atts, "type");
   if (!type)
   {
@@ -740,17 +773,25 @@ void XMLCALL Start(void* user, const XML_Char* name, const XML_Char** atts)
     a.tuplesKnown = false; // its bytes do not tell its values
     a.components = 1;
   }
+  // As VTK decides: an offset makes an array appended, whatever its format says.
   const char* format = Attribute(atts, "format");
+  const char* offset = Attribute(atts, "offset");
   a.format = format ? format : "ascii";
+  if (offset && a.format != "appended")
+  {
+    s.Fail(Cat(a.where, ": an offset, but format '", format ? format : "", "' (not 'appended')"));
+    return;
+  }
   if (a.format == "appended")
   {
-    const char* offset = Attribute(atts, "offset");
     if (!offset || !ParseCount(offset, a.offset) || a.offset > s.fileSize)
     {
       s.Fail(Cat(a.where, ": appended without a valid offset"));
       return;
     }
     s.arrays.push_back(a);
+    s.inAnyArray = true;
+    s.anyArrayDepth = s.stack.size();
     return;
   }
   if (a.format != "ascii" && a.format != "binary")
@@ -760,6 +801,8 @@ void XMLCALL Start(void* user, const XML_Char* name, const XML_Char** atts)
   }
   s.inArray = true;
   s.arrayDepth = s.stack.size();
+  s.inAnyArray = true;
+  s.anyArrayDepth = s.stack.size();
   s.arrays.push_back(a);
 }
 
@@ -774,6 +817,10 @@ void XMLCALL End(void* user, const XML_Char* /*name*/)
   if (s.inArray && depth == s.arrayDepth)
   {
     s.inArray = false;
+  }
+  if (s.inAnyArray && depth == s.anyArrayDepth)
+  {
+    s.inAnyArray = false;
   }
 }
 
@@ -921,11 +968,7 @@ bool CheckPolyDataXML(const char* data, std::size_t size, std::string* error)
   }
   if (!s.error.empty())
   {
-    if (error)
-    {
-      *error = s.error;
-    }
-    return false;
+    return Fail(error, s.error);
   }
   return true;
 }

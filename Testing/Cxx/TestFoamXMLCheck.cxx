@@ -7,6 +7,7 @@
 #include "FoamNetworkFile.h"
 #include "FoamPolyData.h"
 #include "FoamTestUtilities.h"
+#include "FoamTimeSeries.h"
 #include "FoamText.h"
 #include "FoamValidate.h"
 #include "FoamXMLCheck.h"
@@ -329,4 +330,15 @@ TEST(FoamXMLCheck, CellsOutsideThePointsAreRefused)
   pd->SetPolys(polys);
   EXPECT_FALSE(CheckPolyDataCells(pd, &err));
   EXPECT_NE(err.find("offsets decrease"), std::string::npos) << err;
+}
+
+TEST(FoamXMLCheck, IndexRefusalsAreOneLine)
+{
+  // Found by FoamFuzzSeriesIndex: a .pvd whose bad timestep value holds a newline.
+  std::vector<TimeSeriesWriter::Frame> frames;
+  std::string err;
+  EXPECT_FALSE(TimeSeriesWriter::ReadIndex(
+    std::string(FOAMVTK_DATA_DIR) + "/Reader/crash-fuzz-index.pvd", frames, &err));
+  EXPECT_NE(err.find("bad timestep"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\n'), std::string::npos) << err;
 }
