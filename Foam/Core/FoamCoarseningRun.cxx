@@ -39,6 +39,7 @@ bool CoarseningRun::Start(
   }
   this->T1Total += this->Last.T1(); // the flips of its relaxation, if it needed one
   this->Invalid = false;
+  this->IdleSteps = 0;
   this->Reason.clear();
   this->Over = CoarseningEnded(this->M, &this->Reason);
   return true;
@@ -89,6 +90,19 @@ CoarseningRun::Status CoarseningRun::Advance()
     return Status::Failed;
   }
   this->Over = CoarseningEnded(this->M, &this->Reason);
+  // A step that only refused removals and moved nothing leaves the same state for the next
+  // one (e.g. two 4-sided cells on a torus that can shrink no further): after IdleStepsToEnd
+  // such steps the run ends there.
+  const bool idle = report.refused > 0 && report.T1() == 0 && report.T2() == 0 &&
+    report.equilibrium.sweeps == 0;
+  this->IdleSteps = idle ? this->IdleSteps + 1 : 0;
+  if (!this->Over && this->IdleSteps >= IdleStepsToEnd)
+  {
+    this->Over = true;
+    this->Reason = Cat(this->M.NumberOfCells(), " cells are left and the foam cannot coarsen "
+      "further: for ", IdleStepsToEnd, " steps every removal of a small cell was refused and "
+      "nothing else changed");
+  }
   return Status::Stepped;
 }
 

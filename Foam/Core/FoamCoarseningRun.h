@@ -73,6 +73,8 @@ private:
   long long T2Total = 0;
   std::vector<std::int64_t> Collapse;
   bool Over = false;
+  int IdleSteps = 0; ///< successive steps that only refused removals (see Advance)
+  static constexpr int IdleStepsToEnd = 10;
   bool Invalid = false;
   std::string Reason;
 };

@@ -436,6 +436,25 @@ TEST(FoamApp, SimulateWritesAParaViewSeries)
   EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
 }
 
+TEST(FoamApp, SimulateATorusWhoseLastRemovalsAreRefusedEnds)
+{
+  // Data/Coarsening/torus-four-cells-refused.vtp: step 20,370 of `foam simulate --cells 300
+  // --seed 2 --boundary periodic`, four cells (sides 8, 8, 4, 4) whose 4-sided cells have shrunk
+  // to the floor target and cannot be removed; every step then only refuses their removal. The
+  // run ran for ever (454,479 steps in 15 minutes); now it ends, exit 0, and says why.
+  const std::string dir = Temp("sim-torus-refused");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const Result r = Foam("simulate -i '" + std::string(FOAMVTK_DATA_DIR) +
+    "/Coarsening/torus-four-cells-refused.vtp' --steps 20870 -o '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("every removal of a small cell was refused"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("stopped at the step limit"), std::string::npos) << r.out;
+  const auto frames = CheckSeries(dir);
+  ASSERT_GE(frames.size(), 2u);
+  EXPECT_LT(frames.back().step, 20370 + 100);
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
 TEST(FoamApp, SimulateATorusToItsEnd)
 {
   // The last five cells of a periodic run (Data/Coarsening/torus-five-cells.vtp): the run ends
