@@ -32,6 +32,9 @@ struct CellNetwork
   bool hasPressures = false;
   std::vector<double> pressure;
   std::vector<double> flux;
+  /** Plain polygons only: points where more than three films meet (4-valent junctions, as a
+   *  segmented photograph may have). A dry foam has none. */
+  Index overTrivalent = 0;
 
   Index Cells() const { return static_cast<Index>(this->neighbours.size()); }
   int Sides(Index c) const { return static_cast<int>(this->neighbours[c].size()); }

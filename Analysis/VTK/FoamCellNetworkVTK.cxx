@@ -198,6 +198,25 @@ bool NetworkFromPolyData(vtkPolyData* input, CellNetwork& out, std::string* erro
       }
     }
   }
+  // Films at each point: one per polygon corner there, and one more on the outer boundary.
+  std::vector<int> corners(static_cast<std::size_t>(pd->GetNumberOfPoints()), 0);
+  std::vector<char> outer(corners.size(), 0);
+  for (const auto& cyc : cycles)
+  {
+    for (std::size_t k = 0; k < cyc.size(); ++k)
+    {
+      const vtkIdType a = cyc[k], b = cyc[(k + 1) % cyc.size()];
+      ++corners[static_cast<std::size_t>(a)];
+      if (edges[key(a, b)].size() == 1)
+      {
+        outer[static_cast<std::size_t>(a)] = outer[static_cast<std::size_t>(b)] = 1;
+      }
+    }
+  }
+  for (std::size_t p = 0; p < corners.size(); ++p)
+  {
+    out.overTrivalent += corners[p] + outer[p] > 3;
+  }
   return true;
 }
 

@@ -314,6 +314,12 @@ int AnalyzeCommand(int argc, char** argv)
   {
     throw UsageError{ error };
   }
+  if (check.overTrivalent > 0)
+  {
+    std::cerr << "foam analyze: note: " << check.overTrivalent
+              << " point(s) join more than three films (4-valent junctions: not a dry foam; "
+                 "the side counts are the polygons' own)\n";
+  }
   vtkNew<vtkFoamNetworkStatistics> stats;
   stats->SetInputData(frame);
   stats->SetIncludeBoundary(boundary);

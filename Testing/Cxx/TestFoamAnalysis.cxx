@@ -6,6 +6,7 @@
 #include "FoamPolyData.h"
 #include "FoamStatistics.h"
 #include "FoamStatisticsTables.h"
+#include "FoamTestUtilities.h"
 #include "FoamTimeSeries.h"
 #include "FoamTopology.h"
 #include "vtkFoamCoarseningStatistics.h"
@@ -149,6 +150,7 @@ TEST(FoamAnalysis, SquaresWithKnownAreasPerimetersAndNeighbours)
   std::string err;
   ASSERT_TRUE(NetworkFromPolyData(Squares(3, 3), net, &err)) << err;
   ASSERT_EQ(net.Cells(), 9);
+  EXPECT_EQ(net.overTrivalent, 4); // the four inner corners join four films each
   NetworkStatistics s = ComputeStatistics(net);
   // Only the centre is inside: four sides, each shared with an edge square of four sides.
   EXPECT_EQ(s.used, 1);
@@ -224,7 +226,8 @@ TEST(FoamAnalysis, SumRuleAndMeanSixOnPeriodicNetworks)
 
 TEST(FoamAnalysis, PoissonVoronoiMatchesHindeAndMiles)
 {
-  const long long N = 40000;
+  // (A sanitizer tree: 10,000 cells; the bounds are in standard errors of N.)
+  const long long N = foamtest::Scaled(40000, 10000);
   const NetworkStatistics s =
     ComputeStatistics(NetworkFromMesh(Generate(NetworkKind::Voronoi, Boundary::Periodic, N, 9)));
   const double hm[] = { 0.0112, 0.1068, 0.2594, 0.2945, 0.1989, 0.0902, 0.0295, 0.0074 };
@@ -377,6 +380,7 @@ TEST(FoamAnalysis, ReadsTheOutputOfVtkVoronoi2D)
   CellNetwork net;
   std::string err;
   ASSERT_TRUE(NetworkFromPolyData(voronoi->GetOutput(), net, &err)) << err;
+  EXPECT_EQ(net.overTrivalent, 0); // a Voronoi tessellation is trivalent
   const NetworkStatistics s = ComputeStatistics(net);
   EXPECT_GT(s.excluded, 100);  // the tiles on the hull
   EXPECT_LT(s.excluded, 400);
