@@ -3,7 +3,7 @@
 #   build-asan/  the same suite built with AddressSanitizer and UndefinedBehaviorSanitizer
 #                (RelWithDebInfo; the heaviest tests run smaller there, FOAMVTK_SANITIZED);
 #   build-fuzz/  the libFuzzer targets of the readers (clang, ASan+UBSan), each run for
-#                FOAMVTK_FUZZ_SECONDS (60) from the seed corpus in Testing/Fuzz/corpus.
+#                a fixed number of inputs from a fixed seed (FOAMVTK_FUZZ_SCALE times more).
 # FOAMVTK_SKIP_SANITIZERS=1 runs the plain tree only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +28,6 @@ ctest --test-dir build-asan --output-on-failure -j "$(nproc)"
 
 CC=clang CXX=clang++ configure build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DFOAMVTK_BUILD_TESTING=OFF -DFOAMVTK_BUILD_APPS=OFF -DFOAMVTK_BUILD_FUZZERS=ON \
-  -DFOAMVTK_FUZZ_SECONDS="${FOAMVTK_FUZZ_SECONDS:-60}"
+  -DFOAMVTK_FUZZ_SCALE="${FOAMVTK_FUZZ_SCALE:-1}"
 cmake --build build-fuzz -j "$(nproc)" --target FoamFuzzPolyData FoamFuzzSeriesIndex
-ctest --test-dir build-fuzz --output-on-failure
+ctest --test-dir build-fuzz --output-on-failure -j "$(nproc)"
