@@ -23,7 +23,8 @@ if(FOAMVTK_SANITIZE)
   add_link_options(-fsanitize=${FOAMVTK_SANITIZE})
 endif()
 option(FOAMVTK_BUILD_FUZZERS
-  "Build the libFuzzer targets (clang; every target instrumented; a tree of its own)" OFF)
+  "Build the libFuzzer targets (clang; every target instrumented with ASan, UBSan and coverage)"
+  OFF)
 if(FOAMVTK_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "FOAMVTK_BUILD_FUZZERS needs clang++ (CXX=clang++)")

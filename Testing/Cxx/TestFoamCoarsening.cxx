@@ -111,7 +111,9 @@ TEST_P(CoarseningRuns, HundredsOfConvergedSteps)
   long long checked = 0;
   double worstLaw = 0.0;
   const double law = (2.0 * Pi / 3.0) * o.newton.gamma * o.gas.kappa;
-  for (; steps < 200 && !CoarseningEnded(m); ++steps)
+  // (A sanitizer tree: 50 steps.)
+  const int wanted = static_cast<int>(foamtest::Scaled(200, 50));
+  for (; steps < wanted && !CoarseningEnded(m); ++steps)
   {
     const auto before = States(m);
     const StepReport r = CoarseningStep(m, o);
@@ -152,11 +154,11 @@ TEST_P(CoarseningRuns, HundredsOfConvergedSteps)
   {
     std::cout << "; von Neumann checked on " << checked << " cell steps, worst |rate - law| / "
               << "(2 pi gamma kappa / 3) = " << worstLaw;
-    EXPECT_GT(checked, 5000);
+    EXPECT_GT(checked, 25 * wanted);
     EXPECT_LT(worstLaw, 1e-5);
   }
   std::cout << "\n";
-  EXPECT_EQ(steps, 200);
+  EXPECT_EQ(steps, wanted);
   EXPECT_LT(m.NumberOfCells(), 250);
   EXPECT_GT(t2, 30);
 }

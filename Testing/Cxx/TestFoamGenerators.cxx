@@ -200,9 +200,9 @@ TEST(FoamGenerators, FreePoissonVoronoiInteriorStatistics)
 
 TEST(FoamGenerators, LloydIterationsOrderTheFoam)
 {
-  // (A sanitizer tree: 500 cells, where the 90 Lloyd triangulations of 5,000 cells take many
-  // minutes; at 500 cells raw mu2 = 2.08, ordered 0.34 and p(6) = 0.66 periodic, free mu2 0.33.)
-  const long long n = foamtest::Scaled(5000, 500);
+  // (A sanitizer tree: 300 cells, where the 90 Lloyd triangulations of 5,000 cells take many
+  // minutes; at 300 cells raw mu2 = 1.63, ordered 0.37 and p(6) = 0.63 periodic, free mu2 0.32.)
+  const long long n = foamtest::Scaled(5000, 300);
   const auto raw = foamtest::Sides(Generate(NetworkKind::Voronoi, Boundary::Periodic, n, 3));
   const auto ordered =
     foamtest::Sides(Generate(NetworkKind::Voronoi, Boundary::Periodic, n, 3, 30));

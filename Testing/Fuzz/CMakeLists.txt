@@ -1,4 +1,4 @@
-# libFuzzer targets (clang; configure a tree of their own with FOAMVTK_BUILD_FUZZERS=ON, see
+# libFuzzer targets (clang; in the sanitizer tree, FOAMVTK_BUILD_FUZZERS=ON, see
 # scripts/test.sh): the whole project is compiled with -fsanitize=fuzzer-no-link,address,undefined
 # and each target links libFuzzer's main. ctest runs each for a fixed number of inputs from a
 # fixed seed (the same run on every machine: a finding in CI is a finding here), starting from the
