@@ -14,11 +14,15 @@
 #
 # Usage: bash scripts/soak.sh [SEEDS]   (default 13: 13 x 1 size x 8 = 104 runs)
 #   SIZES="300" JOBS=2 TIMEOUT=900 KEEP=0 bash scripts/soak.sh 25     (200 runs)
+#   BOUNDARIES="periodic" GASES="diffusion" DISPERSITIES="0.3" select a part of the matrix
 set -uo pipefail
 cd "$(dirname "$0")/.."
 [ -x build/bin/foam ] || bash scripts/setup.sh
 seeds=${1:-13}
 sizes=${SIZES:-300}
+boundaries=${BOUNDARIES:-free periodic}
+gases=${GASES:-imposed diffusion}
+dispersities=${DISPERSITIES:-0 0.3}
 jobs=${JOBS:-2}
 limit=${TIMEOUT:-900}
 foam=${FOAM:-$PWD/build/bin/foam} # FOAM=path: another binary (e.g. a copy while build/ changes)
@@ -63,9 +67,9 @@ export dir limit foam KEEP
 
 {
   for n in $sizes; do
-    for b in free periodic; do
-      for g in imposed diffusion; do
-        for p in 0 0.3; do
+    for b in $boundaries; do
+      for g in $gases; do
+        for p in $dispersities; do
           for s in $(seq 1 "$seeds"); do
             echo "$s $n $b $g $p"
           done
