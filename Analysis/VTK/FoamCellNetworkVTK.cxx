@@ -42,20 +42,9 @@ bool NetworkFromPolyData(vtkPolyData* input, CellNetwork& out, std::string* erro
   {
     return Fail(error, "the data has no polygons");
   }
-  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  if (!CheckPlanarPoints(input, error))
   {
-    double x[3];
-    input->GetPoint(i, x);
-    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
-    {
-      return Fail(error, Cat("point ", i, " has a coordinate that is not finite"));
-    }
-  }
-  double bounds[6];
-  input->GetBounds(bounds);
-  if (bounds[5] - bounds[4] > 1e-9 * std::max(bounds[1] - bounds[0], bounds[3] - bounds[2]))
-  {
-    return Fail(error, "the polygons are not in the z = 0 plane (a 2D network is expected)");
+    return false;
   }
   vtkNew<vtkCleanPolyData> clean;
   clean->SetInputData(input);

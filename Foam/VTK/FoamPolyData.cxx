@@ -603,6 +603,26 @@ bool ExactPolyDataToMesh(vtkPolyData* pd, Mesh& out, std::string* error)
 }
 } // namespace
 
+bool CheckPlanarPoints(vtkPolyData* data, std::string* error)
+{
+  for (vtkIdType i = 0; i < data->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    data->GetPoint(i, x);
+    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+    {
+      return Fail(error, Cat("point ", i, " has a non-finite coordinate"));
+    }
+  }
+  double bounds[6];
+  data->GetBounds(bounds);
+  if (bounds[5] - bounds[4] > 1e-9 * std::max(bounds[1] - bounds[0], bounds[3] - bounds[2]))
+  {
+    return Fail(error, "the polygons are not in the z = 0 plane (a 2D network is expected)");
+  }
+  return true;
+}
+
 bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, std::string* error)
 {
   if (!input || input->GetNumberOfPolys() == 0)
@@ -630,21 +650,12 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
       }
     }
   }
-  for (vtkIdType i = 0; i < input->GetNumberOfPoints(); ++i)
+  if (!CheckPlanarPoints(input, error))
   {
-    double x[3];
-    input->GetPoint(i, x);
-    if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
-    {
-      return Fail(error, Cat("point ", i, " has a non-finite coordinate"));
-    }
+    return false;
   }
   double bounds[6];
   input->GetBounds(bounds);
-  if (bounds[5] - bounds[4] > 1e-9 * std::max(bounds[1] - bounds[0], bounds[3] - bounds[2]))
-  {
-    return Fail(error, "the polygons are not in the z = 0 plane (a 2D network is expected)");
-  }
   // Merge coincident points (tessellations often repeat the shared corners per tile).
   const double diag = std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2]);
   vtkNew<vtkPolyData> polysOnly;

@@ -66,6 +66,9 @@ bool PolyDataToMesh(vtkPolyData* data, Mesh& out, std::string* error);
 /** Rebuilds a network from plain polygons only (ignores any Foam* field arrays). */
 bool PlainPolyDataToMesh(vtkPolyData* data, double ghostPressure, Mesh& out, std::string* error);
 
+/** True if every point is finite and all lie in the z = 0 plane; else a one-line reason. */
+bool CheckPlanarPoints(vtkPolyData* data, std::string* error);
+
 } // namespace foam
 
 #endif

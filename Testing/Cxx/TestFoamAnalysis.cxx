@@ -140,7 +140,7 @@ TEST(FoamAnalysis, PolygonsOutsideThePlaneOrNotFiniteAreRefused)
   vtkSmartPointer<vtkPolyData> nan = Squares(3, 3);
   nan->GetPoints()->SetPoint(5, std::nan(""), 1.0, 0.0);
   EXPECT_FALSE(NetworkFromPolyData(nan, net, &err));
-  EXPECT_NE(err.find("not finite"), std::string::npos) << err;
+  EXPECT_NE(err.find("non-finite coordinate"), std::string::npos) << err;
   EXPECT_TRUE(NetworkFromPolyData(Squares(3, 3), net, &err)) << err;
 }
 
