@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <sys/resource.h>
 
 namespace foam
@@ -37,7 +38,9 @@ int GenerateCommand(int argc, char** argv)
     ("kind", po::value<std::string>()->default_value("voronoi")->value_name("KIND"),
      "voronoi | honeycomb | double | triple | flower")
     ("boundary", po::value<std::string>()->default_value("free")->value_name("B"),
-     "free (a cluster in the atmosphere, the ghost bubble) | periodic (a torus)")
+     "free (a cluster in the atmosphere, the ghost bubble) | periodic (a torus); with --from "
+     "plain polygons: how to read them (default: periodic when every boundary edge repeats one "
+     "period away, else free)")
     ("cells,n", po::value<long long>()->default_value(1000)->value_name("N"),
      "number of cells (voronoi, honeycomb); flower: sides + 1")
     ("seed,s", po::value<long long>()->default_value(1)->value_name("S"),
@@ -83,7 +86,7 @@ int GenerateCommand(int argc, char** argv)
   std::string what;
   if (vm.count("from"))
   {
-    for (const char* o : { "kind", "boundary", "cells", "seed", "lloyd", "ratio", "sides" })
+    for (const char* o : { "kind", "cells", "seed", "lloyd", "ratio", "sides" })
     {
       if (Given(vm, o))
       {
@@ -107,11 +110,41 @@ int GenerateCommand(int argc, char** argv)
     {
       throw UsageError{ "--ghost-pressure must be finite" };
     }
+    PlainImport how;
+    if (Given(vm, "boundary"))
+    {
+      const std::string b = vm["boundary"].as<std::string>();
+      if (ours)
+      {
+        throw UsageError{ "--boundary cannot change a network read from a FoamVTK file (it "
+                          "carries its own boundary)" };
+      }
+      if (b != "free" && b != "periodic")
+      {
+        throw UsageError{ "unknown --boundary '" + b + "' (free or periodic)" };
+      }
+      how.boundary = b == "free" ? PlainBoundary::Free : PlainBoundary::Periodic;
+    }
     const bool read = ours ? PolyDataToMesh(pd, mesh, &error)
-                           : PlainPolyDataToMesh(pd, pg, mesh, &error);
+                           : PlainPolyDataToMesh(pd, pg, mesh, &error, how);
     if (!read)
     {
       throw UsageError{ from + ": " + error };
+    }
+    if (!ours)
+    {
+      std::ostringstream said;
+      said << "plain polygons read as ";
+      if (mesh.IsPeriodic())
+      {
+        said << "a periodic tessellation of period " << mesh.lx << " x " << mesh.ly;
+      }
+      else
+      {
+        said << "a free cluster";
+      }
+      what = said.str() + (how.boundary == PlainBoundary::Auto ? " (found)" : " (as asked)") +
+        ", ";
     }
     if (vm.count("rescale"))
     {
@@ -150,7 +183,7 @@ int GenerateCommand(int argc, char** argv)
       throw UsageError{ "--polydispersity must be between 0 and 10" };
     }
     ApplyPolydispersity(mesh, cv, 1);
-    what = "from " + from;
+    what += "from " + from;
   }
   else
   {

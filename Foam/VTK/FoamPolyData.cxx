@@ -21,6 +21,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <map>
 #include <unordered_map>
 #include <unordered_set>
@@ -623,7 +625,315 @@ bool CheckPlanarPoints(vtkPolyData* data, std::string* error)
   return true;
 }
 
-bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, std::string* error)
+namespace
+{
+/** The points of plain polygons as vertices of a network: each point its own vertex (free), or
+ *  the copies of a point in a periodic tessellation one vertex with lattice images. */
+struct PeriodicCopies
+{
+  double lx = 0.0, ly = 0.0;                ///< the period; 0 when free
+  std::vector<Index> vertex;                ///< per point: its vertex
+  std::vector<std::array<int, 2>> image;    ///< per point: its lattice image of the vertex
+  std::vector<Vec2> vertexPosition;         ///< per vertex (inside the period when periodic)
+  std::vector<vtkIdType> pointOf;           ///< per vertex: one of its points
+};
+
+/** Points within tol (max norm) of a position, in a hash grid of cells 8 tol wide. */
+class PointGrid
+{
+public:
+  PointGrid(vtkPolyData* pd, double tol)
+    : Data(pd)
+    , Tol(tol)
+    , Cell(8.0 * tol)
+  {
+    double b[6];
+    pd->GetBounds(b);
+    this->X0 = b[0];
+    this->Y0 = b[2];
+    for (vtkIdType p = 0; p < pd->GetNumberOfPoints(); ++p)
+    {
+      double x[3];
+      pd->GetPoint(p, x);
+      this->Cells[this->Key(this->Index(x[0], this->X0), this->Index(x[1], this->Y0))].push_back(p);
+    }
+  }
+  /** The nearest point within the tolerance of (x, y), or -1. */
+  vtkIdType Find(double x, double y) const
+  {
+    const long long ix = this->Index(x, this->X0), iy = this->Index(y, this->Y0);
+    vtkIdType found = -1;
+    double nearest = this->Tol + 1.0;
+    for (long long i = ix - 1; i <= ix + 1; ++i)
+    {
+      for (long long j = iy - 1; j <= iy + 1; ++j)
+      {
+        auto it = this->Cells.find(this->Key(i, j));
+        if (it == this->Cells.end())
+        {
+          continue;
+        }
+        for (vtkIdType p : it->second)
+        {
+          double q[3];
+          this->Data->GetPoint(p, q);
+          const double d = std::max(std::abs(q[0] - x), std::abs(q[1] - y));
+          if (d <= this->Tol && d < nearest)
+          {
+            nearest = d;
+            found = p;
+          }
+        }
+      }
+    }
+    return found;
+  }
+
+private:
+  long long Index(double v, double v0) const
+  {
+    const double c = std::floor((v - v0) / this->Cell);
+    return static_cast<long long>(std::max(-4e18, std::min(4e18, c)));
+  }
+  static std::uint64_t Key(long long i, long long j)
+  {
+    return static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(j);
+  }
+  vtkPolyData* Data;
+  double Tol, Cell, X0 = 0.0, Y0 = 0.0;
+  std::unordered_map<std::uint64_t, std::vector<vtkIdType>> Cells;
+};
+
+/**
+ * Finds whether counter-clockwise polygons `poly` over the points of pd are a periodic
+ * tessellation written unwrapped: every boundary edge (used by one polygon) has a copy, reversed,
+ * one period (lx, 0), (0, ly) or (lx, ly) away. The period is `given` (both positive), or else
+ * the most frequent axis-parallel translation between reversed boundary edges. `boundary`
+ * forces a free result (Free), or a periodic one (Periodic: refused when not found). Copies
+ * of one point become one vertex. A tessellation that is periodic for more than half of its
+ * boundary edges but not for all is refused, like a given period that does not fit.
+ */
+bool FindPeriodicCopies(vtkPolyData* pd, const std::vector<std::vector<vtkIdType>>& poly,
+  const double given[2], PlainBoundary boundary, double tol, PeriodicCopies& out,
+  std::string* error)
+{
+  const vtkIdType np = pd->GetNumberOfPoints();
+  const auto X = [&](vtkIdType p) {
+    double x[3];
+    pd->GetPoint(p, x);
+    return Vec2{ x[0], x[1] };
+  };
+  out = PeriodicCopies{};
+  out.vertex.resize(np);
+  out.image.assign(np, { 0, 0 });
+  out.vertexPosition.resize(np);
+  out.pointOf.resize(np);
+  for (vtkIdType p = 0; p < np; ++p)
+  {
+    out.vertex[p] = static_cast<Index>(p);
+    out.vertexPosition[p] = X(p);
+    out.pointOf[p] = p;
+  }
+  if (boundary == PlainBoundary::Free)
+  {
+    return true;
+  }
+  const auto key = [&](vtkIdType a, vtkIdType b) {
+    return static_cast<std::uint64_t>(a) * static_cast<std::uint64_t>(np) +
+      static_cast<std::uint64_t>(b);
+  };
+  std::unordered_set<std::uint64_t> directed;
+  for (const auto& p : poly)
+  {
+    for (std::size_t k = 0; k < p.size(); ++k)
+    {
+      directed.insert(key(p[k], p[(k + 1) % p.size()]));
+    }
+  }
+  std::vector<std::array<vtkIdType, 2>> edges; // boundary edges, directed as their polygon
+  for (const auto& p : poly)
+  {
+    for (std::size_t k = 0; k < p.size(); ++k)
+    {
+      const vtkIdType a = p[k], b = p[(k + 1) % p.size()];
+      if (!directed.count(key(b, a)))
+      {
+        edges.push_back({ a, b });
+      }
+    }
+  }
+  const bool isBoundary = !edges.empty();
+  double lx = given[0], ly = given[1];
+  const bool haveGiven = lx > 0.0 && ly > 0.0;
+  if (!haveGiven && isBoundary)
+  {
+    // Votes: translations T with (a + T, b + T) a reversed boundary edge, along x or along y.
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> byDirection;
+    const double cell = 8.0 * tol;
+    const auto dkey = [&](long long i, long long j) {
+      return static_cast<std::uint64_t>(i) * 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(j);
+    };
+    const auto q = [&](double v) { return static_cast<long long>(std::floor(v / cell)); };
+    for (std::size_t e = 0; e < edges.size(); ++e)
+    {
+      const Vec2 d = X(edges[e][1]) - X(edges[e][0]);
+      byDirection[dkey(q(d.x), q(d.y))].push_back(e);
+    }
+    std::map<long long, std::pair<int, double>> votes[2];
+    for (const auto& e : edges)
+    {
+      const Vec2 xa = X(e[0]), xb = X(e[1]), d = xb - xa;
+      std::size_t scanned = 0;
+      for (long long i = q(-d.x) - 1; i <= q(-d.x) + 1; ++i)
+      {
+        for (long long j = q(-d.y) - 1; j <= q(-d.y) + 1; ++j)
+        {
+          auto it = byDirection.find(dkey(i, j));
+          if (it == byDirection.end())
+          {
+            continue;
+          }
+          for (std::size_t f : it->second)
+          {
+            if (++scanned > 4096)
+            {
+              break;
+            }
+            const Vec2 xc = X(edges[f][0]), xd = X(edges[f][1]);
+            const Vec2 r = (xd - xc) + d;
+            if (std::abs(r.x) > tol || std::abs(r.y) > tol)
+            {
+              continue;
+            }
+            const Vec2 t = xc - xb;
+            for (int axis = 0; axis < 2; ++axis)
+            {
+              const double along = axis == 0 ? t.x : t.y, across = axis == 0 ? t.y : t.x;
+              if (std::abs(across) <= tol && std::abs(along) > 1e3 * tol)
+              {
+                auto& v = votes[axis][std::llround(std::abs(along) / cell)];
+                ++v.first;
+                v.second = std::abs(along);
+              }
+            }
+          }
+        }
+      }
+    }
+    double best[2] = { 0.0, 0.0 };
+    for (int axis = 0; axis < 2; ++axis)
+    {
+      int count = 0;
+      for (const auto& v : votes[axis])
+      {
+        if (v.second.first > count)
+        {
+          count = v.second.first;
+          best[axis] = v.second.second;
+        }
+      }
+    }
+    lx = best[0];
+    ly = best[1];
+  }
+  const bool found = isBoundary && lx > 0.0 && ly > 0.0;
+  if (!found)
+  {
+    if (boundary == PlainBoundary::Periodic || haveGiven)
+    {
+      return Fail(error, "the polygons are not a periodic tessellation written unwrapped (no "
+        "boundary edge repeats one period away along x and along y)");
+    }
+    return true;
+  }
+  // Pair every boundary edge with its copy one period away.
+  const PointGrid grid(pd, tol);
+  std::vector<vtkIdType> parent(np);
+  for (vtkIdType p = 0; p < np; ++p)
+  {
+    parent[p] = p;
+  }
+  const std::function<vtkIdType(vtkIdType)> root = [&](vtkIdType p) {
+    while (parent[p] != p)
+    {
+      parent[p] = parent[parent[p]];
+      p = parent[p];
+    }
+    return p;
+  };
+  const Vec2 shifts[8] = { { lx, 0.0 }, { -lx, 0.0 }, { 0.0, ly }, { 0.0, -ly }, { lx, ly },
+    { lx, -ly }, { -lx, ly }, { -lx, -ly } };
+  std::size_t paired = 0;
+  for (const auto& e : edges)
+  {
+    const Vec2 xa = X(e[0]), xb = X(e[1]);
+    for (const Vec2& t : shifts)
+    {
+      const vtkIdType c = grid.Find(xb.x + t.x, xb.y + t.y);
+      const vtkIdType d = grid.Find(xa.x + t.x, xa.y + t.y);
+      if (c >= 0 && d >= 0 && directed.count(key(c, d)) && !directed.count(key(d, c)))
+      {
+        parent[root(e[0])] = root(d);
+        parent[root(e[1])] = root(c);
+        ++paired;
+        break;
+      }
+    }
+  }
+  if (paired < edges.size())
+  {
+    const std::string what = Cat("a periodic tessellation of period ", lx, " x ", ly, " (",
+      paired, " of ", edges.size(), " boundary edges repeat one period away, ",
+      edges.size() - paired, " do not)");
+    if (haveGiven)
+    {
+      return Fail(error, "field arrays FoamBoundary and FoamPeriod declare " + what);
+    }
+    if (boundary == PlainBoundary::Periodic || 2 * paired > edges.size())
+    {
+      return Fail(error, "the polygons look like " + what +
+        ": not a complete periodic tessellation, and not a free cluster either");
+    }
+    return true;
+  }
+  // One vertex per class of copies, inside the period; each point an image of it.
+  std::vector<Index> vertexOfRoot(np, None);
+  out.vertexPosition.clear();
+  out.pointOf.clear();
+  for (vtkIdType p = 0; p < np; ++p)
+  {
+    const vtkIdType r = root(p);
+    if (vertexOfRoot[r] == None)
+    {
+      vertexOfRoot[r] = static_cast<Index>(out.vertexPosition.size());
+      Vec2 x = X(r);
+      x.x -= std::floor(x.x / lx) * lx;
+      x.y -= std::floor(x.y / ly) * ly;
+      x.x = x.x >= lx ? 0.0 : x.x;
+      x.y = x.y >= ly ? 0.0 : x.y;
+      out.vertexPosition.push_back(x);
+      out.pointOf.push_back(r);
+    }
+    const Index v = vertexOfRoot[r];
+    out.vertex[p] = v;
+    const Vec2 d = X(p) - out.vertexPosition[v];
+    const double ix = std::round(d.x / lx), iy = std::round(d.y / ly);
+    if (std::abs(d.x - ix * lx) > 1e3 * tol || std::abs(d.y - iy * ly) > 1e3 * tol ||
+      std::abs(ix) > 1000 || std::abs(iy) > 1000)
+    {
+      return Fail(error, Cat("point ", p, " is a periodic copy of point ", r,
+        " but not a whole number of periods away from it"));
+    }
+    out.image[p] = { static_cast<int>(ix), static_cast<int>(iy) };
+  }
+  out.lx = lx;
+  out.ly = ly;
+  return true;
+}
+} // namespace
+
+bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, std::string* error,
+  const PlainImport& how)
 {
   if (!input || input->GetNumberOfPolys() == 0)
   {
@@ -738,39 +1048,103 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
       std::reverse(p.begin(), p.end());
     }
   }
-  // Directed edges: each used once; each undirected edge by at most two polygons.
-  std::unordered_map<std::uint64_t, vtkIdType> directed;
-  const auto key = [&](vtkIdType a, vtkIdType b) {
-    return static_cast<std::uint64_t>(a) * static_cast<std::uint64_t>(np) +
-      static_cast<std::uint64_t>(b);
+  // A periodic tessellation written unwrapped (each cell once, in one piece): its boundary edges
+  // repeat one period away. The period comes from FoamBoundary/FoamPeriod field arrays if given,
+  // else it is found; the copies of a point then become one junction with lattice images.
+  PeriodicCopies wrap;
+  {
+    double given[2] = { 0.0, 0.0 };
+    vtkFieldData* fd = input->GetFieldData();
+    vtkDataArray* b = fd ? vtkDataArray::SafeDownCast(fd->GetAbstractArray("FoamBoundary")) : nullptr;
+    vtkDataArray* per = fd ? vtkDataArray::SafeDownCast(fd->GetAbstractArray("FoamPeriod")) : nullptr;
+    if (b && per && b->GetNumberOfTuples() == 1 && per->GetNumberOfTuples() == 1 &&
+      per->GetNumberOfComponents() == 2 && b->GetComponent(0, 0) == 1.0)
+    {
+      given[0] = per->GetComponent(0, 0);
+      given[1] = per->GetComponent(0, 1);
+      if (!(given[0] > 0.0) || !(given[1] > 0.0) || !std::isfinite(given[0]) ||
+        !std::isfinite(given[1]))
+      {
+        return Fail(error, Cat("field array FoamPeriod must be two positive periods (got ",
+          given[0], " x ", given[1], ")"));
+      }
+    }
+    PlainBoundary kind = how.boundary;
+    if (kind == PlainBoundary::Auto && b && b->GetNumberOfTuples() == 1 &&
+      b->GetComponent(0, 0) == 0.0)
+    {
+      kind = PlainBoundary::Free; // declared free
+    }
+    // Copies agree to rounding: of doubles, or of the floats many programs write.
+    double tol = 1e-9 * diag;
+    if (input->GetPoints()->GetDataType() == VTK_FLOAT)
+    {
+      const double size = std::max({ diag, std::abs(bounds[0]), std::abs(bounds[1]),
+        std::abs(bounds[2]), std::abs(bounds[3]) });
+      tol = std::max(tol, 8.0 * std::numeric_limits<float>::epsilon() * size);
+    }
+    if (!FindPeriodicCopies(pd, poly, given, kind, tol, wrap, error))
+    {
+      return false;
+    }
+  }
+  const bool periodic = wrap.lx > 0.0;
+  const Index nv = static_cast<Index>(wrap.vertexPosition.size());
+  const auto vertexOf = [&](vtkIdType p) { return wrap.vertex[p]; };
+  const auto imageOf = [&](vtkIdType p) { return wrap.image[p]; };
+  // An edge of the network: from vertex a to vertex b, b in the lattice image (dx, dy) from a's.
+  struct EdgeKey
+  {
+    Index a, b;
+    int dx, dy;
+    bool operator==(const EdgeKey& o) const
+    {
+      return a == o.a && b == o.b && dx == o.dx && dy == o.dy;
+    }
   };
-  std::vector<std::vector<vtkIdType>> neighbours(np);
+  struct EdgeHash
+  {
+    std::size_t operator()(const EdgeKey& k) const
+    {
+      return std::hash<std::uint64_t>()(static_cast<std::uint64_t>(k.a) * 0x9E3779B97F4A7C15ull ^
+        (static_cast<std::uint64_t>(k.b) << 20) ^ ImageKey(0, k.dx, k.dy));
+    }
+  };
+  const auto edge = [&](vtkIdType p, vtkIdType q) {
+    const std::array<int, 2> ip = imageOf(p), iq = imageOf(q);
+    return EdgeKey{ vertexOf(p), vertexOf(q), iq[0] - ip[0], iq[1] - ip[1] };
+  };
+  // Directed edges: each used once; each undirected edge by at most two polygons.
+  std::unordered_map<EdgeKey, vtkIdType, EdgeHash> directed;
+  std::vector<int> degree(nv, 0);
   for (vtkIdType c = 0; c < nc; ++c)
   {
     const auto& p = poly[c];
     for (std::size_t k = 0; k < p.size(); ++k)
     {
       const vtkIdType a = p[k], b = p[(k + 1) % p.size()];
-      auto ins = directed.emplace(key(a, b), c);
+      const EdgeKey e = edge(a, b);
+      auto ins = directed.emplace(e, c);
       if (!ins.second)
       {
         return Fail(error, Cat("polygons ", ins.first->second, " and ", c,
           " overlap along the edge from ", where(a), " to point ", b));
       }
-      if (directed.find(key(b, a)) == directed.end())
+      if (directed.find(EdgeKey{ e.b, e.a, -e.dx, -e.dy }) == directed.end())
       {
-        neighbours[a].push_back(b);
-        neighbours[b].push_back(a);
+        ++degree[e.a];
+        ++degree[e.b];
       }
     }
   }
   // Junctions: three films; two-valent points are merged away.
   vtkDataArray* flag = pd->GetPointData()->GetArray("Junction");
-  std::vector<Index> junctionIndex(np, None);
-  MeshBuilder builder(Boundary::Free);
-  for (vtkIdType p = 0; p < np; ++p)
+  std::vector<Index> junctionIndex(nv, None);
+  MeshBuilder builder(periodic ? Boundary::Periodic : Boundary::Free, wrap.lx, wrap.ly);
+  for (Index v = 0; v < nv; ++v)
   {
-    const std::size_t deg = neighbours[p].size();
+    const int deg = degree[v];
+    const vtkIdType p = wrap.pointOf[v];
     if (deg == 0)
     {
       continue; // not used by any polygon
@@ -788,13 +1162,12 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
     }
     if (deg == 3)
     {
-      double x[3];
-      pd->GetPoint(p, x);
-      junctionIndex[p] = builder.AddJunction({ x[0], x[1] });
+      junctionIndex[v] = builder.AddJunction(wrap.vertexPosition[v]);
     }
   }
+  const auto junctionOf = [&](vtkIdType p) { return junctionIndex[vertexOf(p)]; };
   // Films: the runs of edges between junctions along each polygon.
-  std::unordered_map<std::uint64_t, Index> expectTwin; // first edge of the reverse run -> film
+  std::unordered_map<EdgeKey, Index, EdgeHash> expectTwin; // first edge of the reverse run -> film
   std::vector<Index> cycle;
   std::vector<Vec2> run;
   for (vtkIdType c = 0; c < nc; ++c)
@@ -805,13 +1178,13 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
     std::size_t count = 0;
     for (std::size_t k = 0; k < n; ++k)
     {
-      if (junctionIndex[p[k]] != None)
+      if (junctionOf(p[k]) != None)
       {
         first = first == n ? k : first;
         ++count;
       }
     }
-    if (count < 2)
+    if (count < 2 && !(periodic && count == 1))
     {
       return Fail(error, Cat("polygon ", c, " has ", count,
         " junction(s): a cell must meet its neighbours at two or more junctions"));
@@ -825,7 +1198,7 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
       double x[3];
       pd->GetPoint(p[k], x);
       run.push_back({ x[0], x[1] });
-      while (junctionIndex[p[m]] == None)
+      while (junctionOf(p[m]) == None)
       {
         pd->GetPoint(p[m], x);
         run.push_back({ x[0], x[1] });
@@ -834,7 +1207,7 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
       pd->GetPoint(p[m], x);
       run.push_back({ x[0], x[1] });
       const vtkIdType before = p[(m + n - 1) % n];
-      auto it = expectTwin.find(key(p[k], p[(k + 1) % n]));
+      auto it = expectTwin.find(edge(p[k], p[(k + 1) % n]));
       if (it != expectTwin.end())
       {
         cycle.push_back(2 * it->second + 1);
@@ -853,9 +1226,11 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
             bulge = BulgeForSegmentArea(s, L);
           }
         }
-        const Index film = builder.AddFilm(junctionIndex[p[k]], junctionIndex[p[m]], 0, 0, bulge);
+        const std::array<int, 2> ia = imageOf(p[k]), ib = imageOf(p[m]);
+        const Index film = builder.AddFilm(junctionOf(p[k]), junctionOf(p[m]), ib[0] - ia[0],
+          ib[1] - ia[1], bulge);
         cycle.push_back(2 * film);
-        expectTwin.emplace(key(p[m], before), film);
+        expectTwin.emplace(edge(p[m], before), film);
       }
       k = m;
     } while (k != first);

@@ -63,8 +63,28 @@ bool HasFoamNetwork(vtkPolyData* data);
  */
 bool PolyDataToMesh(vtkPolyData* data, Mesh& out, std::string* error);
 
-/** Rebuilds a network from plain polygons only (ignores any Foam* field arrays). */
-bool PlainPolyDataToMesh(vtkPolyData* data, double ghostPressure, Mesh& out, std::string* error);
+/** How plain polygons are read: as a free cluster, a periodic tessellation, or as found. */
+enum class PlainBoundary
+{
+  Auto,    ///< periodic when every boundary edge repeats one period away, else free
+  Free,    ///< always a free cluster in the atmosphere
+  Periodic ///< a periodic tessellation written unwrapped; refused when no period fits
+};
+
+struct PlainImport
+{
+  PlainBoundary boundary = PlainBoundary::Auto;
+};
+
+/**
+ * Rebuilds a network from plain polygons only (ignores the exact Foam* network). A periodic
+ * tessellation written unwrapped (each cell once, in one piece, as our own periodic frames and
+ * most periodic Voronoi programs write it) becomes a periodic network: its period is taken from
+ * the FoamBoundary/FoamPeriod field arrays when present, else found from the boundary edges,
+ * which must all repeat one period away. The result's boundary says which it was.
+ */
+bool PlainPolyDataToMesh(vtkPolyData* data, double ghostPressure, Mesh& out, std::string* error,
+  const PlainImport& how = {});
 
 /** True if every point is finite and all lie in the z = 0 plane; else a one-line reason. */
 bool CheckPlanarPoints(vtkPolyData* data, std::string* error);

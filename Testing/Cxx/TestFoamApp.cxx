@@ -10,7 +10,9 @@
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkStringArray.h>
+#include <vtkNew.h>
 #include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
 
 #include <gtest/gtest.h>
 
@@ -186,6 +188,48 @@ TEST(FoamApp, FromAPlainPolygonFile)
   std::remove(out.c_str());
 }
 
+TEST(FoamApp, FromPlainPolygonsOfAPeriodicFoam)
+{
+  // A periodic frame without our field arrays, as another program would pass it on: the period
+  // is found, said, and the torus comes back; --boundary free reads it as a cluster instead.
+  foam::Mesh torus;
+  std::string err;
+  ASSERT_TRUE(foam::ReadNetworkFile(
+    std::string(FOAMVTK_DATA_DIR) + "/Coarsening/torus-five-cells.vtp", torus, &err)) << err;
+  vtkSmartPointer<vtkPolyData> frame = foam::MeshToPolyData(torus);
+  vtkNew<vtkPolyData> plain;
+  plain->SetPoints(frame->GetPoints());
+  plain->SetPolys(frame->GetPolys());
+  const std::string in = Temp("plain-torus.vtp"), out = Temp("from-torus.vtp");
+  ASSERT_TRUE(foam::WritePolyDataFile(plain, in, &err)) << err;
+  Result r = Foam("generate --from '" + in + "' -o '" + out + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("read as a periodic tessellation of period"), std::string::npos) << r.out;
+  foam::Mesh m;
+  ASSERT_TRUE(foam::ReadNetworkFile(out, m, &err)) << err;
+  EXPECT_TRUE(m.IsPeriodic());
+  EXPECT_EQ(m.NumberOfCells(), torus.NumberOfCells());
+  EXPECT_NEAR(m.lx, torus.lx, 1e-12 * torus.lx);
+  EXPECT_NEAR(m.ly, torus.ly, 1e-12 * torus.ly);
+  r = Foam("generate --from '" + in + "' --boundary free -o '" + out + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("read as a free cluster (as asked)"), std::string::npos) << r.out;
+  ASSERT_TRUE(foam::ReadNetworkFile(out, m, &err)) << err;
+  EXPECT_FALSE(m.IsPeriodic());
+  // relax reads it the same way: back to the torus's equilibrium.
+  r = Foam("relax '" + in + "' -o '" + out + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(foam::ReadNetworkFile(out, m, &err)) << err;
+  EXPECT_TRUE(m.IsPeriodic());
+  // Our own file carries its boundary.
+  r = Foam("generate --from '" + std::string(FOAMVTK_DATA_DIR) +
+    "/Coarsening/torus-five-cells.vtp' --boundary free -o '" + out + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("carries its own boundary"), std::string::npos) << r.err;
+  std::remove(in.c_str());
+  std::remove(out.c_str());
+}
+
 struct BadCase
 {
   const char* args;
@@ -254,7 +298,10 @@ INSTANTIATE_TEST_SUITE_P(Cases, FoamAppBadOptions,
     BadCase{ "--from @DATA@/Reader/plain-tiles.vtp --tile 2,2", "only a periodic network" },
     BadCase{ "--from @DATA@/Analysis/relaxed.vtp --tile 2x2", "--tile takes two counts" },
     BadCase{ "--from @DATA@/Analysis/relaxed.vtp --tile 0,3", "--tile takes two counts" },
-    BadCase{ "--cells 10 --threads -2", "--threads" }),
+    BadCase{ "--cells 10 --threads -2", "--threads" },
+    BadCase{ "--from @DATA@/Reader/plain-hexagons.vtp --boundary periodic",
+      "not a periodic tessellation" },
+    BadCase{ "--from @DATA@/Reader/plain-hexagons.vtp --boundary torus", "--boundary" }),
   [](const ::testing::TestParamInfo<BadCase>& p) { return "Case" + std::to_string(p.index); });
 
 TEST(FoamApp, InterruptedRunLeavesNoPartialFile)

@@ -92,11 +92,16 @@ double PolyArea(vtkPolyData* pd, vtkIdType c)
   return PolygonArea(p);
 }
 
-/** A copy with the polygons and points only: what another program would write. */
-vtkSmartPointer<vtkPolyData> Plain(vtkPolyData* pd)
+/** A copy with the polygons and points only: what another program would write (in floats, as
+ *  vtkPoints default to, or in doubles). */
+vtkSmartPointer<vtkPolyData> Plain(vtkPolyData* pd, bool doubles = false)
 {
   auto out = vtkSmartPointer<vtkPolyData>::New();
   vtkNew<vtkPoints> pts;
+  if (doubles)
+  {
+    pts->SetDataTypeToDouble();
+  }
   pts->DeepCopy(pd->GetPoints());
   vtkNew<vtkCellArray> polys;
   polys->DeepCopy(pd->GetPolys());
@@ -594,4 +599,167 @@ TEST(FoamPolyData, PlainHexagonsComeBackAsTheirNetwork)
     }
   }
   EXPECT_EQ(m.Sides(m.ghost), 6);
+}
+
+namespace
+{
+/** Plain polygons of m, read back: its network rebuilt from the polygons alone. */
+void ExpectSameNetworkFromPlain(const Mesh& m, vtkPolyData* plain, const PlainImport& how = {})
+{
+  // Copies of a point agree to the rounding of the file's numbers.
+  const bool doubles = plain->GetPoints()->GetDataType() == VTK_DOUBLE;
+  const double tol = doubles ? 1e-12 : 1e-6;
+  Mesh back;
+  std::string err;
+  ASSERT_TRUE(PlainPolyDataToMesh(plain, 1.0, back, &err, how)) << err;
+  ASSERT_TRUE(Validate(back).Ok()) << Problems(Validate(back));
+  EXPECT_EQ(back.boundary, m.boundary);
+  EXPECT_NEAR(back.lx, m.lx, tol * (1.0 + m.lx));
+  EXPECT_NEAR(back.ly, m.ly, tol * (1.0 + m.ly));
+  EXPECT_EQ(back.NumberOfCells(), m.NumberOfCells());
+  EXPECT_EQ(back.NumberOfFilms(), m.NumberOfFilms());
+  EXPECT_EQ(back.NumberOfJunctions(), m.NumberOfJunctions());
+  double length = 0.0, lengthBack = 0.0;
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    const Vec2 c = m.Chord(2 * e), cb = back.Chord(2 * e);
+    length += ArcLength(m.bulges[e], std::hypot(c.x, c.y));
+    lengthBack += ArcLength(back.bulges[e], std::hypot(cb.x, cb.y));
+  }
+  // The polygons sample each arc by a polyline inscribed in it, within a sagitta of 1e-4 per
+  // segment; the rebuilt arc keeps the polyline's area. Being an arc it is no longer than the
+  // polyline, and it has lost at most (2/3) 1e-4 L of area, which shortens it by curvature times
+  // that: (4/3) 1e-4 |theta| per film.
+  double sampled = 0.0, turning = 0.0;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < plain->GetNumberOfPolys(); ++c)
+  {
+    plain->GetPolys()->GetCellAtId(c, ids);
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      double a[3], b[3];
+      plain->GetPoint(ids->GetId(k), a);
+      plain->GetPoint(ids->GetId((k + 1) % ids->GetNumberOfIds()), b);
+      sampled += 0.5 * std::hypot(b[0] - a[0], b[1] - a[1]);
+    }
+  }
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    turning += std::abs(m.bulges[e]);
+  }
+  EXPECT_LE(lengthBack, std::min(sampled, length) + tol * length);
+  EXPECT_GE(lengthBack, length - 4.0 / 3.0 * 1e-4 * turning - tol * length);
+  for (Index f = 0; f < m.NumberOfCells(); ++f)
+  {
+    EXPECT_EQ(back.Sides(f), m.Sides(f)) << f;
+    EXPECT_NEAR(CellArea(back, f), PolyArea(plain, f), 1e3 * tol * (1.0 + PolyArea(plain, f))) << f;
+    EXPECT_NEAR(CellArea(back, f), CellArea(m, f), 1e-4 * CellPerimeter(m, f)) << f;
+  }
+}
+
+vtkSmartPointer<vtkPolyData> WithDeclaredPeriod(vtkPolyData* plain, double lx, double ly)
+{
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->ShallowCopy(plain);
+  pd->SetFieldData(vtkSmartPointer<vtkFieldData>::New());
+  vtkNew<vtkIntArray> b;
+  b->SetName("FoamBoundary");
+  b->InsertNextValue(1);
+  vtkNew<vtkDoubleArray> p;
+  p->SetName("FoamPeriod");
+  p->SetNumberOfComponents(2);
+  p->InsertNextTuple2(lx, ly);
+  pd->GetFieldData()->AddArray(b);
+  pd->GetFieldData()->AddArray(p);
+  return pd;
+}
+} // namespace
+
+TEST(FoamPolyData, PlainPeriodicTessellationComesBackPeriodic)
+{
+  // Our periodic frames write each cell once, in one piece: without our arrays the period is found
+  // from the boundary edges, which all repeat one period away, and the copies of a junction
+  // become one junction again.
+  Mesh torus;
+  std::string err;
+  ASSERT_TRUE(ReadNetworkFile(
+    std::string(FOAMVTK_DATA_DIR) + "/Coarsening/torus-five-cells.vtp", torus, &err)) << err;
+  ASSERT_TRUE(torus.IsPeriodic());
+  for (const Mesh& m : { Make(NetworkKind::Voronoi, Boundary::Periodic, 500, 3),
+         Make(NetworkKind::Voronoi, Boundary::Periodic, 37, 11),
+         Make(NetworkKind::Honeycomb, Boundary::Periodic, 48), torus })
+  {
+    SCOPED_TRACE(m.NumberOfCells());
+    vtkSmartPointer<vtkPolyData> plain = Plain(MeshToPolyData(m));
+    ExpectSameNetworkFromPlain(m, plain);
+    ExpectSameNetworkFromPlain(m, Plain(MeshToPolyData(m), true));
+    // A declared period gives the same.
+    ExpectSameNetworkFromPlain(m, WithDeclaredPeriod(plain, m.lx, m.ly));
+    // Asked to be periodic: the same; asked to be free: a cluster with the same cells.
+    ExpectSameNetworkFromPlain(m, plain, PlainImport{ PlainBoundary::Periodic });
+    Mesh free;
+    ASSERT_TRUE(PlainPolyDataToMesh(plain, 1.0, free, &err, PlainImport{ PlainBoundary::Free }))
+      << err;
+    EXPECT_FALSE(free.IsPeriodic());
+    EXPECT_EQ(free.NumberOfCells(), m.NumberOfCells());
+    // A wrong declared period is refused, with what did not fit.
+    Mesh wrong;
+    EXPECT_FALSE(PlainPolyDataToMesh(WithDeclaredPeriod(plain, 1.1 * m.lx, m.ly), 1.0, wrong, &err));
+    EXPECT_NE(err.find("FoamPeriod declare"), std::string::npos) << err;
+  }
+}
+
+TEST(FoamPolyData, PlainFreeClustersStayFreeAndBrokenTessellationsAreRefused)
+{
+  for (const Mesh& m : { Make(NetworkKind::Voronoi, Boundary::Free, 300, 8),
+         Make(NetworkKind::Honeycomb, Boundary::Free, 50), Make(NetworkKind::Flower, Boundary::Free, 9) })
+  {
+    SCOPED_TRACE(m.NumberOfCells());
+    vtkSmartPointer<vtkPolyData> plain = Plain(MeshToPolyData(m));
+    Mesh back;
+    std::string err;
+    ASSERT_TRUE(PlainPolyDataToMesh(plain, 1.0, back, &err)) << err;
+    EXPECT_FALSE(back.IsPeriodic());
+    EXPECT_EQ(back.NumberOfCells(), m.NumberOfCells());
+    // Asked to be periodic, a cluster is refused.
+    EXPECT_FALSE(PlainPolyDataToMesh(plain, 1.0, back, &err, PlainImport{ PlainBoundary::Periodic }));
+    EXPECT_NE(err.find("not a periodic tessellation"), std::string::npos) << err;
+  }
+  // A periodic tessellation with one cell on its edge missing repeats most of its boundary
+  // but not all: neither periodic nor a cluster that anybody meant, refused.
+  const Mesh m = Make(NetworkKind::Voronoi, Boundary::Periodic, 200, 5);
+  vtkSmartPointer<vtkPolyData> plain = Plain(MeshToPolyData(m));
+  vtkIdType edgeCell = -1;
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < plain->GetNumberOfPolys() && edgeCell < 0; ++c)
+  {
+    plain->GetPolys()->GetCellAtId(c, ids);
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      double x[3];
+      plain->GetPoint(ids->GetId(k), x);
+      if (x[0] < 0.0)
+      {
+        edgeCell = c;
+      }
+    }
+  }
+  ASSERT_GE(edgeCell, 0);
+  vtkNew<vtkCellArray> fewer;
+  for (vtkIdType c = 0; c < plain->GetNumberOfPolys(); ++c)
+  {
+    plain->GetPolys()->GetCellAtId(c, ids);
+    if (c != edgeCell)
+    {
+      fewer->InsertNextCell(ids);
+    }
+  }
+  plain->SetPolys(fewer);
+  Mesh back;
+  std::string err;
+  EXPECT_FALSE(PlainPolyDataToMesh(plain, 1.0, back, &err));
+  EXPECT_NE(err.find("look like a periodic tessellation"), std::string::npos) << err;
+  // Read as a free cluster it is one.
+  ASSERT_TRUE(PlainPolyDataToMesh(plain, 1.0, back, &err, PlainImport{ PlainBoundary::Free })) << err;
+  EXPECT_EQ(back.NumberOfCells(), m.NumberOfCells() - 1);
 }
