@@ -347,9 +347,10 @@ int AnalyzeCommand(int argc, char** argv)
     Append(summary, vtkTable::SafeDownCast(coarsening->GetOutputDataObject(2)));
   }
   // Everything is computed: now the files.
-  if (::access(dir.c_str(), F_OK) != 0 && ::mkdir(dir.c_str(), 0777) != 0)
+  std::string folderError;
+  if (!MakeFolders(dir, &folderError))
   {
-    throw UsageError{ "cannot create the folder " + dir };
+    throw UsageError{ folderError };
   }
   auto write = [&](vtkTable* t, const char* name) {
     if (!WriteTableCSV(t, dir + "/" + name, &error))

@@ -143,7 +143,7 @@ int GenerateCommand(int argc, char** argv)
       {
         said << "a free cluster";
       }
-      what = said.str() + (how.boundary == PlainBoundary::Auto ? " (found)" : " (as asked)") +
+      what = said.str() + (how.boundary == PlainBoundary::Auto ? " (as found)" : " (as asked)") +
         ", ";
     }
     if (vm.count("rescale"))

@@ -209,9 +209,10 @@ int RenderCommand(int argc, char** argv)
       o.rangeMax = hi;
     }
   }
-  if (::access(dir.c_str(), F_OK) != 0 && ::mkdir(dir.c_str(), 0777) != 0)
+  std::string folderError;
+  if (!MakeFolders(dir, &folderError))
   {
-    throw UsageError{ "cannot create the folder " + dir };
+    throw UsageError{ folderError };
   }
   std::ostringstream index;
   index << "frame,step,time,png,svg\n" << std::setprecision(17);

@@ -85,6 +85,9 @@ int SimulateCommand(int argc, char** argv)
     ("steps", po::value<int>()->default_value(0)->value_name("N"),
      "stop after step N (0: run until two cells are left, or three on a torus)")
     ("every", po::value<int>()->default_value(1)->value_name("K"), "write every K-th step")
+    ("max-seconds", po::value<double>()->default_value(0.0)->value_name("S"),
+     "stop after the step during which S seconds have passed, that step written (0: no limit; "
+     "continue later with --resume)")
     ("quiet,q", "no progress line and no summary");
   AddSolverOptions(opts, SolverUse::Simulate);
   po::variables_map vm;
@@ -133,6 +136,11 @@ int SimulateCommand(int argc, char** argv)
   if (every < 1)
   {
     throw UsageError{ "--every must be at least 1" };
+  }
+  const double maxSeconds = vm["max-seconds"].as<double>();
+  if (!std::isfinite(maxSeconds) || maxSeconds < 0.0)
+  {
+    throw UsageError{ "--max-seconds must be a non-negative number of seconds" };
   }
   if (o.gas.model == GasModel::NoExchange && maxSteps == 0)
   {
@@ -254,7 +262,8 @@ int SimulateCommand(int argc, char** argv)
   const int firstStep = step;
   double stepSeconds = 0.0;
   int written = step; // the step of the last frame on disk
-  while (!run.Ended() && (maxSteps == 0 || run.Step() < maxSteps))
+  bool outOfTime = false;
+  while (!run.Ended() && (maxSteps == 0 || run.Step() < maxSteps) && !outOfTime)
   {
     const Index before = run.State().NumberOfCells();
     const CoarseningRun::Status result = run.Advance();
@@ -283,7 +292,8 @@ int SimulateCommand(int argc, char** argv)
     const int now = run.Step();
     stepSeconds = elapsed() / (now - firstStep);
     const bool failed = result == CoarseningRun::Status::Failed;
-    if (now % every == 0 || failed || run.Ended() || (maxSteps > 0 && now >= maxSteps))
+    outOfTime = maxSeconds > 0.0 && elapsed() >= maxSeconds;
+    if (now % every == 0 || failed || run.Ended() || (maxSteps > 0 && now >= maxSteps) || outOfTime)
     {
       write();
       written = now;
@@ -326,7 +336,11 @@ int SimulateCommand(int argc, char** argv)
               << ": " << startCells << " -> " << run.State().NumberOfCells() << " cells, "
               << run.TotalT1() << " T1 and " << run.TotalT2() << " T2 events; "
               << (status == 3 ? Cat("stopped: step ", step, " did not reach equilibrium")
-                              : (ended.empty() ? std::string("stopped at the step limit") : ended))
+                              : (!ended.empty() ? ended
+                                : (outOfTime && !run.Ended()
+                                    ? Cat("stopped at the time limit of ", maxSeconds,
+                                        " s (continue with --resume)")
+                                    : std::string("stopped at the step limit"))))
               << ".\n"
               << "wrote " << series.Frames().size() << " frames and " << series.IndexPath()
               << " (open the .pvd in ParaView: File > Open, Apply, then play)\n";

@@ -237,7 +237,13 @@ public:
 class NormalEquations
 {
 public:
-  void Analyse(const ResidualSystem& sys)
+  /**
+   * The pattern of J and of the lower triangle of J^T J. Refuses (returns why) before forming
+   * J^T J when it is too large for the limits of o: it has at most sum r (r + 1) / 2 entries
+   * over the rows of J with r entries each, and a row of r entries makes a dense block whose
+   * factorization alone takes r^3 / 3 operations (a cell's area row couples all its sides).
+   */
+  std::string Analyse(const ResidualSystem& sys, const NewtonOptions& o)
   {
     const int n = sys.Unknowns();
     std::vector<Eigen::Triplet<double>> t;
@@ -261,6 +267,29 @@ public:
     for (int i = 0; i < n; ++i)
     {
       this->RowStart[i + 1] += this->RowStart[i];
+    }
+    {
+      double entries = 0.0, widest = 0.0;
+      for (int i = 0; i < n; ++i)
+      {
+        const double r = this->RowStart[i + 1] - this->RowStart[i];
+        entries += 0.5 * r * (r + 1.0);
+        widest = std::max(widest, r);
+      }
+      if (o.maxFactorBytes > 0.0 && 12.0 * entries > o.maxFactorBytes)
+      {
+        return Cat("the normal equations of ", n, " unknowns would need up to ",
+          std::round(12.0 * entries / 1048576.0), " MiB, more than the limit of ",
+          std::round(o.maxFactorBytes / 1048576.0), " MiB (a row of J couples ", widest,
+          " unknowns)");
+      }
+      if (o.maxFactorFlops > 0.0 && widest * widest * widest / 3.0 > o.maxFactorFlops)
+      {
+        return Cat("the factorization of ", n, " unknowns would take at least ",
+          std::round(widest * widest * widest / 3e9), " GFlop, more than the limit of ",
+          std::round(o.maxFactorFlops / 1e9), " GFlop (a row of J couples ", widest,
+          " unknowns: a cell of very many sides)");
+      }
     }
     this->RowColumn.resize(outer[n]);
     this->RowValue.resize(outer[n]);
@@ -304,6 +333,7 @@ public:
     std::copy(aOuter.begin(), aOuter.end(), this->A.outerIndexPtr());
     std::copy(aInner.begin(), aInner.end(), this->A.innerIndexPtr());
     std::fill(this->A.valuePtr(), this->A.valuePtr() + aInner.size(), 0.0);
+    return std::string();
   }
 
   /** The closed-form values of J, in parallel. */
@@ -432,7 +462,13 @@ public:
   {
     this->System = std::make_unique<ResidualSystem>(this->M, this->O.gamma);
     this->Res = this->System->Residual();
-    this->Normal.Analyse(*this->System);
+    const std::string dense = this->Normal.Analyse(*this->System, this->O);
+    if (!dense.empty())
+    {
+      out.failure = dense;
+      out.limit = true;
+      return false;
+    }
     const int n = this->System->Unknowns();
     this->DiagonalValues.resize(n);
     this->Saved.resize(n);
@@ -510,6 +546,15 @@ public:
               std::round(this->O.maxFactorBytes / 1048576.0), " MiB")
           : this->Solver.Message();
         out.limit = status == LinearStatus::TooLarge;
+        return out;
+      }
+      const double flops = this->Solver.PredictedFlops();
+      if (this->O.maxFactorFlops > 0.0 && flops > this->O.maxFactorFlops)
+      {
+        out.failure = Cat("the factorization of ", n, " unknowns would take ",
+          std::round(flops / 1e9), " GFlop, more than the limit of ",
+          std::round(this->O.maxFactorFlops / 1e9), " GFlop");
+        out.limit = true;
         return out;
       }
     }

@@ -79,6 +79,9 @@ public:
   virtual LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering = false) = 0;
   /** Bytes of the factor (and the working memory of the back-end) the analysis predicts. */
   virtual double PredictedBytes() const = 0;
+  /** Floating-point operations of one factorization as the analysis predicts them (-1: this
+   *  back-end cannot tell). */
+  virtual double PredictedFlops() const { return -1.0; }
   /** Factorizes a, whose pattern is the analysed one. */
   virtual LinearStatus Factorize(const SymmetricMatrix& a) = 0;
   /** The number of negative eigenvalues of the factorized matrix (-1 if this back-end cannot tell). */

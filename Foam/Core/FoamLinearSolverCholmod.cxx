@@ -52,6 +52,11 @@ public:
   }
 
   double PredictedBytes() const override { return this->Factor.FactorBytes(); }
+  /** CHOLMOD's own count from its analysis (cholmod_common::fl). */
+  double PredictedFlops() const override
+  {
+    return const_cast<Decomposition&>(this->Factor).cholmod().fl;
+  }
 
   LinearStatus Factorize(const SymmetricMatrix& a) override
   {

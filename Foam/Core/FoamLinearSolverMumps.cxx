@@ -21,6 +21,34 @@ namespace
  *  2.4e10, but their analysis takes 6 to 10 times as long (0.35-0.6 s and 5-7.5 s, against 0.06
  *  and 1.0 s), and the analysis is repeated after every change of topology. */
 constexpr int Ordering = 2;
+/** QAMD: approximate minimum degree that detects quasi-dense rows. A cell of very many sides
+ *  makes its area row dense; AMF then spends most of the time ordering (measured: a cell of
+ *  30,000 sides, 3 iterations 10.0 s with AMF, 5.6 s with QAMD; on a 10,000-cell Voronoi foam
+ *  both the same within noise). */
+constexpr int QuasiDenseOrdering = 6;
+
+/** Whether a row of the symmetric pattern (lower triangle) couples more than 10 sqrt(n)
+ *  unknowns (and more than 100). */
+bool QuasiDense(const SymmetricMatrix& a)
+{
+  const int n = static_cast<int>(a.cols());
+  std::vector<int> degree(n, 0);
+  const int* outer = a.outerIndexPtr();
+  const int* inner = a.innerIndexPtr();
+  for (int c = 0; c < n; ++c)
+  {
+    for (int p = outer[c]; p < outer[c + 1]; ++p)
+    {
+      if (inner[p] != c)
+      {
+        ++degree[c];
+        ++degree[inner[p]];
+      }
+    }
+  }
+  const int widest = n > 0 ? *std::max_element(degree.begin(), degree.end()) : 0;
+  return widest > 100 && widest > 10.0 * std::sqrt(static_cast<double>(n));
+}
 /** Analyses that may keep an ordering before a fresh one is computed. */
 constexpr int FreshOrderings = 8;
 
@@ -83,7 +111,7 @@ public:
     // per cent; AMF took a quarter of the analysis), refreshed every FreshOrderings analyses.
     const bool keep = reuseOrdering && this->Analysed && this->Id.n == n &&
       this->Permutation.size() == static_cast<std::size_t>(n) && this->Kept < FreshOrderings;
-    this->Id.icntl[6] = keep ? 1 : Ordering;
+    this->Id.icntl[6] = keep ? 1 : (QuasiDense(a) ? QuasiDenseOrdering : Ordering);
     this->Id.perm_in = keep ? this->Permutation.data() : nullptr;
     this->Kept = keep ? this->Kept + 1 : 0;
     // No maximum-weight matching and no compressed ordering: the analysis sees the pattern only
@@ -121,6 +149,12 @@ public:
     }
     const double reals = this->Id.infog[2] < 0 ? -1e6 * this->Id.infog[2] : this->Id.infog[2];
     return std::max(1e6 * static_cast<double>(this->Id.infog[15]), 8.0 * reals);
+  }
+
+  /** RINFOG(1): MUMPS's estimate of the factorization's operations. */
+  double PredictedFlops() const override
+  {
+    return this->Analysed ? static_cast<double>(this->Id.rinfog[0]) : -1.0;
   }
 
   LinearStatus Factorize(const SymmetricMatrix& a) override

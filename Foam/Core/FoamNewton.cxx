@@ -323,13 +323,32 @@ EquilibriumReport RelaxNewton(Mesh& m, const NewtonOptions& o)
   // that has to lose most of its area in one step); Levenberg-Marquardt's is not. From the same
   // start, with the same options and its own T1 schedule.
   const EquilibriumReport first = r;
+  Mesh reached = std::move(m);
   m = start;
   NewtonOptions lm = o;
   lm.method = NewtonMethod::LevenbergMarquardt;
   lm.t1.schedule = T1Schedule::EachIteration;
   lm.linearSolver = LinearBackend::Auto;
   lm.maxSeconds = o.maxSeconds > 0.0 ? std::max(o.maxSeconds - first.seconds, 1e-3) : 0.0;
+  // The normal equations square the sparsity: on a network they make dense (a cell of 10^4
+  // sides) one factorization would take hours. A planar network's nested-dissection factor costs
+  // a few hundred n^1.5 operations (n unknowns); allow 10^4 n^1.5, and at least 10^12 (about a
+  // minute here), unless told otherwise.
+  if (lm.maxFactorFlops <= 0.0)
+  {
+    const double n = 2.0 * start.NumberOfJunctions() + start.NumberOfFilms();
+    lm.maxFactorFlops = std::max(1e12, 1e4 * std::pow(n, 1.5));
+  }
   r = Solve(m, lm);
+  if (!r.converged && r.stoppedByLimit && r.sweeps == 0)
+  {
+    // Refused at once (too large): the saddle point's state and report stay, saying so.
+    const std::string why = r.failure;
+    m = std::move(reached);
+    r = first;
+    r.failure = Cat(first.failure, "; Levenberg-Marquardt not attempted: ", why);
+    return r;
+  }
   r.fallback = true;
   r.sweeps += first.sweeps;
   r.seconds += first.seconds;

@@ -63,6 +63,10 @@ struct NewtonOptions : SolveOptions
    *  limit); a larger system fails at once with the predicted size instead of exhausting the
    *  memory. */
   double maxFactorBytes = 0.0;
+  /** Largest cost of one factorization in floating-point operations, as the analysis predicts
+   *  it (0: no limit); the saddle point's fallback sets it so that a network whose normal
+   *  equations are dense (a cell of very many sides) fails at once instead of running for hours. */
+  double maxFactorFlops = 0.0;
   /** Levenberg-Marquardt: the Jacobian in closed form (false: central differences). */
   bool closedFormJacobian = true;
   /** Saddle point: when it fails (not at a limit), solve again from the start with

@@ -16,6 +16,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -140,6 +141,17 @@ void RemoveTemporaryFilesOnInterrupt()
   {
     std::signal(sig, RemovePendingAndExit);
   }
+}
+
+bool MakeFolders(const std::string& path, std::string* error)
+{
+  std::error_code ec;
+  std::filesystem::create_directories(path.empty() ? std::string(".") : path, ec);
+  if (ec || !std::filesystem::is_directory(path.empty() ? std::string(".") : path))
+  {
+    return Fail(error, Cat("cannot create the folder ", path, ec ? ": " + ec.message() : std::string()));
+  }
+  return true;
 }
 
 bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* error)

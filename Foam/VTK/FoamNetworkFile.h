@@ -29,6 +29,9 @@ namespace foam
  */
 void RemoveTemporaryFilesOnInterrupt();
 
+/** Creates a folder and any missing parents (like mkdir -p); false with a one-line reason. */
+bool MakeFolders(const std::string& path, std::string* error);
+
 /** Writes any poly data atomically (binary, appended, zlib-compressed). */
 bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* error);
 

@@ -930,164 +930,18 @@ bool FindPeriodicCopies(vtkPolyData* pd, const std::vector<std::vector<vtkIdType
   out.ly = ly;
   return true;
 }
-} // namespace
-
-bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, std::string* error,
-  const PlainImport& how)
+/** The network of CCW polygons `poly` over the points of pd (input: the file's own poly data,
+ *  for its arrays), their points made vertices by wrap. */
+bool BuildPlainNetwork(vtkPolyData* input, vtkPolyData* pd,
+  const std::vector<std::vector<vtkIdType>>& poly, const PeriodicCopies& wrap,
+  double ghostPressure, Mesh& out, std::string* error)
 {
-  if (!input || input->GetNumberOfPolys() == 0)
-  {
-    return Fail(error, "the input has no polygons");
-  }
-  if (input->GetNumberOfCells() != input->GetNumberOfPolys())
-  {
-    return Fail(error, Cat("the input has ", input->GetNumberOfCells() - input->GetNumberOfPolys(),
-      " cells that are not polygons (vertices, lines or strips): a cell network is polygons only"));
-  }
-  {
-    const vtkIdType np0 = input->GetNumberOfPoints();
-    vtkNew<vtkIdList> ids0;
-    for (vtkIdType c = 0; c < input->GetNumberOfPolys(); ++c)
-    {
-      input->GetPolys()->GetCellAtId(c, ids0);
-      for (vtkIdType k = 0; k < ids0->GetNumberOfIds(); ++k)
-      {
-        if (ids0->GetId(k) < 0 || ids0->GetId(k) >= np0)
-        {
-          return Fail(error, Cat("polygon ", c, " refers to point ", ids0->GetId(k),
-            ", which does not exist"));
-        }
-      }
-    }
-  }
-  if (!CheckPlanarPoints(input, error))
-  {
-    return false;
-  }
-  double bounds[6];
-  input->GetBounds(bounds);
-  // Merge coincident points (tessellations often repeat the shared corners per tile).
-  const double diag = std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2]);
-  vtkNew<vtkPolyData> polysOnly;
-  polysOnly->SetPoints(input->GetPoints());
-  polysOnly->SetPolys(input->GetPolys());
-  if (vtkDataArray* j = input->GetPointData()->GetArray("Junction"))
-  {
-    if (j->GetNumberOfTuples() != input->GetNumberOfPoints() || j->GetNumberOfComponents() != 1)
-    {
-      return Fail(error, "point array Junction does not have one value per point");
-    }
-    polysOnly->GetPointData()->AddArray(j);
-  }
-  vtkNew<vtkCleanPolyData> clean;
-  clean->SetInputData(polysOnly);
-  clean->PointMergingOn();
-  clean->ToleranceIsAbsoluteOn();
-  clean->SetAbsoluteTolerance(1e-12 * diag);
-  clean->ConvertPolysToLinesOff();
-  clean->ConvertLinesToPointsOff();
-  clean->ConvertStripsToPolysOff();
-  clean->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
-  clean->Update();
-  vtkPolyData* pd = clean->GetOutput();
-  const vtkIdType np = pd->GetNumberOfPoints();
-  const vtkIdType nc = pd->GetNumberOfPolys();
-  if (nc != input->GetNumberOfPolys())
-  {
-    return Fail(error, Cat(input->GetNumberOfPolys() - nc,
-      " polygon(s) are degenerate (fewer than three distinct points)"));
-  }
+  const vtkIdType nc = static_cast<vtkIdType>(poly.size());
   auto where = [&](vtkIdType p) {
     double x[3];
     pd->GetPoint(p, x);
     return Cat("point ", p, " at (", x[0], ", ", x[1], ")");
   };
-  // Polygons, counter-clockwise.
-  std::vector<std::vector<vtkIdType>> poly(nc);
-  vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < nc; ++c)
-  {
-    pd->GetPolys()->GetCellAtId(c, ids);
-    auto& p = poly[c];
-    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
-    {
-      const vtkIdType id = ids->GetId(k);
-      if (p.empty() || p.back() != id)
-      {
-        p.push_back(id);
-      }
-    }
-    while (p.size() > 1 && p.front() == p.back())
-    {
-      p.pop_back();
-    }
-    if (p.size() < 3)
-    {
-      return Fail(error, Cat("polygon ", c, " has fewer than three distinct points"));
-    }
-    std::unordered_set<vtkIdType> distinct(p.begin(), p.end());
-    if (distinct.size() != p.size())
-    {
-      return Fail(error, Cat("polygon ", c, " passes through ", where(p[0]),
-        " or another point twice (it touches itself)"));
-    }
-    std::vector<Vec2> xy;
-    for (vtkIdType id : p)
-    {
-      double x[3];
-      pd->GetPoint(id, x);
-      xy.push_back({ x[0], x[1] });
-    }
-    const double a = PolygonArea(xy);
-    if (!(std::abs(a) > 0.0))
-    {
-      return Fail(error, Cat("polygon ", c, " has zero area"));
-    }
-    if (a < 0.0)
-    {
-      std::reverse(p.begin(), p.end());
-    }
-  }
-  // A periodic tessellation written unwrapped (each cell once, in one piece): its boundary edges
-  // repeat one period away. The period comes from FoamBoundary/FoamPeriod field arrays if given,
-  // else it is found; the copies of a point then become one junction with lattice images.
-  PeriodicCopies wrap;
-  {
-    double given[2] = { 0.0, 0.0 };
-    vtkFieldData* fd = input->GetFieldData();
-    vtkDataArray* b = fd ? vtkDataArray::SafeDownCast(fd->GetAbstractArray("FoamBoundary")) : nullptr;
-    vtkDataArray* per = fd ? vtkDataArray::SafeDownCast(fd->GetAbstractArray("FoamPeriod")) : nullptr;
-    if (b && per && b->GetNumberOfTuples() == 1 && per->GetNumberOfTuples() == 1 &&
-      per->GetNumberOfComponents() == 2 && b->GetComponent(0, 0) == 1.0)
-    {
-      given[0] = per->GetComponent(0, 0);
-      given[1] = per->GetComponent(0, 1);
-      if (!(given[0] > 0.0) || !(given[1] > 0.0) || !std::isfinite(given[0]) ||
-        !std::isfinite(given[1]))
-      {
-        return Fail(error, Cat("field array FoamPeriod must be two positive periods (got ",
-          given[0], " x ", given[1], ")"));
-      }
-    }
-    PlainBoundary kind = how.boundary;
-    if (kind == PlainBoundary::Auto && b && b->GetNumberOfTuples() == 1 &&
-      b->GetComponent(0, 0) == 0.0)
-    {
-      kind = PlainBoundary::Free; // declared free
-    }
-    // Copies agree to rounding: of doubles, or of the floats many programs write.
-    double tol = 1e-9 * diag;
-    if (input->GetPoints()->GetDataType() == VTK_FLOAT)
-    {
-      const double size = std::max({ diag, std::abs(bounds[0]), std::abs(bounds[1]),
-        std::abs(bounds[2]), std::abs(bounds[3]) });
-      tol = std::max(tol, 8.0 * std::numeric_limits<float>::epsilon() * size);
-    }
-    if (!FindPeriodicCopies(pd, poly, given, kind, tol, wrap, error))
-    {
-      return false;
-    }
-  }
   const bool periodic = wrap.lx > 0.0;
   const Index nv = static_cast<Index>(wrap.vertexPosition.size());
   const auto vertexOf = [&](vtkIdType p) { return wrap.vertex[p]; };
@@ -1274,6 +1128,176 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
   }
   out = std::move(m);
   return true;
+}
+} // namespace
+
+bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, std::string* error,
+  const PlainImport& how)
+{
+  if (!input || input->GetNumberOfPolys() == 0)
+  {
+    return Fail(error, "the input has no polygons");
+  }
+  if (input->GetNumberOfCells() != input->GetNumberOfPolys())
+  {
+    return Fail(error, Cat("the input has ", input->GetNumberOfCells() - input->GetNumberOfPolys(),
+      " cells that are not polygons (vertices, lines or strips): a cell network is polygons only"));
+  }
+  {
+    const vtkIdType np0 = input->GetNumberOfPoints();
+    vtkNew<vtkIdList> ids0;
+    for (vtkIdType c = 0; c < input->GetNumberOfPolys(); ++c)
+    {
+      input->GetPolys()->GetCellAtId(c, ids0);
+      for (vtkIdType k = 0; k < ids0->GetNumberOfIds(); ++k)
+      {
+        if (ids0->GetId(k) < 0 || ids0->GetId(k) >= np0)
+        {
+          return Fail(error, Cat("polygon ", c, " refers to point ", ids0->GetId(k),
+            ", which does not exist"));
+        }
+      }
+    }
+  }
+  if (!CheckPlanarPoints(input, error))
+  {
+    return false;
+  }
+  double bounds[6];
+  input->GetBounds(bounds);
+  // Merge coincident points (tessellations often repeat the shared corners per tile).
+  const double diag = std::hypot(bounds[1] - bounds[0], bounds[3] - bounds[2]);
+  vtkNew<vtkPolyData> polysOnly;
+  polysOnly->SetPoints(input->GetPoints());
+  polysOnly->SetPolys(input->GetPolys());
+  if (vtkDataArray* j = input->GetPointData()->GetArray("Junction"))
+  {
+    if (j->GetNumberOfTuples() != input->GetNumberOfPoints() || j->GetNumberOfComponents() != 1)
+    {
+      return Fail(error, "point array Junction does not have one value per point");
+    }
+    polysOnly->GetPointData()->AddArray(j);
+  }
+  vtkNew<vtkCleanPolyData> clean;
+  clean->SetInputData(polysOnly);
+  clean->PointMergingOn();
+  clean->ToleranceIsAbsoluteOn();
+  clean->SetAbsoluteTolerance(1e-12 * diag);
+  clean->ConvertPolysToLinesOff();
+  clean->ConvertLinesToPointsOff();
+  clean->ConvertStripsToPolysOff();
+  clean->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+  clean->Update();
+  vtkPolyData* pd = clean->GetOutput();
+  const vtkIdType nc = pd->GetNumberOfPolys();
+  if (nc != input->GetNumberOfPolys())
+  {
+    return Fail(error, Cat(input->GetNumberOfPolys() - nc,
+      " polygon(s) are degenerate (fewer than three distinct points)"));
+  }
+  auto where = [&](vtkIdType p) {
+    double x[3];
+    pd->GetPoint(p, x);
+    return Cat("point ", p, " at (", x[0], ", ", x[1], ")");
+  };
+  // Polygons, counter-clockwise.
+  std::vector<std::vector<vtkIdType>> poly(nc);
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    pd->GetPolys()->GetCellAtId(c, ids);
+    auto& p = poly[c];
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      const vtkIdType id = ids->GetId(k);
+      if (p.empty() || p.back() != id)
+      {
+        p.push_back(id);
+      }
+    }
+    while (p.size() > 1 && p.front() == p.back())
+    {
+      p.pop_back();
+    }
+    if (p.size() < 3)
+    {
+      return Fail(error, Cat("polygon ", c, " has fewer than three distinct points"));
+    }
+    std::unordered_set<vtkIdType> distinct(p.begin(), p.end());
+    if (distinct.size() != p.size())
+    {
+      return Fail(error, Cat("polygon ", c, " passes through ", where(p[0]),
+        " or another point twice (it touches itself)"));
+    }
+    std::vector<Vec2> xy;
+    for (vtkIdType id : p)
+    {
+      double x[3];
+      pd->GetPoint(id, x);
+      xy.push_back({ x[0], x[1] });
+    }
+    const double a = PolygonArea(xy);
+    if (!(std::abs(a) > 0.0))
+    {
+      return Fail(error, Cat("polygon ", c, " has zero area"));
+    }
+    if (a < 0.0)
+    {
+      std::reverse(p.begin(), p.end());
+    }
+  }
+  // A periodic tessellation written unwrapped (each cell once, in one piece): its boundary edges
+  // repeat one period away. The period comes from FoamBoundary/FoamPeriod field arrays if given,
+  // else it is found; the copies of a point then become one junction with lattice images.
+  PeriodicCopies wrap;
+  double given[2] = { 0.0, 0.0 };
+  double tol = 1e-9 * diag;
+  {
+    vtkFieldData* fd = input->GetFieldData();
+    vtkDataArray* b = fd ? vtkDataArray::SafeDownCast(fd->GetAbstractArray("FoamBoundary")) : nullptr;
+    vtkDataArray* per = fd ? vtkDataArray::SafeDownCast(fd->GetAbstractArray("FoamPeriod")) : nullptr;
+    if (b && per && b->GetNumberOfTuples() == 1 && per->GetNumberOfTuples() == 1 &&
+      per->GetNumberOfComponents() == 2 && b->GetComponent(0, 0) == 1.0)
+    {
+      given[0] = per->GetComponent(0, 0);
+      given[1] = per->GetComponent(0, 1);
+      if (!(given[0] > 0.0) || !(given[1] > 0.0) || !std::isfinite(given[0]) ||
+        !std::isfinite(given[1]))
+      {
+        return Fail(error, Cat("field array FoamPeriod must be two positive periods (got ",
+          given[0], " x ", given[1], ")"));
+      }
+    }
+    PlainBoundary kind = how.boundary;
+    if (kind == PlainBoundary::Auto && b && b->GetNumberOfTuples() == 1 &&
+      b->GetComponent(0, 0) == 0.0)
+    {
+      kind = PlainBoundary::Free; // declared free
+    }
+    // Copies agree to rounding: of doubles, or of the floats many programs write.
+    if (input->GetPoints()->GetDataType() == VTK_FLOAT)
+    {
+      const double size = std::max({ diag, std::abs(bounds[0]), std::abs(bounds[1]),
+        std::abs(bounds[2]), std::abs(bounds[3]) });
+      tol = std::max(tol, 8.0 * std::numeric_limits<float>::epsilon() * size);
+    }
+    if (!FindPeriodicCopies(pd, poly, given, kind, tol, wrap, error))
+    {
+      return false;
+    }
+  }
+  if (BuildPlainNetwork(input, pd, poly, wrap, ghostPressure, out, error))
+  {
+    return true;
+  }
+  if (how.boundary != PlainBoundary::Auto || given[0] > 0.0 || !(wrap.lx > 0.0))
+  {
+    return false;
+  }
+  // Found periodic, but not a valid torus that way (a lone square repeats too): a cluster.
+  PeriodicCopies identity;
+  FindPeriodicCopies(pd, poly, given, PlainBoundary::Free, tol, identity, nullptr);
+  return BuildPlainNetwork(input, pd, poly, identity, ghostPressure, out, error);
 }
 
 bool PolyDataToMesh(vtkPolyData* data, Mesh& out, std::string* error)

@@ -173,9 +173,9 @@ bool TimeSeriesWriter::Open(
   this->Folder = folder.empty() ? "." : folder;
   this->Name = name;
   this->List.clear();
-  if (!Exists(this->Folder) && ::mkdir(this->Folder.c_str(), 0777) != 0)
+  if (!MakeFolders(this->Folder, error))
   {
-    return Fail(error, Cat("cannot create the folder ", this->Folder));
+    return false;
   }
   if (::access(this->Folder.c_str(), W_OK) != 0)
   {

@@ -646,6 +646,59 @@ TEST(FoamApp, SimulateResumeKeepsTheSeriesParameters)
   EXPECT_EQ(std::system(("rm -rf '" + dir + "' '" + straight + "'").c_str()), 0);
 }
 
+TEST(FoamApp, SimulateStopsAtItsTimeLimitAndResumes)
+{
+  // Any step of a 300-cell foam takes longer than a millisecond: the run stops after step 1,
+  // writes it although --every skips it, says why, and --resume goes on by one more step.
+  const std::string dir = Temp("time-limit");
+  std::system(("rm -rf '" + dir + "'").c_str());
+  Result r = Foam("simulate --cells 300 --seed 2 --every 100 --max-seconds 0.001 -o '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("stopped at the time limit of 0.001 s"), std::string::npos) << r.out;
+  std::vector<foam::TimeSeriesWriter::Frame> frames = CheckSeries(dir);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames.back().step, 1);
+  r = Foam("simulate --resume --every 100 --max-seconds 0.001 -o '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  frames = CheckSeries(dir);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames.back().step, 2);
+  r = Foam("simulate --cells 300 --max-seconds nan -o '" + dir + "-bad'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--max-seconds"), std::string::npos) << r.err;
+  std::system(("rm -rf '" + dir + "'").c_str());
+}
+
+TEST(FoamApp, NearlyStraightFilmsGoThroughEveryCommand)
+{
+  // A relaxed torus with one film's bulge set to 1e-13 (a radius of 10^12 periods): valid, and
+  // every command ends with its usual result.
+  const std::string torus = Temp("torus.vtp"), bent = Temp("torus-1e-13.vtp");
+  ASSERT_EQ(Foam("generate -q --boundary periodic --cells 30 --seed 1 --relax -o '" + torus + "'")
+              .code, 0);
+  foam::Mesh m;
+  std::string err;
+  ASSERT_TRUE(foam::ReadNetworkFile(torus, m, &err)) << err;
+  m.bulges[0] = 1e-13;
+  ASSERT_TRUE(foam::Validate(m).Ok());
+  ASSERT_TRUE(foam::WriteNetworkFile(m, bent, &err)) << err;
+  const std::string out = Temp("bent-out"), relaxed = Temp("bent-relaxed.vtp");
+  std::system(("rm -rf '" + out + "'").c_str());
+  Result r = Foam("relax '" + bent + "' -o '" + relaxed + "'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  foam::Mesh back;
+  EXPECT_TRUE(foam::ReadNetworkFile(relaxed, back, &err)) << err;
+  r = Foam("simulate -q -i '" + bent + "' --steps 3 -o '" + out + "/run'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(CheckSeries(out + "/run").size(), 4u);
+  r = Foam("render '" + bent + "' --width 200 -o '" + out + "/pictures'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = Foam("analyze '" + bent + "' -o '" + out + "/stats'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(Exists(out + "/stats/summary.csv"));
+  std::system(("rm -rf '" + out + "' '" + torus + "' '" + bent + "' '" + relaxed + "'").c_str());
+}
+
 TEST(FoamApp, SimulateBadOptions)
 {
   const std::string dir = Temp("sim-bad");

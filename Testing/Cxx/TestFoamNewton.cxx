@@ -440,3 +440,80 @@ TEST(FoamNewton, ClosedFormAndDifferenceJacobiansReachTheSameEquilibrium)
   std::cout << "closed form: " << ra.sweeps << " iterations, " << ra.seconds << " s; differences: "
             << rb.sweeps << " iterations, " << rb.seconds << " s\n";
 }
+
+namespace
+{
+/** A cell of n sides ringed by n four-sided petals (a regular n-gon of unit sides and a ring one
+ *  unit wide), straight films, target areas the areas: valid, far from equilibrium, and with
+ *  one area row that couples 3n unknowns. */
+Mesh RingedCell(int n)
+{
+  const double r = n / (2.0 * Pi);
+  MeshBuilder b(Boundary::Free);
+  std::vector<Index> inner(n), outer(n), ring(n), rim(n), spoke(n);
+  for (int k = 0; k < n; ++k)
+  {
+    const double a = 2.0 * Pi * k / n, c = 2.0 * Pi * (k + 0.5) / n;
+    inner[k] = b.AddJunction({ r * std::cos(a), r * std::sin(a) });
+    outer[k] = b.AddJunction({ (r + 1.0) * std::cos(c), (r + 1.0) * std::sin(c) });
+  }
+  for (int k = 0; k < n; ++k)
+  {
+    ring[k] = b.AddFilm(inner[k], inner[(k + 1) % n]);
+    rim[k] = b.AddFilm(outer[k], outer[(k + 1) % n]);
+    spoke[k] = b.AddFilm(inner[k], outer[(k + n - 1) % n]); // inner k to outer k - 1
+  }
+  std::vector<Index> centre;
+  for (int k = 0; k < n; ++k)
+  {
+    centre.push_back(2 * ring[k]);
+  }
+  b.AddCell(centre, 1.0, 1.0, 0);
+  for (int k = 0; k < n; ++k)
+  {
+    // inner k+1 -> inner k -> outer k-1 -> outer k -> inner k+1
+    b.AddCell({ 2 * ring[k] + 1, 2 * spoke[k], 2 * rim[(k + n - 1) % n], 2 * spoke[(k + 1) % n] + 1 },
+      1.0, 1.0, k + 1);
+  }
+  Mesh m;
+  std::string err;
+  EXPECT_TRUE(b.Build(m, &err)) << err;
+  EXPECT_EQ(SetTargetAreasToAreas(m), None);
+  return m;
+}
+} // namespace
+
+TEST(FoamNewton, ACellOfVeryManySidesEndsInsteadOfFormingDenseNormalEquations)
+{
+  // Levenberg-Marquardt's J^T J holds the area row of a cell of n sides as a dense block of 3n
+  // unknowns: (3n)^3 / 3 operations for one factorization. Over a limit it is refused before
+  // J^T J is formed; as the saddle point's fallback, the saddle point's state and report stay.
+  Mesh m = RingedCell(300);
+  ASSERT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  const double widest = 3.0 * 300;
+  NewtonOptions lm = foamtest::Newton(50, 0.0, NewtonMethod::LevenbergMarquardt);
+  lm.maxFactorFlops = 0.5 * widest * widest * widest / 3.0;
+  Mesh a = m;
+  const EquilibriumReport refused = RelaxNewton(a, lm);
+  EXPECT_FALSE(refused.converged);
+  EXPECT_TRUE(refused.stoppedByLimit);
+  EXPECT_EQ(refused.sweeps, 0);
+  EXPECT_NE(refused.failure.find("a cell of very many sides"), std::string::npos) << refused.failure;
+  EXPECT_TRUE(SameNetwork(a, m, nullptr)) << "refused before any step";
+  // Above the limit, the same solver relaxes it.
+  lm.maxFactorFlops = 4.0 * widest * widest * widest / 3.0;
+  Mesh c = m;
+  const EquilibriumReport solved = RelaxNewton(c, lm);
+  EXPECT_TRUE(solved.converged) << solved.failure;
+  // The saddle point, stopped early, with a fallback that may not factorize it.
+  NewtonOptions sp = foamtest::Newton(3);
+  sp.maxFactorFlops = lm.maxFactorFlops / 8.0;
+  Mesh d = m;
+  const EquilibriumReport first = RelaxNewton(d, sp);
+  EXPECT_FALSE(first.converged);
+  EXPECT_FALSE(first.fallback);
+  EXPECT_EQ(first.sweeps, 3);
+  EXPECT_NE(first.failure.find("Levenberg-Marquardt not attempted"), std::string::npos) << first.failure;
+  EXPECT_FALSE(SameNetwork(d, m, nullptr)) << "the saddle point's state, not the start";
+  EXPECT_TRUE(Validate(d).Ok()) << Problems(Validate(d));
+}

@@ -6,6 +6,7 @@
 #include "FoamNewton.h"
 #include "FoamRender.h"
 #include "FoamTestUtilities.h"
+#include "FoamValidate.h"
 
 #include <cairo.h>
 #include <vtkNew.h>
@@ -231,20 +232,29 @@ TEST(FoamRender, PeriodicCellsDrawOnlyWhereTheyShow)
   std::string err;
   ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
   ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(100, 0.05)).converged);
-  m.bulges[0] = 1e-6;
-  const std::string svg = Temp("torus-images.svg");
-  ASSERT_TRUE(RenderSVG(m, RenderOptions{}, svg, &err)) << err;
-  std::ifstream in(svg);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  long long paths = 0;
-  for (std::size_t at = text.find("<path"); at != std::string::npos; at = text.find("<path", at + 1))
+  // Down to a bulge of 1e-13 (a radius of 10^12 periods).
+  for (const double bulge : { 1e-6, 1e-13, -1e-13 })
   {
-    ++paths;
+    SCOPED_TRACE(bulge);
+    m.bulges[0] = bulge;
+    ASSERT_TRUE(Validate(m).Ok()) << foamtest::Problems(Validate(m));
+    const std::string svg = Temp("torus-images.svg");
+    ASSERT_TRUE(RenderSVG(m, RenderOptions{}, svg, &err)) << err;
+    std::ifstream in(svg);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    long long paths = 0;
+    for (std::size_t at = text.find("<path"); at != std::string::npos; at = text.find("<path", at + 1))
+    {
+      ++paths;
+    }
+    EXPECT_GE(paths, m.NumberOfCells());
+    EXPECT_LE(paths, 4LL * m.NumberOfCells() + 20) << "paths (the legend has a few)";
+    EXPECT_LT(text.size(), 200000u);
+    std::remove(svg.c_str());
+    const std::string png = Temp("torus-images.png");
+    ASSERT_TRUE(RenderPNG(m, RenderOptions{}, png, &err)) << err;
+    std::remove(png.c_str());
   }
-  EXPECT_GE(paths, m.NumberOfCells());
-  EXPECT_LE(paths, 4LL * m.NumberOfCells() + 20) << "paths (the legend has a few)";
-  EXPECT_LT(text.size(), 200000u);
-  std::remove(svg.c_str());
 }
 
 TEST(FoamRender, PeriodicTileRepeatsSeamlessly)
