@@ -40,6 +40,8 @@ COMMANDS = {
 
 def mutate(data, rng):
     """One mutant of bytes `data`."""
+    if not data:  # an empty file (a truncation to nothing) becomes a few random bytes
+        return bytes(rng.randrange(256) for _ in range(rng.randint(1, 16)))
     kind = rng.randrange(9)
     b = bytearray(data)
     head_end = data.find(b"<AppendedData")

@@ -68,7 +68,10 @@ int ArcSegments(double theta, double chord, const PolyDataOptions& options)
   {
     n = std::max(n, std::ceil(t / halfLimit - 1e-12));
   }
-  return static_cast<int>(std::min(std::max(n, 1.0), 100000.0));
+  // A curved film keeps its midpoint (an even number of pieces): with the two junctions it fixes
+  // the arc, so angles measured from the samples need not be off by theta / n.
+  n = std::min(std::max(n, 2.0), 100000.0);
+  return static_cast<int>(n) + static_cast<int>(n) % 2;
 }
 
 vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions& options)
@@ -99,6 +102,21 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
   auto area = NewArray<vtkDoubleArray>("Area", 1, nc);
   auto target = NewArray<vtkDoubleArray>("TargetArea", 1, nc);
   auto pressure = NewArray<vtkDoubleArray>("Pressure", 1, nc);
+  auto excess = NewArray<vtkDoubleArray>("ExcessPressure", 1, nc);
+  // Pressures matter by their differences: from the atmosphere (free) or from the mean (periodic).
+  double reference = 0.0;
+  if (m.ghost != None)
+  {
+    reference = m.cells[m.ghost].pressure;
+  }
+  else if (nc > 0)
+  {
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      reference += m.IsGhost(f) ? 0.0 : m.cells[f].pressure;
+    }
+    reference /= nc;
+  }
   auto perimeter = NewArray<vtkDoubleArray>("Perimeter", 1, nc);
   auto onBoundary = NewArray<vtkUnsignedCharArray>("Boundary", 1, nc);
 
@@ -207,6 +225,7 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
     area->SetValue(cellOut, CellArea(m, f));
     target->SetValue(cellOut, c.targetArea);
     pressure->SetValue(cellOut, c.pressure);
+    excess->SetValue(cellOut, c.pressure - reference);
     perimeter->SetValue(cellOut, CellPerimeter(m, f));
     bool onGhost = false;
     for (Index he : cycle)
@@ -231,8 +250,12 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
   pd->GetCellData()->AddArray(area);
   pd->GetCellData()->AddArray(target);
   pd->GetCellData()->AddArray(pressure);
+  pd->GetCellData()->AddArray(excess);
   pd->GetCellData()->AddArray(perimeter);
   pd->GetCellData()->AddArray(onBoundary);
+  // What ParaView colours by on opening, and the ids that follow a bubble through time.
+  pd->GetCellData()->SetActiveScalars("ExcessPressure");
+  pd->GetCellData()->SetGlobalIds(bubbleId);
 
   // The exact network.
   vtkFieldData* fd = pd->GetFieldData();

@@ -5,12 +5,14 @@
  * Output (what ParaView shows): one polygon per real cell, counter-clockwise, with double
  * precision points shared between neighbouring cells; curved films are sampled by points along
  * their arcs (adaptively, at most MaxSampleAngle of turning between two points), shared by the two
- * cells they separate, and close enough that no sample chord strays more than MaxSampleDeviation
+ * cells they separate, at least the midpoint of every curved film, and close enough that no
+ * sample chord strays more than MaxSampleDeviation
  * from its arc (so the polygons' areas are within (2/3) * MaxSampleDeviation * perimeter of the
  * exact cell areas). Periodic cells that cross the rectangle's edge are drawn unwrapped, whole,
  * each placed so that the mean of its junctions lies inside the rectangle.
- *  - cell data: BubbleId, Sides, Area, TargetArea, Pressure, Perimeter (arc lengths), Boundary
- *    (1 when the cell touches the ghost)
+ *  - cell data: BubbleId (the global ids), Sides, Area, TargetArea, Pressure, ExcessPressure
+ *    (the active scalars: the pressure minus the ghost's, or minus the mean pressure when
+ *    periodic), Perimeter (arc lengths), Boundary (1 when the cell touches the ghost)
  *  - point data: Junction (1 at a junction, 0 at a point that samples a curved film)
  *  - field data, the exact network (so that reading back gives an identical network):
  *    FoamFormatVersion, FoamBoundary (0 free, 1 periodic), FoamPeriod, FoamGhostPressure,
@@ -34,6 +36,7 @@
 #include <vtkSmartPointer.h>
 
 #include <string>
+#include <vector>
 
 class vtkPolyData;
 
@@ -48,11 +51,13 @@ struct PolyDataOptions
   double MaxSampleDeviation = 1e-4; ///< largest distance of a sample chord from its arc
 };
 
-/** Number of straight pieces a film of bulge theta and chord length gets (see above). */
+/** Number of straight pieces a film of bulge theta and chord length gets (see above): 1 for a
+ *  straight film, else even. */
 int ArcSegments(double theta, double chord, const PolyDataOptions& options = {});
 
 /** The network as a polygon mesh with its arrays (see the file comment). */
 vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& mesh, const PolyDataOptions& options = {});
+
 
 /** True when the poly data carries the exact network (the Foam* field arrays). */
 bool HasFoamNetwork(vtkPolyData* data);

@@ -3,6 +3,7 @@
 #include "FoamGenerators.h"
 #include "FoamGeometry.h"
 #include "FoamNetworkFile.h"
+#include "FoamNewton.h"
 #include "FoamPolyData.h"
 #include "FoamRandom.h"
 #include "FoamTestUtilities.h"
@@ -26,6 +27,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -762,4 +764,107 @@ TEST(FoamPolyData, PlainFreeClustersStayFreeAndBrokenTessellationsAreRefused)
   // Read as a free cluster it is one.
   ASSERT_TRUE(PlainPolyDataToMesh(plain, 1.0, back, &err, PlainImport{ PlainBoundary::Free })) << err;
   EXPECT_EQ(back.NumberOfCells(), m.NumberOfCells() - 1);
+}
+
+TEST(FoamPolyData, CurvedFilmsKeepTheirMidpointAndPressuresTheirDifferences)
+{
+  Mesh m = Make(NetworkKind::Voronoi, Boundary::Free, 200, 4);
+  std::string err;
+  ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(100, 0.05)).converged);
+  vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+  // Free networks: point v is junction v, each polygon runs along its cell's cycle from the
+  // canonical half-edge; the sample halfway along each curved film is its arc's midpoint.
+  vtkNew<vtkIdList> ids;
+  vtkIdType c = 0;
+  int curved = 0;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (m.IsGhost(f))
+    {
+      continue;
+    }
+    pd->GetPolys()->GetCellAtId(c++, ids);
+    vtkIdType at = 0;
+    const Index start = m.CanonicalHalfEdge(f);
+    Index h = start;
+    do
+    {
+      const Vec2 a = m.junctions[m.Origin(h)].pos, chord = m.Chord(h);
+      const int segs = ArcSegments(m.Bulge(h), std::hypot(chord.x, chord.y));
+      EXPECT_EQ(ids->GetId(at), m.Origin(h));
+      if (std::abs(m.Bulge(h)) >= 1e-12)
+      {
+        ++curved;
+        EXPECT_GE(segs, 2);
+        EXPECT_EQ(segs % 2, 0);
+        double x[3];
+        pd->GetPoint(ids->GetId(at + segs / 2), x);
+        const Vec2 mid = ArcPoint(a, a + chord, m.Bulge(h), 0.5);
+        EXPECT_NEAR(x[0], mid.x, 1e-12 * (1.0 + std::abs(mid.x)));
+        EXPECT_NEAR(x[1], mid.y, 1e-12 * (1.0 + std::abs(mid.y)));
+      }
+      else
+      {
+        EXPECT_EQ(segs, 1);
+      }
+      at += segs;
+      h = m.Next(h);
+    } while (h != start);
+    EXPECT_EQ(at, ids->GetNumberOfIds());
+  }
+  EXPECT_GT(curved, 100);
+  // Short, slightly curved films, whose sagitta is far below the deviation limit, too.
+  EXPECT_EQ(ArcSegments(1e-6, 0.01), 2);
+  EXPECT_EQ(ArcSegments(-1e-9, 1.0), 2);
+  EXPECT_EQ(ArcSegments(1e-13, 1.0), 1);
+  for (const double theta : { 0.01, 0.1, 0.5, 1.0, 2.0, 3.0 })
+  {
+    EXPECT_EQ(ArcSegments(theta, 1.0) % 2, 0) << theta;
+  }
+
+  // ExcessPressure: the pressure above the atmosphere's (free) or above the mean (periodic); it
+  // is what ParaView colours by on opening, and BubbleId the global ids, also after a file.
+  GeneratorOptions g;
+  g.boundary = Boundary::Periodic;
+  g.cells = 40;
+  Mesh torus;
+  ASSERT_TRUE(GenerateNetwork(g, torus, &err)) << err;
+  for (Index f = 0; f < torus.NumberOfFaces(); ++f)
+  {
+    torus.cells[f].pressure = 1.0 + 0.001 * f;
+  }
+  for (const Mesh* net : { &m, &torus })
+  {
+    const std::string path = TempPath("excess.vtp");
+    ASSERT_TRUE(WriteNetworkFile(*net, path, &err)) << err;
+    vtkSmartPointer<vtkPolyData> back = ReadPolyDataFile(path, &err);
+    ASSERT_TRUE(back) << err;
+    std::remove(path.c_str());
+    vtkDataArray* scalars = back->GetCellData()->GetScalars();
+    ASSERT_TRUE(scalars);
+    EXPECT_STREQ(scalars->GetName(), "ExcessPressure");
+    vtkDataArray* global = back->GetCellData()->GetGlobalIds();
+    ASSERT_TRUE(global);
+    EXPECT_STREQ(global->GetName(), "BubbleId");
+    vtkDataArray* p = back->GetCellData()->GetArray("Pressure");
+    double mean = 0.0;
+    for (vtkIdType i = 0; i < back->GetNumberOfPolys(); ++i)
+    {
+      const double reference = net->IsPeriodic() ? 0.0 : net->cells[net->ghost].pressure;
+      if (!net->IsPeriodic())
+      {
+        EXPECT_DOUBLE_EQ(scalars->GetComponent(i, 0), p->GetComponent(i, 0) - reference);
+      }
+      else
+      {
+        EXPECT_NEAR(scalars->GetComponent(i, 0) - scalars->GetComponent(0, 0),
+          p->GetComponent(i, 0) - p->GetComponent(0, 0), 1e-15);
+      }
+      mean += scalars->GetComponent(i, 0) / back->GetNumberOfPolys();
+    }
+    if (net->IsPeriodic())
+    {
+      EXPECT_NEAR(mean, 0.0, 1e-15);
+    }
+  }
 }
