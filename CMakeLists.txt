@@ -38,8 +38,6 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 # Dependencies: Debian 12 packages (see README.md).
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(CGAL REQUIRED)
 find_package(EXPAT REQUIRED) # the .vtp check before VTK parses a file (FoamXMLCheck.h)
 find_package(ZLIB REQUIRED)
 find_package(VTK 9.1 REQUIRED COMPONENTS

@@ -1,14 +1,6 @@
-# FoamVTK::AnalysisCore: the VTK-free statistics (side numbers, Aboav-Weaire, Lewis, von Neumann,
-# scaling state); FoamVTK::Analysis: the vtkFoam* filters and tables over it.
-add_library(FoamAnalysisCore
-  Core/FoamCellNetwork.cxx
-  Core/FoamStatistics.cxx)
-add_library(FoamVTK::AnalysisCore ALIAS FoamAnalysisCore)
-set_target_properties(FoamAnalysisCore PROPERTIES EXPORT_NAME AnalysisCore OUTPUT_NAME foamvtk_analysis_core)
-target_include_directories(FoamAnalysisCore PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/FoamVTK>)
-target_link_libraries(FoamAnalysisCore PUBLIC FoamCore PRIVATE $<BUILD_INTERFACE:foamvtk_warnings>)
+# FoamVTK::AnalysisCore (Core/): the VTK-free statistics; FoamVTK::Analysis: the vtkFoam* filters
+# and tables over it.
+add_subdirectory(Core)
 
 add_library(FoamAnalysis
   VTK/FoamCellNetworkVTK.cxx

@@ -3,8 +3,7 @@
 #include "FoamText.h"
 #include "FoamXMLCheck.h"
 
-#include <vtkLogger.h>
-#include <vtkOutputWindow.h>
+#include <vtkCommand.h>
 #include <vtkSmartPointer.h>
 #include <vtkNew.h>
 #include <vtkObject.h>
@@ -52,52 +51,35 @@ std::string CleanMessage(std::string s)
   return s;
 }
 
-/** An output window that keeps VTK's messages instead of printing them. */
-class CapturingOutputWindow : public vtkOutputWindow
+/**
+ * Keeps the error messages of the VTK objects it observes (ErrorEvent) and swallows their
+ * warnings, so that they are neither printed nor shown: the reason of a refusal is our own one
+ * line. It observes the objects only, never the process's output window (which is ParaView's in
+ * the plugin, and other threads may be writing to).
+ */
+class MessageObserver : public vtkCommand
 {
 public:
-  static CapturingOutputWindow* New() { return new CapturingOutputWindow; }
-  void DisplayText(const char* text) override
+  static MessageObserver* New() { return new MessageObserver; }
+  void Execute(vtkObject*, unsigned long event, void* data) override
   {
-    if (this->GetCurrentMessageType() == vtkOutputWindow::MESSAGE_TYPE_ERROR)
+    if (event == vtkCommand::ErrorEvent)
     {
       ++this->Errors;
-      if (this->First.empty() && text)
+      if (this->First.empty() && data)
       {
-        this->First = CleanMessage(text);
+        this->First = CleanMessage(static_cast<const char*>(data));
       }
     }
   }
+  /** Observes the errors and warnings of o. */
+  void Watch(vtkObject* o)
+  {
+    o->AddObserver(vtkCommand::ErrorEvent, this);
+    o->AddObserver(vtkCommand::WarningEvent, this);
+  }
   std::string First;
   int Errors = 0;
-};
-
-/** Routes VTK's messages into a CapturingOutputWindow for the lifetime of the object. */
-class CaptureVTK
-{
-public:
-  CaptureVTK()
-    : Previous(vtkOutputWindow::GetInstance())
-    , Verbosity(vtkLogger::GetCurrentVerbosityCutoff())
-  {
-    this->Window = vtkSmartPointer<CapturingOutputWindow>::New();
-    vtkOutputWindow::SetInstance(this->Window);
-    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF); // VTK also logs errors itself
-  }
-  ~CaptureVTK()
-  {
-    vtkOutputWindow::SetInstance(this->Previous);
-    vtkLogger::SetStderrVerbosity(this->Verbosity);
-  }
-  CaptureVTK(const CaptureVTK&) = delete;
-  CaptureVTK& operator=(const CaptureVTK&) = delete;
-  int Errors() const { return this->Window->Errors; }
-  const std::string& First() const { return this->Window->First; }
-
-private:
-  vtkSmartPointer<vtkOutputWindow> Previous;
-  vtkLogger::Verbosity Verbosity;
-  vtkSmartPointer<CapturingOutputWindow> Window;
 };
 
 // The temporary file being written, for the signal handler (async-signal-safe access only).
@@ -183,8 +165,9 @@ bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* 
     }
   } guard{ tmp };
   SetPending(tmp);
-  CaptureVTK messages;
+  vtkNew<MessageObserver> messages;
   vtkNew<vtkXMLPolyDataWriter> writer;
+  messages->Watch(writer);
   writer->SetInputData(data);
   writer->SetFileName(tmp.c_str());
   writer->SetDataModeToAppended();
@@ -192,10 +175,10 @@ bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* 
   writer->SetCompressorTypeToZLib();
   writer->SetHeaderTypeToUInt64();
   const int ok = writer->Write();
-  if (!ok || messages.Errors() > 0)
+  if (!ok || messages->Errors > 0)
   {
     return Fail(error, Cat("cannot write ", path, ": ",
-      messages.First().empty() ? "the writer failed" : messages.First()));
+      messages->First.empty() ? "the writer failed" : messages->First));
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
   {
@@ -251,14 +234,17 @@ vtkSmartPointer<vtkPolyData> ReadPolyDataBuffer(
     Fail(error, Cat("cannot read ", name, ": ", why));
     return nullptr;
   }
-  CaptureVTK messages;
+  vtkNew<MessageObserver> messages;
   vtkNew<vtkXMLPolyDataReader> reader;
+  messages->Watch(reader);
+  reader->SetReaderErrorObserver(messages);
+  reader->SetParserErrorObserver(messages);
   reader->ReadFromInputStringOn();
   reader->SetInputString(bytes);
   reader->Update();
-  if (messages.Errors() > 0)
+  if (messages->Errors > 0)
   {
-    Fail(error, Cat("cannot read ", name, ": ", messages.First()));
+    Fail(error, Cat("cannot read ", name, ": ", messages->First));
     return nullptr;
   }
   auto out = vtkSmartPointer<vtkPolyData>::New();

@@ -18,6 +18,7 @@
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkOutputWindow.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkVoronoi2D.h>
@@ -509,13 +510,39 @@ class ReaderData : public ::testing::TestWithParam<ReaderCase>
 {
 };
 
+/** Counts what reaches the process's output window (ParaView's own, in the plugin). */
+class CountingOutputWindow : public vtkOutputWindow
+{
+public:
+  static CountingOutputWindow* New() { return new CountingOutputWindow; }
+  void DisplayText(const char*) override { ++this->Messages; }
+  /** Anybody who takes the window (to put another in its place and back) registers it. */
+  void Register(vtkObjectBase* o) override
+  {
+    ++this->Taken;
+    this->vtkOutputWindow::Register(o);
+  }
+  int Messages = 0;
+  int Taken = 0;
+};
+
 TEST_P(ReaderData, ExpectedOutcome)
 {
   const ReaderCase& c = GetParam();
   const std::string path = std::string(FOAMVTK_DATA_DIR) + "/Reader/" + c.file;
   Mesh m;
   std::string err;
+  // The reader keeps VTK's messages by observing its own objects: the output window it finds
+  // stays in place and hears nothing.
+  vtkSmartPointer<vtkOutputWindow> before = vtkOutputWindow::GetInstance();
+  vtkNew<CountingOutputWindow> window;
+  vtkOutputWindow::SetInstance(window);
+  window->Taken = 0;
   const bool ok = ReadNetworkFile(path, m, &err);
+  EXPECT_EQ(vtkOutputWindow::GetInstance(), window.GetPointer());
+  EXPECT_EQ(window->Messages, 0) << c.file;
+  EXPECT_EQ(window->Taken, 0) << c.file << ": the reader took the output window";
+  vtkOutputWindow::SetInstance(before);
   if (c.expected.rfind("ok", 0) == 0)
   {
     int cells = 0, junctions = 0;
