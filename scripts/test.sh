@@ -4,11 +4,17 @@
 # (RelWithDebInfo, line tables only; the heaviest tests run smaller there, FOAMVTK_SANITIZED),
 # together with the libFuzzer targets of the readers, which ctest runs for a fixed number of
 # inputs from a fixed seed (FOAMVTK_FUZZ_SCALE times more; see Testing/Fuzz/CMakeLists.txt).
-# FOAMVTK_SKIP_SANITIZERS=1 runs the plain tree only.
+# Between the two, the ParaView plugin (scripts/setup-paraview.sh: ParaView 5.11 unpacked beside
+# the VTK 9.1 packages, the plugin built in build-paraview/) and its tests in a real pvbatch.
+# FOAMVTK_SKIP_PARAVIEW=1 leaves the plugin out, FOAMVTK_SKIP_SANITIZERS=1 the sanitizer tree.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FOAMVTK_EXTRA_PACKAGES="clang libclang-rt-14-dev libomp-14-dev" bash scripts/setup.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)"
+if [ "${FOAMVTK_SKIP_PARAVIEW:-0}" != 1 ]; then
+  bash scripts/setup-paraview.sh
+  ctest --test-dir build-paraview --output-on-failure
+fi
 if [ "${FOAMVTK_SKIP_SANITIZERS:-0}" = 1 ]; then exit 0; fi
 
 export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1

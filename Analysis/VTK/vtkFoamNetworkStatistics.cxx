@@ -73,8 +73,8 @@ int vtkFoamNetworkStatistics::RequestData(
     vtkDataArray* a = input->GetFieldData()->GetArray(name);
     return a && a->GetNumberOfTuples() == 1 ? a->GetTuple1(0) : std::nan("");
   };
-  const double gamma = std::isnan(this->Gamma) ? field("FoamGamma") : this->Gamma;
-  const double kappa = std::isnan(this->Kappa) ? field("FoamKappa") : this->Kappa;
+  const double gamma = !(this->Gamma > 0.0) ? field("FoamGamma") : this->Gamma;
+  const double kappa = !(this->Kappa > 0.0) ? field("FoamKappa") : this->Kappa;
   if (net.hasPressures && gamma > 0.0 && kappa > 0.0)
   {
     foam::AddVonNeumannSummary(table, foam::ComputeInstantaneousVonNeumann(net, gamma, kappa, o));

@@ -36,7 +36,8 @@ public:
   ///@}
 
   ///@{
-  /** gamma and kappa of the von Neumann check; NaN (default): from the field data, if any. */
+  /** gamma and kappa of the von Neumann check; NaN (default) or not positive: from the field
+   *  data, if any. */
   vtkSetMacro(Gamma, double);
   vtkGetMacro(Gamma, double);
   vtkSetMacro(Kappa, double);

@@ -28,7 +28,7 @@ int vtkFoamGenerator::RequestData(
   o.kind = static_cast<foam::NetworkKind>(this->Kind);
   o.boundary = this->Boundary == PERIODIC ? foam::Boundary::Periodic : foam::Boundary::Free;
   o.cells = this->NumberOfCells;
-  o.seed = this->Seed;
+  o.seed = static_cast<std::uint64_t>(this->Seed);
   o.lloyd = this->LloydIterations;
   o.polydispersity = this->Polydispersity;
   o.areaRatio = this->AreaRatio;

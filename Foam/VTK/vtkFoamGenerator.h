@@ -59,9 +59,9 @@ public:
   ///@}
 
   ///@{
-  /** Random seed (default 1). */
-  vtkSetMacro(Seed, vtkTypeUInt64);
-  vtkGetMacro(Seed, vtkTypeUInt64);
+  /** Random seed, not negative (default 1). */
+  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(Seed, vtkIdType);
   ///@}
 
   ///@{
@@ -109,7 +109,7 @@ protected:
   int Kind = VORONOI;
   int Boundary = FREE;
   vtkIdType NumberOfCells = 1000;
-  vtkTypeUInt64 Seed = 1;
+  vtkIdType Seed = 1;
   int LloydIterations = 0;
   double Polydispersity = 0.0;
   double AreaRatio = 1.0;

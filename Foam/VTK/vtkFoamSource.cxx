@@ -135,7 +135,7 @@ int vtkFoamSource::RequestData(
       foam::GeneratorOptions g;
       g.boundary = this->Boundary == PERIODIC ? foam::Boundary::Periodic : foam::Boundary::Free;
       g.cells = this->NumberOfCells;
-      g.seed = this->Seed;
+      g.seed = static_cast<std::uint64_t>(this->Seed);
       g.lloyd = this->LloydIterations;
       g.polydispersity = this->Polydispersity;
       if (!foam::CheckGeneratorOptions(g, &error) || !foam::GenerateNetwork(g, start.mesh, &error))

@@ -73,8 +73,8 @@ public:
   vtkGetMacro(NumberOfCells, vtkIdType);
   vtkSetClampMacro(Boundary, int, FREE, PERIODIC);
   vtkGetMacro(Boundary, int);
-  vtkSetMacro(Seed, vtkTypeUInt64);
-  vtkGetMacro(Seed, vtkTypeUInt64);
+  vtkSetClampMacro(Seed, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(Seed, vtkIdType);
   vtkSetClampMacro(LloydIterations, int, 0, 100000);
   vtkGetMacro(LloydIterations, int);
   vtkSetClampMacro(Polydispersity, double, 0.0, 10.0);
@@ -150,7 +150,7 @@ protected:
   char* FileName = nullptr;
   vtkIdType NumberOfCells = 1000;
   int Boundary = FREE;
-  vtkTypeUInt64 Seed = 1;
+  vtkIdType Seed = 1;
   int LloydIterations = 0;
   double Polydispersity = 0.0;
   int GasModel = IMPOSED;
