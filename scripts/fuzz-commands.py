@@ -145,8 +145,12 @@ def main():
     counts = {c: {} for c in COMMANDS}
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         results = pool.map(lambda j: (j, run(a.foam, j[0], j[1], a.timeout)), jobs)
-        for (c, path), (outcome, detail) in results:
+        for k, ((c, path), (outcome, detail)) in enumerate(results, 1):
             counts[c][outcome] = counts[c].get(outcome, 0) + 1
+            if k % (500 * len(COMMANDS)) == 0:
+                bad = sum(counts[x].get(o, 0) for x in COMMANDS for o in ("crash", "hang", "dirty"))
+                print("progress: %d of %d mutants, %d crash/hang/dirty" % (k // len(COMMANDS), a.n, bad),
+                      file=sys.stderr, flush=True)
             if outcome in ("crash", "hang", "dirty"):
                 keep = os.path.join(out, "findings", "%s-%s-%s" % (outcome, c, os.path.basename(path)))
                 shutil.copy(path, keep)

@@ -548,9 +548,10 @@ TEST(FoamApp, SimulateResumedOrInterruptedRunsMatchAStraightRun)
   {
     SCOPED_TRACE("killed part way, resumed");
     const std::string cmd = std::string("'") + FOAM_EXECUTABLE + "' simulate" + common +
-      "--steps 40 -o '" + killed + "' & pid=$!; for i in $(seq 1 600); do n=$(grep -c '<DataSet' '" +
-      killed + "/foam.pvd' 2>/dev/null); [ \"${n:-0}\" -ge 3 ] && break; sleep 0.05; done; "
-      "kill -TERM $pid; wait $pid; exit 0"; // killed once three frames are on disk, whatever the load
+      "--steps 40 -o '" + killed + "' & pid=$!; while kill -0 $pid 2>/dev/null; do n=$(grep -c "
+      "'<DataSet' '" + killed + "/foam.pvd' 2>/dev/null); [ \"${n:-0}\" -ge 3 ] && break; "
+      "sleep 0.05; done; kill -TERM $pid; wait $pid; exit 0"; // killed once three frames are on
+                                                               // disk, however long that takes
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     const auto frames = CheckSeries(killed); // complete frames only, and the index lists them
     std::cout << "killed after " << frames.size() << " frames\n";
