@@ -8,6 +8,7 @@ add_library(FoamVTKLayer
   VTK/FoamXMLCheck.cxx
   VTK/FoamTimeSeries.cxx
   VTK/vtkFoamGenerator.cxx
+  VTK/vtkFoamRelax.cxx
   VTK/vtkFoamSeriesReader.cxx
   VTK/vtkFoamSource.cxx)
 add_library(FoamVTK::VTK ALIAS FoamVTKLayer)

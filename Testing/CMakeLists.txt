@@ -20,6 +20,7 @@ add_executable(FoamVTKTests
   Cxx/TestFoamPolyData.cxx
   Cxx/TestFoamXMLCheck.cxx
   Cxx/TestvtkFoamGenerator.cxx
+  Cxx/TestvtkFoamRelax.cxx
   Cxx/TestvtkFoamSource.cxx)
 target_link_libraries(FoamVTKTests PRIVATE FoamVTK::VTK FoamVTK::Core GTest::gtest_main
   VTK::IOXML VTK::FiltersCore foamvtk_warnings)

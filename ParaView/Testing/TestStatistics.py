@@ -47,4 +47,20 @@ for k, r in enumerate(rows[: len(cells or [])]):
 mu2 = foamtest.column(scaling, "mu2")
 for k, r in enumerate(rows[: len(mu2 or [])]):
     near(float(mu2[k]), float(r["mu2"]), 1e-12, "step %d: mu2 equals foam analyze's" % k)
+
+# Foam Relax on the plain polygons of a straight-film network equals foam relax on that file.
+straight = os.path.join(work, "straight.vtp")
+relaxed = os.path.join(work, "straight-relaxed.vtp")
+subprocess.run([foamtest.FOAM, "generate", "-q", "--cells", "150", "--seed", "4", "-o", straight], check=True)
+subprocess.run([foamtest.FOAM, "relax", "-q", straight, "-o", relaxed], check=True)
+relax = FoamRelax(Input=XMLPolyDataReader(FileName=[straight]))
+relax.UpdatePipeline()
+ours = relax.GetClientSideObject().GetOutputDataObject(0)
+check(foamtest.field(ours, "FoamRelaxConverged") == 1, "Foam Relax converged")
+theirs = XMLPolyDataReader(FileName=[relaxed])
+theirs.UpdatePipeline()
+reference = theirs.GetClientSideObject().GetOutputDataObject(0)
+near(foamtest.field(ours, "FoamRelaxEnergy"), foamtest.field(reference, "FoamRelaxEnergy"), 1e-12,
+     "Foam Relax's energy equals foam relax's")
+check(ours.GetNumberOfCells() == reference.GetNumberOfCells() == 150, "150 bubbles in both")
 foamtest.finish()

@@ -7,6 +7,7 @@ vtk_module_add_module(FoamVTK::Filters
   SOURCES
     "${foam}/vtkFoamSource.cxx"
     "${foam}/vtkFoamGenerator.cxx"
+    "${foam}/vtkFoamRelax.cxx"
     "${foam}/vtkFoamSeriesReader.cxx"
     "${analysis}/vtkFoamNetworkStatistics.cxx"
     "${analysis}/vtkFoamCoarseningStatistics.cxx"
@@ -20,6 +21,7 @@ vtk_module_add_module(FoamVTK::Filters
   HEADERS
     "${foam}/vtkFoamSource.h"
     "${foam}/vtkFoamGenerator.h"
+    "${foam}/vtkFoamRelax.h"
     "${analysis}/vtkFoamNetworkStatistics.h"
     "${analysis}/vtkFoamCoarseningStatistics.h"
   PRIVATE_HEADERS

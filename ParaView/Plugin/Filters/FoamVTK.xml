@@ -179,6 +179,53 @@
     </SourceProxy>
   </ProxyGroup>
   <ProxyGroup name="filters">
+    <SourceProxy name="FoamRelax" class="vtkFoamRelax" label="Foam Relax">
+      <Documentation short_help="Brings any polygonal cell network to its equilibrium.">
+        Any polygon network (ours, a Voronoi tessellation, a segmented image; periodic ones as a
+        torus) to the equilibrium of its target areas (a TargetArea cell array, or the polygons'
+        areas): films circular arcs, 120 degrees at every junction, Laplace-Young on every film.
+        The saddle-point Newton solver of foam relax, with T1 flips; its report is in the
+        output's field data (FoamRelaxConverged, FoamRelaxIterations, FoamRelaxEnergy, ...).
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <Documentation>A trivalent polygonal cell network.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="Gamma" label="Gamma" command="SetGamma" number_of_elements="1"
+        default_values="0.00025">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Film tension.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="T1Distance" label="T1 Distance" command="SetT1Distance" number_of_elements="1"
+        default_values="0.05">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Films shorter than this flip (T1); 0: no flips.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AreaTolerance" label="Area Tolerance" command="SetAreaTolerance" number_of_elements="1"
+        default_values="1e-09" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Largest relative area error.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="AngleTolerance" label="Angle Tolerance" command="SetAngleTolerance" number_of_elements="1"
+        default_values="1e-07" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Largest angle error (degrees).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="MaximumIterations" label="Maximum Iterations" command="SetMaximumIterations" number_of_elements="1"
+        default_values="200" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="1000000"/>
+        <Documentation>Newton iterations at most.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="Foam"/>
+      </Hints>
+    </SourceProxy>
     <SourceProxy name="FoamNetworkStatistics" class="vtkFoamNetworkStatistics" label="Foam Network Statistics">
       <Documentation short_help="Side-number statistics, Aboav-Weaire, Lewis and Desch of one cell network.">p(n), m(n), the areas and perimeters by side number (Sides table), the summary (mu2, Aboav's a, Lewis, von Neumann check), and the network with its side numbers.</Documentation>
       <InputProperty name="Input" command="SetInputConnection">
