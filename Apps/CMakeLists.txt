@@ -2,6 +2,7 @@ add_executable(foam foam/foam.cxx foam/FoamGenerateCommand.cxx foam/FoamRelaxCom
   foam/FoamSimulateCommand.cxx
   foam/FoamSolverOptions.cxx
   foam/FoamExportCommand.cxx
+  foam/FoamCheckCommand.cxx
   foam/FoamAnalyzeCommand.cxx
   foam/FoamRenderCommand.cxx)
 target_link_libraries(foam PRIVATE FoamVTK::Render FoamVTK::Analysis FoamVTK::VTK FoamVTK::Core Boost::program_options

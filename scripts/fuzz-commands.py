@@ -4,8 +4,8 @@
 Makes N mutants of the seed files (Testing/Fuzz/corpus/vtp: VTK's encodings and our own files):
 byte flips, truncations, digits and signs in the XML's numbers, edited attributes (counts, types,
 header_type, format, offsets), copied and dropped spans, NaN and inf coordinates. Each mutant goes
-to every command: `foam relax`, `analyze`, `render`, `simulate -i` (two steps) and `generate
---from`, under a time limit. An outcome is
+to every command: `foam relax`, `analyze`, `render`, `simulate -i` (two steps), `generate
+--from` and `check`, under a time limit. An outcome is
   refused  exit 2 with one line on stderr and nothing written
   ok       exit 0 (or 3: written, not converged), and every file written is complete
   crash    any other exit (a signal: segfault, abort)
@@ -35,6 +35,7 @@ COMMANDS = {
     "simulate": lambda f, o: ["simulate", "-q", "-i", f, "--steps", "2", "-o", o + "/run",
                               "--max-iterations", "30"],
     "generate": lambda f, o: ["generate", "-q", "--from", f, "-o", o + "/out.vtp"],
+    "check": lambda f, o: ["check", "-q", f],
 }
 
 
@@ -110,7 +111,7 @@ def run(foam, command, path, timeout):
     err = p.stderr.decode(errors="replace")
     written = [os.path.join(d, f) for d, _, fs in os.walk(out) for f in fs]
     shutil.rmtree(out, ignore_errors=True)
-    if p.returncode == 2:
+    if p.returncode == 2 or (command == "check" and p.returncode == 1):
         lines = [l for l in err.splitlines() if l.strip()]
         clean = len(lines) == 1 and not written
         return ("refused" if clean else "dirty"), err.strip()

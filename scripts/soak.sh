@@ -2,7 +2,7 @@
 # Soak (not a test): random foams coarsened to their end, every frame re-read and validated.
 # Runs seeds x sizes x {free, periodic} x {imposed, diffusion} x {monodisperse, polydisperse 0.3}
 # with `foam simulate --every 10`, each under a time limit; then re-reads every frame its .pvd
-# lists (`foam generate --from FRAME`: the exact network is rebuilt and validated) and prints one
+# lists (`foam check SERIES.pvd`: each exact network is rebuilt and validated) and prints one
 # row per run and a table of how the runs ended:
 #   double bubble   a free cluster ran down to two cells
 #   torus end       a periodic foam ended (three cells, only hexagons, or cells that would wrap)
@@ -50,11 +50,9 @@ one() { # seed cells boundary gas dispersity
   frames=0
   bad=0
   if [ -f "$out/foam.pvd" ]; then
-    for f in $(sed -n 's/.*file="\([^"]*\)".*/\1/p' "$out/foam.pvd"); do
-      frames=$((frames + 1))
-      "$foam" generate -q --from "$out/$f" -o "$out/check.vtp" > /dev/null 2>&1 || bad=$((bad + 1))
-    done
-    rm -f "$out/check.vtp"
+    # Every frame the index lists, read and validated as every command reads it (one process).
+    frames=$(grep -c '<DataSet' "$out/foam.pvd")
+    bad=$("$foam" check -q "$out/foam.pvd" 2>&1 > /dev/null | grep -c . || true)
   fi
   local summary
   summary=$(grep -o '[0-9]* -> [0-9]* cells' "$out.log" | head -1)

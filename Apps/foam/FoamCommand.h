@@ -91,6 +91,7 @@ int SimulateCommand(int argc, char** argv);
 int AnalyzeCommand(int argc, char** argv);
 int RenderCommand(int argc, char** argv);
 int ExportCommand(int argc, char** argv);
+int CheckCommand(int argc, char** argv);
 
 } // namespace app
 } // namespace foam

@@ -74,7 +74,8 @@ void Usage(std::ostream& out)
          "  analyze    statistics of a frame or a series: p(n), mu2, Aboav-Weaire, Lewis, von\n"
          "             Neumann, the scaling state; CSV tables, a summary and plots\n"
          "  render     pictures of a frame or a series (PNG and SVG; periodic foams as tiles)\n"
-         "  export     a network as a Surface Evolver datafile (string model, arc mode)\n\n"
+         "  export     a network as a Surface Evolver datafile (string model, arc mode)\n"
+         "  check      whether networks and series (every frame) are valid\n\n"
          "Run 'foam COMMAND --help' for the options of a command.\n";
 }
 }
@@ -125,6 +126,10 @@ int main(int argc, char** argv)
     if (cmd == "export")
     {
       return foam::app::ExportCommand(argc - 1, argv + 1);
+    }
+    if (cmd == "check")
+    {
+      return foam::app::CheckCommand(argc - 1, argv + 1);
     }
   }
   catch (const foam::app::UsageError& e)

@@ -95,6 +95,13 @@ TEST(FoamApp, Help)
   {
     EXPECT_NE(r.out.find(o), std::string::npos) << o;
   }
+  for (const char* c : { "generate", "relax", "simulate", "analyze", "render", "export", "check" })
+  {
+    r = Foam(std::string(c) + " --help");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find(std::string("Usage: foam ") + c), std::string::npos) << c << ": " << r.out;
+    EXPECT_NE(Foam("--help").out.find(std::string("  ") + c + " "), std::string::npos) << c;
+  }
   r = Foam("");
   EXPECT_NE(r.code, 0);
   r = Foam("frobnicate");
@@ -698,6 +705,30 @@ TEST(FoamApp, NearlyStraightFilmsGoThroughEveryCommand)
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(Exists(out + "/stats/summary.csv"));
   std::system(("rm -rf '" + out + "' '" + torus + "' '" + bent + "' '" + relaxed + "'").c_str());
+}
+
+TEST(FoamApp, CheckNamesEveryInvalidFrame)
+{
+  const std::string dir = Temp("check-series");
+  std::system(("rm -rf '" + dir + "'").c_str());
+  ASSERT_EQ(Foam("simulate -q --cells 100 --seed 3 --steps 3 -o '" + dir + "'").code, 0);
+  Result r = Foam("check '" + dir + "/foam.pvd'");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("checked 4 networks: 4 valid, 0 not"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  // A frame replaced by a file with a NaN point: named, one line, exit 1.
+  ASSERT_EQ(std::system(("cp '" + std::string(FOAMVTK_DATA_DIR) + "/Reader/bad-nan.vtp' '" + dir +
+                          "/foam_000002.vtp'").c_str()), 0);
+  r = Foam("check -q '" + dir + "/foam.pvd' '" + std::string(FOAMVTK_DATA_DIR) +
+    "/Analysis/relaxed.vtp'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("foam_000002.vtp"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  r = Foam("check");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no file to check"), std::string::npos) << r.err;
+  std::system(("rm -rf '" + dir + "'").c_str());
 }
 
 TEST(FoamApp, SimulateBadOptions)
