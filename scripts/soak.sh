@@ -14,11 +14,13 @@
 #
 # Usage: bash scripts/soak.sh [SEEDS]   (default 13: 13 x 1 size x 8 = 104 runs)
 #   SIZES="300" JOBS=2 TIMEOUT=900 KEEP=0 bash scripts/soak.sh 25     (200 runs)
-#   BOUNDARIES="periodic" GASES="diffusion" DISPERSITIES="0.3" select a part of the matrix
+#   BOUNDARIES="periodic" GASES="diffusion" DISPERSITIES="0.3" select a part of the matrix,
+#   FIRST_SEED=14 starts the seeds there (seeds FIRST_SEED .. SEEDS)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 [ -x build/bin/foam ] || bash scripts/setup.sh
 seeds=${1:-13}
+first=${FIRST_SEED:-1}
 sizes=${SIZES:-300}
 boundaries=${BOUNDARIES:-free periodic}
 gases=${GASES:-imposed diffusion}
@@ -68,7 +70,7 @@ export dir limit foam KEEP
     for b in $boundaries; do
       for g in $gases; do
         for p in $dispersities; do
-          for s in $(seq 1 "$seeds"); do
+          for s in $(seq "$first" "$seeds"); do
             echo "$s $n $b $g $p"
           done
         done
