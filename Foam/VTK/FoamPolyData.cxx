@@ -15,6 +15,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkStringArray.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 
@@ -49,6 +50,19 @@ vtkSmartPointer<A> NewArray(const char* name, int components, vtkIdType tuples)
   return a;
 }
 } // namespace
+
+const char* PolyDataConventions()
+{
+  return "One polygon per bubble, counter-clockwise; curved films sampled along their circular "
+         "arcs (at least their midpoints). Lengths and areas in the network's units; Pressure in "
+         "units of the film tension gamma per length, so that p_i - p_j = 2 gamma k across a film "
+         "of curvature k, which bulges into the cell of lower pressure (Laplace-Young as Kelager "
+         "and Erleben write it); ExcessPressure = Pressure - the atmosphere's (free) or - the "
+         "mean (periodic); Area is the exact area of the arcs, TargetArea the area the bubble "
+         "must have; Sides counts its junctions; BubbleId follows a bubble through time; "
+         "Boundary is 1 for bubbles touching the atmosphere. The exact network is in the other "
+         "Foam* field arrays.";
+}
 
 int ArcSegments(double theta, double chord, const PolyDataOptions& options)
 {
@@ -294,6 +308,11 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
   {
     fd->AddArray(a);
   }
+  // What the arrays mean, where a ParaView user looks (the Information panel's field data).
+  vtkNew<vtkStringArray> conventions;
+  conventions->SetName("FoamConventions");
+  conventions->InsertNextValue(PolyDataConventions());
+  fd->AddArray(conventions);
   return pd;
 }
 

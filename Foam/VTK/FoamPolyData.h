@@ -14,7 +14,8 @@
  *    (the active scalars: the pressure minus the ghost's, or minus the mean pressure when
  *    periodic), Perimeter (arc lengths), Boundary (1 when the cell touches the ghost)
  *  - point data: Junction (1 at a junction, 0 at a point that samples a curved film)
- *  - field data, the exact network (so that reading back gives an identical network):
+ *  - field data: FoamConventions (what the arrays mean and their units, in words), and the
+ *    exact network (so that reading back gives an identical network):
  *    FoamFormatVersion, FoamBoundary (0 free, 1 periodic), FoamPeriod, FoamGhostPressure,
  *    FoamNextBubbleId, FoamJunctionPosition (V x 2), FoamFilmJunctions (E x 2: start and end
  *    junction of each film), FoamFilmCells (E x 2: cell on the left of the film and of its
@@ -50,6 +51,9 @@ struct PolyDataOptions
   double MaxSampleAngle = 3.14159265358979323846 / 36.0; ///< turning between samples (5 degrees)
   double MaxSampleDeviation = 1e-4; ///< largest distance of a sample chord from its arc
 };
+
+/** The conventions of the arrays, in words (the FoamConventions field array of every output). */
+const char* PolyDataConventions();
 
 /** Number of straight pieces a film of bulge theta and chord length gets (see above): 1 for a
  *  straight film, else even. */

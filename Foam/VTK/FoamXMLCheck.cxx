@@ -16,6 +16,7 @@
 #include <cstring>
 #include <limits>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,8 @@ struct Array
   u64 components = 1;
   bool tuplesKnown = false;
   u64 tuples = 0; // expected (or declared) tuples when known
+  bool stringsKnown = false; // a String array whose number of values is declared
+  u64 strings = 0;           // its values (each one 0-terminated in the data)
   u64 offset = 0;
   std::string text; // ascii or inline base64 content
 };
@@ -443,6 +446,23 @@ long long CheckArray(State& s, const Array& a, const char* file, std::size_t dat
         " expected"));
       return -1;
     }
+    if (a.stringsKnown)
+    {
+      // Ascii strings are their byte values, each value ended by a 0.
+      std::istringstream in(a.text);
+      u64 zeros = 0;
+      std::string w, last;
+      while (in >> w)
+      {
+        zeros += w == "0";
+        last = w;
+      }
+      if (zeros != a.strings || (words > 0 && last != "0"))
+      {
+        s.Fail(Cat(a.where, ": holds ", zeros, " 0-terminated strings, ", a.strings, " declared"));
+        return -1;
+      }
+    }
     if (wantLast && words > 0)
     {
       const std::string w = a.text.substr(lastStart, lastEnd - lastStart);
@@ -503,6 +523,21 @@ long long CheckArray(State& s, const Array& a, const char* file, std::size_t dat
   if (values < 0)
   {
     return -1;
+  }
+  if (a.stringsKnown)
+  {
+    std::string data;
+    if (!Inflate(s, st, headerWords, static_cast<u64>(values), data))
+    {
+      s.Fail(Cat(a.where, ": its compressed data do not inflate to their declared size"));
+      return -1;
+    }
+    const u64 zeros = static_cast<u64>(std::count(data.begin(), data.end(), '\0'));
+    if (zeros != a.strings || (!data.empty() && data.back() != '\0'))
+    {
+      s.Fail(Cat(a.where, ": holds ", zeros, " 0-terminated strings, ", a.strings, " declared"));
+      return -1;
+    }
   }
   if (wantLast && values > 0)
   {
@@ -770,6 +805,9 @@ void XMLCALL Start(void* user, const XML_Char* name, const XML_Char** atts)
   }
   if (isString)
   {
+    // VTK reads as many 0-terminated values as declared, past the data if they are fewer.
+    a.stringsKnown = a.tuplesKnown;
+    a.strings = a.tuples * a.components;
     a.tuplesKnown = false; // its bytes do not tell its values
     a.components = 1;
   }

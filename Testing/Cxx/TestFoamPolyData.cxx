@@ -21,6 +21,7 @@
 #include <vtkOutputWindow.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkStringArray.h>
 #include <vtkVoronoi2D.h>
 
 #include <gtest/gtest.h>
@@ -870,6 +871,11 @@ TEST(FoamPolyData, CurvedFilmsKeepTheirMidpointAndPressuresTheirDifferences)
     vtkDataArray* scalars = back->GetCellData()->GetScalars();
     ASSERT_TRUE(scalars);
     EXPECT_STREQ(scalars->GetName(), "ExcessPressure");
+    vtkStringArray* words =
+      vtkStringArray::SafeDownCast(back->GetFieldData()->GetAbstractArray("FoamConventions"));
+    ASSERT_TRUE(words);
+    EXPECT_EQ(words->GetValue(0), PolyDataConventions());
+    EXPECT_NE(words->GetValue(0).find("ExcessPressure = Pressure"), std::string::npos);
     vtkDataArray* global = back->GetCellData()->GetGlobalIds();
     ASSERT_TRUE(global);
     EXPECT_STREQ(global->GetName(), "BubbleId");
