@@ -22,7 +22,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <map>
 #include <unordered_map>
@@ -895,7 +894,7 @@ bool FindPeriodicCopies(vtkPolyData* pd, const std::vector<std::vector<vtkIdType
   {
     parent[p] = p;
   }
-  const std::function<vtkIdType(vtkIdType)> root = [&](vtkIdType p) {
+  const auto root = [&](vtkIdType p) {
     while (parent[p] != p)
     {
       parent[p] = parent[parent[p]];

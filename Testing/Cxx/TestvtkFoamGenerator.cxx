@@ -3,6 +3,8 @@
 #include "FoamPolyData.h"
 #include "vtkFoamGenerator.h"
 
+#include "vtkFoamTestUtilities.h"
+
 #include <vtkCommand.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
@@ -13,18 +15,7 @@
 
 namespace
 {
-class ErrorCounter : public vtkCommand
-{
-public:
-  static ErrorCounter* New() { return new ErrorCounter; }
-  void Execute(vtkObject*, unsigned long, void* data) override
-  {
-    ++this->Count;
-    this->Last = data ? static_cast<const char*>(data) : "";
-  }
-  int Count = 0;
-  std::string Last;
-};
+using foamtest::ErrorCounter;
 }
 
 TEST(vtkFoamGenerator, ProducesTheCoreNetwork)

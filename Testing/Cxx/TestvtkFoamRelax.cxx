@@ -8,6 +8,8 @@
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include "vtkFoamTestUtilities.h"
+
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -22,18 +24,7 @@
 
 namespace
 {
-class ErrorCounter : public vtkCommand
-{
-public:
-  static ErrorCounter* New() { return new ErrorCounter; }
-  void Execute(vtkObject*, unsigned long, void* data) override
-  {
-    ++this->Count;
-    this->Last = data ? static_cast<const char*>(data) : "";
-  }
-  int Count = 0;
-  std::string Last;
-};
+using foamtest::ErrorCounter;
 
 double Field(vtkPolyData* pd, const char* name)
 {
