@@ -11,7 +11,8 @@ add_executable(FoamCoreTests
   Cxx/TestFoamEquilibrium.cxx
   Cxx/TestFoamGeometry.cxx
   Cxx/TestFoamGenerators.cxx
-  Cxx/TestFoamTopology.cxx)
+  Cxx/TestFoamTopology.cxx
+  Cxx/TestFoamTriangulate.cxx)
 target_link_libraries(FoamCoreTests PRIVATE FoamVTK::Core GTest::gtest_main foamvtk_warnings)
 gtest_discover_tests(FoamCoreTests DISCOVERY_TIMEOUT 60)
 

@@ -21,12 +21,18 @@
 namespace foam
 {
 
-bool NetworkFromPolyData(vtkPolyData* input, CellNetwork& out, std::string* error)
+bool NetworkFromPolyData(vtkPolyData* data, CellNetwork& out, std::string* error)
 {
   out = CellNetwork();
-  if (!input)
+  if (!data)
   {
     return Fail(error, "no input data");
+  }
+  // Triangle strips (our frames draw each bubble as one) count as the polygons of their outlines.
+  const vtkSmartPointer<vtkPolyData> input = StripsAsPolygons(data, error);
+  if (!input)
+  {
+    return false;
   }
   if (HasFoamNetwork(input))
   {

@@ -1,6 +1,7 @@
 /**
  * @file FoamCellNetworkVTK.h
- * @brief A CellNetwork from any vtkPolyData of polygons.
+ * @brief A CellNetwork from any vtkPolyData of polygons (or triangle strips, each read as the
+ * polygon of its outline: our frames draw every bubble as one).
  *
  * Our own files (the Foam* field arrays) give their exact network (FoamPolyData.h), with pressures,
  * and a periodic foam has no boundary cells. Any other polygon network (vtkVoronoi2D, a segmented

@@ -22,6 +22,7 @@ add_library(FoamCore
   FoamSaddlePointSystem.cxx
   FoamT1Policy.cxx
   FoamTopology.cxx
+  FoamTriangulate.cxx
   FoamValidate.cxx
   FoamVoronoi.cxx)
 add_library(FoamVTK::Core ALIAS FoamCore)

@@ -2,6 +2,7 @@
 
 #include "FoamGeometry.h"
 #include "FoamText.h"
+#include "FoamTriangulate.h"
 #include "FoamValidate.h"
 
 #include <vtkCellArray.h>
@@ -52,7 +53,8 @@ vtkSmartPointer<A> NewArray(const char* name, int components, vtkIdType tuples)
 
 const char* PolyDataConventions()
 {
-  return "One polygon per bubble, counter-clockwise; curved films sampled along their circular "
+  return "One cell per bubble: a triangle strip that covers it exactly (its boundary is the "
+         "bubble's outline, counter-clockwise); curved films sampled along their circular "
          "arcs (at least their midpoints). Lengths and areas in the network's units; Pressure in "
          "units of the film tension gamma per length, so that p_i - p_j = 2 gamma k across a film "
          "of curvature k, which bulges into the cell of lower pressure (Laplace-Young as Kelager "
@@ -109,7 +111,7 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
   auto segments = [&](double theta, double chord) { return ArcSegments(theta, chord, options); };
 
   const Index nc = m.NumberOfCells();
-  vtkNew<vtkCellArray> polys;
+  vtkNew<vtkCellArray> strips;
   auto bubbleId = NewArray<vtkTypeInt64Array>("BubbleId", 1, nc);
   auto sides = NewArray<vtkIntArray>("Sides", 1, nc);
   auto area = NewArray<vtkDoubleArray>("Area", 1, nc);
@@ -136,7 +138,9 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
   std::vector<Index> cycle;
   std::vector<Vec2> pos;
   std::vector<std::array<int, 2>> image;
-  std::vector<vtkIdType> ids;
+  std::vector<vtkIdType> ids, strip;
+  std::vector<Vec2> outline;
+  std::vector<std::array<int, 3>> triangles;
   vtkIdType cellOut = 0;
   for (Index f = 0; f < m.NumberOfFaces(); ++f)
   {
@@ -231,7 +235,23 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
         }
       }
     }
-    polys->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+    // The bubble as one triangle strip over its outline's points: drawn and integrated exactly
+    // by any VTK reader (a polygon is filled as a fan from its first point, wrong where a film
+    // bulges in); the outline is the strip's boundary (CellOutline).
+    outline.resize(ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k)
+    {
+      double x[3];
+      points->GetPoint(ids[k], x);
+      outline[k] = { x[0], x[1] };
+    }
+    TriangulatePolygon(outline, triangles); // a cell that touches itself keeps the fan
+    strip.clear();
+    for (int k : TriangleStrip(triangles))
+    {
+      strip.push_back(ids[static_cast<std::size_t>(k)]);
+    }
+    strips->InsertNextCell(static_cast<vtkIdType>(strip.size()), strip.data());
     const Cell& c = m.cells[f];
     bubbleId->SetValue(cellOut, c.id);
     sides->SetValue(cellOut, static_cast<int>(n));
@@ -251,7 +271,7 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
 
   auto pd = vtkSmartPointer<vtkPolyData>::New();
   pd->SetPoints(points);
-  pd->SetPolys(polys);
+  pd->SetStrips(strips);
   auto junction = NewArray<vtkUnsignedCharArray>("Junction", 1, points->GetNumberOfPoints());
   for (vtkIdType i = 0; i < points->GetNumberOfPoints(); ++i)
   {
@@ -313,6 +333,147 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
   conventions->InsertNextValue(PolyDataConventions());
   fd->AddArray(conventions);
   return pd;
+}
+
+namespace
+{
+bool StripOutline(const vtkIdType* s, vtkIdType n, std::vector<vtkIdType>& outline, std::string* error)
+{
+  outline.clear();
+  std::map<std::pair<vtkIdType, vtkIdType>, int> uses; // undirected edge -> triangles using it
+  std::vector<std::pair<vtkIdType, vtkIdType>> directed;
+  for (vtkIdType i = 0; i + 2 < n; ++i)
+  {
+    vtkIdType a = s[i], b = s[i + 1];
+    const vtkIdType c = s[i + 2];
+    if (a == b || b == c || a == c)
+    {
+      continue; // degenerate: joins two runs of the strip
+    }
+    if (i % 2 == 1)
+    {
+      std::swap(a, b);
+    }
+    for (const auto& e : { std::make_pair(a, b), std::make_pair(b, c), std::make_pair(c, a) })
+    {
+      directed.push_back(e);
+      if (++uses[std::minmax(e.first, e.second)] > 2)
+      {
+        return Fail(error, Cat("the edge between points ", e.first, " and ", e.second,
+          " is in more than two of its triangles"));
+      }
+    }
+  }
+  if (directed.empty())
+  {
+    return Fail(error, "it has no triangle of three distinct points");
+  }
+  std::map<vtkIdType, vtkIdType> next;
+  for (const auto& e : directed)
+  {
+    if (uses[std::minmax(e.first, e.second)] == 1 && !next.emplace(e.first, e.second).second)
+    {
+      return Fail(error, Cat("its boundary passes point ", e.first, " twice"));
+    }
+  }
+  if (next.empty())
+  {
+    return Fail(error, "its triangles have no boundary");
+  }
+  vtkIdType p = next.begin()->first;
+  do
+  {
+    outline.push_back(p);
+    auto it = next.find(p);
+    if (it == next.end() || outline.size() > next.size())
+    {
+      return Fail(error, "its boundary is not one closed loop (triangles of both orientations?)");
+    }
+    p = it->second;
+  } while (p != outline.front());
+  if (outline.size() != next.size())
+  {
+    return Fail(error, Cat("its boundary is ", next.size(), " edges of which one loop has ",
+      outline.size(), " (a hole, or two pieces)"));
+  }
+  return true;
+}
+} // namespace
+
+bool CellOutline(vtkPolyData* data, vtkIdType cell, std::vector<vtkIdType>& outline, std::string* error)
+{
+  outline.clear();
+  if (!data || cell < 0 || cell >= data->GetNumberOfCells())
+  {
+    return Fail(error, Cat("there is no cell ", cell));
+  }
+  vtkNew<vtkIdList> list;
+  const int type = data->GetCellType(cell);
+  data->GetCellPoints(cell, list);
+  const vtkIdType n = list->GetNumberOfIds();
+  const vtkIdType* pts = list->GetPointer(0);
+  if (type == VTK_TRIANGLE_STRIP)
+  {
+    std::string why;
+    return StripOutline(pts, n, outline, &why) || Fail(error, Cat("triangle strip ", cell, ": ", why));
+  }
+  if (type != VTK_POLYGON && type != VTK_TRIANGLE && type != VTK_QUAD)
+  {
+    return Fail(error, Cat("cell ", cell, " is neither a polygon nor a triangle strip"));
+  }
+  outline.assign(pts, pts + n);
+  return true;
+}
+
+vtkSmartPointer<vtkPolyData> StripsAsPolygons(vtkPolyData* data, std::string* error)
+{
+  if (!data)
+  {
+    Fail(error, "no input");
+    return nullptr;
+  }
+  vtkSmartPointer<vtkPolyData> in = data;
+  if (data->GetNumberOfStrips() == 0)
+  {
+    return in;
+  }
+  const vtkIdType np = data->GetNumberOfPoints();
+  vtkNew<vtkCellArray> polys;
+  polys->DeepCopy(data->GetPolys());
+  vtkCellArray* strips = data->GetStrips();
+  vtkNew<vtkIdList> ids;
+  std::vector<vtkIdType> outline;
+  std::string why;
+  const vtkIdType first = data->GetNumberOfVerts() + data->GetNumberOfLines() + data->GetNumberOfPolys();
+  for (vtkIdType c = 0; c < strips->GetNumberOfCells(); ++c)
+  {
+    strips->GetCellAtId(c, ids);
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      if (ids->GetId(k) < 0 || ids->GetId(k) >= np)
+      {
+        Fail(error, Cat("triangle strip ", first + c, " refers to point ", ids->GetId(k),
+          ", which does not exist"));
+        return nullptr;
+      }
+    }
+    if (!StripOutline(ids->GetPointer(0), ids->GetNumberOfIds(), outline, &why))
+    {
+      Fail(error, Cat("triangle strip ", first + c, ": ", why));
+      return nullptr;
+    }
+    polys->InsertNextCell(static_cast<vtkIdType>(outline.size()), outline.data());
+  }
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->SetPoints(data->GetPoints());
+  out->SetVerts(data->GetVerts());
+  out->SetLines(data->GetLines());
+  out->SetPolys(polys);
+  // Cells are numbered vertices, lines, polygons, strips: the outlines follow the polygons.
+  out->GetPointData()->ShallowCopy(data->GetPointData());
+  out->GetCellData()->ShallowCopy(data->GetCellData());
+  out->GetFieldData()->ShallowCopy(data->GetFieldData());
+  return out;
 }
 
 bool HasFoamNetwork(vtkPolyData* data)
@@ -1172,9 +1333,14 @@ bool BuildPlainNetwork(vtkPolyData* input, vtkPolyData* pd,
 }
 } // namespace
 
-bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, std::string* error,
+bool PlainPolyDataToMesh(vtkPolyData* data, double ghostPressure, Mesh& out, std::string* error,
   const PlainImport& how)
 {
+  const vtkSmartPointer<vtkPolyData> input = StripsAsPolygons(data, error);
+  if (data && !input)
+  {
+    return false;
+  }
   if (!input || input->GetNumberOfPolys() == 0)
   {
     return Fail(error, "the input has no polygons");
@@ -1182,7 +1348,8 @@ bool PlainPolyDataToMesh(vtkPolyData* input, double ghostPressure, Mesh& out, st
   if (input->GetNumberOfCells() != input->GetNumberOfPolys())
   {
     return Fail(error, Cat("the input has ", input->GetNumberOfCells() - input->GetNumberOfPolys(),
-      " cells that are not polygons (vertices, lines or strips): a cell network is polygons only"));
+      " cells that are not polygons or triangle strips (vertices or lines): a cell network is "
+      "polygons only"));
   }
   {
     const vtkIdType np0 = input->GetNumberOfPoints();
@@ -1349,7 +1516,8 @@ bool PolyDataToMesh(vtkPolyData* data, Mesh& out, std::string* error)
   }
   if (HasFoamNetwork(data))
   {
-    return ExactPolyDataToMesh(data, out, error);
+    const vtkSmartPointer<vtkPolyData> polygons = StripsAsPolygons(data, error);
+    return polygons && ExactPolyDataToMesh(polygons, out, error);
   }
   return PlainPolyDataToMesh(data, 1.0, out, error);
 }

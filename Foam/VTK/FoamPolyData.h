@@ -2,13 +2,16 @@
  * @file FoamPolyData.h
  * @brief A foam network as a vtkPolyData, and back.
  *
- * Output (what ParaView shows): one polygon per real cell, counter-clockwise, with double
- * precision points shared between neighbouring cells; curved films are sampled by points along
+ * Output (what ParaView shows): one cell per real bubble, a triangle strip that covers it
+ * exactly (FoamTriangulate.h: a polygon would be filled as a fan from its first point, which
+ * paints over the bubble's neighbours where a film bulges into it), whose boundary (CellOutline)
+ * is the bubble's outline, counter-clockwise, with double precision points shared between
+ * neighbouring cells; curved films are sampled by points along
  * their arcs (adaptively, at most MaxSampleAngle of turning between two points), shared by the two
  * cells they separate, at least the midpoint of every curved film, and close enough that no
  * sample chord strays more than MaxSampleDeviation
  * from its arc (so the polygons' areas are within (2/3) * MaxSampleDeviation * perimeter of the
- * exact cell areas). Periodic cells that cross the rectangle's edge are drawn unwrapped, whole,
+ * exact cell areas; the strip's triangles add up to the outline's area to rounding). Periodic cells that cross the rectangle's edge are drawn unwrapped, whole,
  * each placed so that the mean of its junctions lies inside the rectangle.
  *  - cell data: BubbleId (the global ids), Sides, Area, TargetArea, Pressure, ExcessPressure
  *    (the active scalars: the pressure minus the ghost's, or minus the mean pressure when
@@ -22,8 +25,9 @@
  *    reverse; the ghost is cell number NumberOfCells), FoamFilmOffset (E x 2: lattice offset of
  *    the film's end), FoamFilmBulge (E: the bulge theta of FoamMesh.h).
  *
- * Input: a vtkPolyData with these field arrays is rebuilt exactly, after checking every array.
- * A plain polygon network without them (a Voronoi tessellation from another program, a segmented
+ * Input: a vtkPolyData with these field arrays is rebuilt exactly, after checking every array
+ * (frames written as polygons, before the strips, read as well). A plain polygon network (or one
+ * of triangle strips, each read as the polygon of its outline) without them (a Voronoi tessellation from another program, a segmented
  * photograph) is rebuilt from its shared edges: coincident points are merged, points where two
  * films meet are merged away (each run of edges between two junctions becoming one film, a
  * circular arc that keeps the area between the run and its chord), the outside becomes the ghost,
@@ -62,6 +66,21 @@ int ArcSegments(double theta, double chord, const PolyDataOptions& options = {})
 /** The network as a polygon mesh with its arrays (see the file comment). */
 vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& mesh, const PolyDataOptions& options = {});
 
+
+/**
+ * The outline of cell `cell` (a polygon: its points; a triangle strip: the boundary of its
+ * non-degenerate triangles, which must be one closed loop, in the orientation of the strip's
+ * triangles in VTK's convention). False with a one-line reason otherwise.
+ */
+bool CellOutline(vtkPolyData* data, vtkIdType cell, std::vector<vtkIdType>& outline, std::string* error);
+
+/**
+ * The data with every triangle strip replaced by the polygon of its outline, everything else
+ * (points, vertices, lines, polygons, point, cell and field data; cell ids keep their order)
+ * shared with the input; the input itself when it has no strips. Null with a one-line reason
+ * when a strip refers to a missing point or has no single outline.
+ */
+vtkSmartPointer<vtkPolyData> StripsAsPolygons(vtkPolyData* data, std::string* error);
 
 /** True when the poly data carries the exact network (the Foam* field arrays). */
 bool HasFoamNetwork(vtkPolyData* data);

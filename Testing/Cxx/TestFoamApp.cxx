@@ -206,7 +206,7 @@ TEST(FoamApp, FromPlainPolygonsOfAPeriodicFoam)
   vtkSmartPointer<vtkPolyData> frame = foam::MeshToPolyData(torus);
   vtkNew<vtkPolyData> plain;
   plain->SetPoints(frame->GetPoints());
-  plain->SetPolys(frame->GetPolys());
+  plain->SetPolys(foam::StripsAsPolygons(frame, nullptr)->GetPolys());
   const std::string in = Temp("plain-torus.vtp"), out = Temp("from-torus.vtp");
   ASSERT_TRUE(foam::WritePolyDataFile(plain, in, &err)) << err;
   Result r = Foam("generate --from '" + in + "' -o '" + out + "'");

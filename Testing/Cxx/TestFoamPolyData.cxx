@@ -81,11 +81,24 @@ std::vector<Mesh> AllKinds()
     Make(NetworkKind::Flower, Boundary::Free, 6) };
 }
 
-/** Area of polygon c of the poly data (all its points, samples included). */
+/** The outline of cell c (a polygon, or the boundary of a triangle strip) into ids. */
+void Outline(vtkPolyData* pd, vtkIdType c, vtkIdList* ids)
+{
+  std::vector<vtkIdType> outline;
+  std::string err;
+  EXPECT_TRUE(CellOutline(pd, c, outline, &err)) << err;
+  ids->SetNumberOfIds(static_cast<vtkIdType>(outline.size()));
+  for (std::size_t k = 0; k < outline.size(); ++k)
+  {
+    ids->SetId(static_cast<vtkIdType>(k), outline[k]);
+  }
+}
+
+/** Area of the outline of cell c of the poly data (all its points, samples included). */
 double PolyArea(vtkPolyData* pd, vtkIdType c)
 {
   vtkNew<vtkIdList> ids;
-  pd->GetPolys()->GetCellAtId(c, ids);
+  Outline(pd, c, ids);
   std::vector<Vec2> p;
   for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
   {
@@ -108,7 +121,7 @@ vtkSmartPointer<vtkPolyData> Plain(vtkPolyData* pd, bool doubles = false)
   }
   pts->DeepCopy(pd->GetPoints());
   vtkNew<vtkCellArray> polys;
-  polys->DeepCopy(pd->GetPolys());
+  polys->DeepCopy(StripsAsPolygons(pd, nullptr)->GetPolys());
   out->SetPoints(pts);
   out->SetPolys(polys);
   return out;
@@ -119,7 +132,7 @@ TEST(FoamPolyData, PolygonsArraysAndSharedPoints)
 {
   const Mesh m = Make(NetworkKind::Voronoi, Boundary::Free, 400, 9);
   vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
-  ASSERT_EQ(pd->GetNumberOfPolys(), m.NumberOfCells());
+  ASSERT_EQ(pd->GetNumberOfCells(), m.NumberOfCells());
   EXPECT_EQ(pd->GetPoints()->GetDataType(), VTK_DOUBLE);
   vtkCellData* cd = pd->GetCellData();
   for (const char* name : { "BubbleId", "Sides", "Area", "TargetArea", "Pressure" })
@@ -138,9 +151,9 @@ TEST(FoamPolyData, PolygonsArraysAndSharedPoints)
   EXPECT_EQ(junctionPoints, m.NumberOfJunctions());
   std::vector<int> uses(pd->GetNumberOfPoints(), 0);
   vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < pd->GetNumberOfPolys(); ++c)
+  for (vtkIdType c = 0; c < pd->GetNumberOfCells(); ++c)
   {
-    pd->GetPolys()->GetCellAtId(c, ids);
+    Outline(pd, c, ids);
     int corners = 0;
     for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
     {
@@ -172,6 +185,102 @@ TEST(FoamPolyData, PolygonsArraysAndSharedPoints)
   }
 }
 
+TEST(FoamPolyData, EachBubbleIsOneStripThatCoversItExactly)
+{
+  // What ParaView draws and integrates: every triangle of a bubble's strip, degenerate ones
+  // (a repeated point) of zero area. They must add up to the outline's area with none of them
+  // clockwise (a clockwise triangle would paint outside), also in relaxed foams, where films
+  // bulge into cells, and in periodic ones, drawn unwrapped.
+  for (const Boundary boundary : { Boundary::Free, Boundary::Periodic })
+  {
+    Mesh m = Make(NetworkKind::Voronoi, boundary, 300, 7);
+    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(100, 0.05)).converged);
+    vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
+    ASSERT_EQ(pd->GetNumberOfCells(), 300);
+    ASSERT_EQ(pd->GetNumberOfStrips(), 300);
+    int fanWrong = 0;
+    double total = 0.0, exactTotal = 0.0;
+    vtkNew<vtkIdList> strip, outline;
+    for (vtkIdType c = 0; c < 300; ++c)
+    {
+      EXPECT_EQ(pd->GetCellType(c), VTK_TRIANGLE_STRIP);
+      pd->GetCellPoints(c, strip);
+      double covered = 0.0, scale = 0.0;
+      for (vtkIdType i = 0; i + 2 < strip->GetNumberOfIds(); ++i)
+      {
+        double a[3], b[3], q[3];
+        pd->GetPoint(strip->GetId(i + (i % 2)), a);
+        pd->GetPoint(strip->GetId(i + 1 - (i % 2)), b);
+        pd->GetPoint(strip->GetId(i + 2), q);
+        const double twice = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]);
+        EXPECT_GE(twice, -1e-15) << "cell " << c << " triangle " << i << " is clockwise";
+        covered += 0.5 * std::abs(twice);
+        scale += std::abs(twice);
+      }
+      const double area = PolyArea(pd, c);
+      EXPECT_NEAR(covered, area, 1e-12 * scale) << c;
+      total += covered;
+      exactTotal += CellArea(m, static_cast<Index>(c));
+      // The polygon of the outline, filled as VTK fills a polygon (a fan from its first point):
+      // too much area wherever that point does not see the whole cell.
+      Outline(pd, c, outline);
+      double fan = 0.0;
+      double o[3];
+      pd->GetPoint(outline->GetId(0), o);
+      for (vtkIdType k = 1; k + 1 < outline->GetNumberOfIds(); ++k)
+      {
+        double b[3], q[3];
+        pd->GetPoint(outline->GetId(k), b);
+        pd->GetPoint(outline->GetId(k + 1), q);
+        fan += 0.5 * std::abs((b[0] - o[0]) * (q[1] - o[1]) - (b[1] - o[1]) * (q[0] - o[0]));
+      }
+      fanWrong += fan > area * (1.0 + 1e-9);
+    }
+    // The sampled outlines are within (2/3) MaxSampleDeviation * perimeter of the exact areas.
+    EXPECT_NEAR(total, exactTotal, 1e-4 * exactTotal);
+    EXPECT_GT(fanWrong, 10) << "the relaxed foam should have cells that a fan draws wrong";
+  }
+}
+
+TEST(FoamPolyData, PlainStripsReadAsTheirOutlines)
+{
+  // Our frames without their field data (another program's copy): the strips are polygons.
+  Mesh m = Make(NetworkKind::Voronoi, Boundary::Free, 120, 5);
+  ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(100, 0.05)).converged);
+  vtkSmartPointer<vtkPolyData> frame = MeshToPolyData(m);
+  vtkNew<vtkPolyData> strips;
+  strips->SetPoints(frame->GetPoints());
+  strips->SetStrips(frame->GetStrips());
+  Mesh fromStrips, fromPolygons;
+  std::string err;
+  ASSERT_TRUE(PolyDataToMesh(strips, fromStrips, &err)) << err;
+  ASSERT_TRUE(PolyDataToMesh(Plain(frame, true), fromPolygons, &err)) << err;
+  ASSERT_EQ(fromStrips.NumberOfCells(), 120);
+  ASSERT_EQ(fromStrips.NumberOfFilms(), fromPolygons.NumberOfFilms());
+  for (Index f = 0; f < fromStrips.NumberOfFaces(); ++f)
+  {
+    if (!fromStrips.IsGhost(f))
+    {
+      EXPECT_DOUBLE_EQ(CellArea(fromStrips, f), CellArea(fromPolygons, f));
+    }
+  }
+  // A strip whose triangles do not make one outline is refused, naming it.
+  auto refused = [&](std::initializer_list<vtkIdType> ids, const std::string& words) {
+    vtkNew<vtkPolyData> pd;
+    pd->SetPoints(frame->GetPoints());
+    vtkNew<vtkCellArray> cells;
+    cells->InsertNextCell(static_cast<vtkIdType>(ids.size()), std::data(ids));
+    pd->SetStrips(cells);
+    Mesh out;
+    std::string why;
+    EXPECT_FALSE(PolyDataToMesh(pd, out, &why));
+    EXPECT_NE(why.find(words), std::string::npos) << why;
+  };
+  refused({ 0, 1, 1, 1 }, "triangle strip 0: it has no triangle of three distinct points");
+  refused({ 0, 1, 2, 2, 5, 5, 6, 7 }, "triangle strip 0: its boundary is 6 edges of which one loop has 3");
+  refused({ 0, 1, 99999999 }, "triangle strip 0 refers to point 99999999");
+}
+
 TEST(FoamPolyData, CurvedFilmsAreSampledOnTheirArcs)
 {
   const Mesh m = Make(NetworkKind::Double, Boundary::Free, 2);
@@ -181,7 +290,7 @@ TEST(FoamPolyData, CurvedFilmsAreSampledOnTheirArcs)
   vtkNew<vtkIdList> ids;
   for (vtkIdType c = 0; c < 2; ++c)
   {
-    pd->GetPolys()->GetCellAtId(c, ids);
+    Outline(pd, c, ids);
     const vtkIdType n = ids->GetNumberOfIds();
     int samples = 0;
     for (vtkIdType k = 0; k < n; ++k)
@@ -216,14 +325,14 @@ TEST(FoamPolyData, PeriodicCellsAreDrawnWhole)
 {
   const Mesh m = Make(NetworkKind::Voronoi, Boundary::Periodic, 300, 4);
   vtkSmartPointer<vtkPolyData> pd = MeshToPolyData(m);
-  ASSERT_EQ(pd->GetNumberOfPolys(), 300);
+  ASSERT_EQ(pd->GetNumberOfCells(), 300);
   vtkNew<vtkIdList> ids;
   int crossing = 0;
-  for (vtkIdType c = 0; c < pd->GetNumberOfPolys(); ++c)
+  for (vtkIdType c = 0; c < pd->GetNumberOfCells(); ++c)
   {
     // Unwrapped: the polygon's own area is the cell's area (straight films: exactly).
     EXPECT_NEAR(PolyArea(pd, c), CellArea(m, static_cast<Index>(c)), 1e-12);
-    pd->GetPolys()->GetCellAtId(c, ids);
+    Outline(pd, c, ids);
     double mean[2] = { 0, 0 };
     bool outside = false;
     for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
@@ -584,7 +693,7 @@ TEST(FoamPolyData, PlainPolygonsKeepTheirTargetAreaArray)
   ASSERT_TRUE(PlainPolyDataToMesh(pd, 1.0, plain, &err)) << err;
   vtkNew<vtkDoubleArray> target;
   target->SetName("TargetArea");
-  for (vtkIdType c = 0; c < pd->GetNumberOfPolys(); ++c)
+  for (vtkIdType c = 0; c < pd->GetNumberOfCells(); ++c)
   {
     target->InsertNextValue(2.0 + 0.25 * static_cast<double>(c));
   }
@@ -811,22 +920,26 @@ TEST(FoamPolyData, CurvedFilmsKeepTheirMidpointAndPressuresTheirDifferences)
     {
       continue;
     }
-    pd->GetPolys()->GetCellAtId(c++, ids);
-    vtkIdType at = 0;
+    Outline(pd, c++, ids);
     const Index start = m.CanonicalHalfEdge(f);
+    // A strip's outline has no first point: read it from the canonical half-edge's junction.
+    const vtkIdType first = ids->IsId(m.Origin(start)), n = ids->GetNumberOfIds();
+    ASSERT_GE(first, 0);
+    auto id = [&](vtkIdType k) { return ids->GetId((first + k) % n); };
+    vtkIdType at = 0;
     Index h = start;
     do
     {
       const Vec2 a = m.junctions[m.Origin(h)].pos, chord = m.Chord(h);
       const int segs = ArcSegments(m.Bulge(h), std::hypot(chord.x, chord.y));
-      EXPECT_EQ(ids->GetId(at), m.Origin(h));
+      EXPECT_EQ(id(at), m.Origin(h));
       if (std::abs(m.Bulge(h)) >= 1e-12)
       {
         ++curved;
         EXPECT_GE(segs, 2);
         EXPECT_EQ(segs % 2, 0);
         double x[3];
-        pd->GetPoint(ids->GetId(at + segs / 2), x);
+        pd->GetPoint(id(at + segs / 2), x);
         const Vec2 mid = ArcPoint(a, a + chord, m.Bulge(h), 0.5);
         EXPECT_NEAR(x[0], mid.x, 1e-12 * (1.0 + std::abs(mid.x)));
         EXPECT_NEAR(x[1], mid.y, 1e-12 * (1.0 + std::abs(mid.y)));
@@ -881,7 +994,7 @@ TEST(FoamPolyData, CurvedFilmsKeepTheirMidpointAndPressuresTheirDifferences)
     EXPECT_STREQ(global->GetName(), "BubbleId");
     vtkDataArray* p = back->GetCellData()->GetArray("Pressure");
     double mean = 0.0;
-    for (vtkIdType i = 0; i < back->GetNumberOfPolys(); ++i)
+    for (vtkIdType i = 0; i < back->GetNumberOfCells(); ++i)
     {
       const double reference = net->IsPeriodic() ? 0.0 : net->cells[net->ghost].pressure;
       if (!net->IsPeriodic())
@@ -893,7 +1006,7 @@ TEST(FoamPolyData, CurvedFilmsKeepTheirMidpointAndPressuresTheirDifferences)
         EXPECT_NEAR(scalars->GetComponent(i, 0) - scalars->GetComponent(0, 0),
           p->GetComponent(i, 0) - p->GetComponent(0, 0), 1e-15);
       }
-      mean += scalars->GetComponent(i, 0) / back->GetNumberOfPolys();
+      mean += scalars->GetComponent(i, 0) / back->GetNumberOfCells();
     }
     if (net->IsPeriodic())
     {

@@ -27,7 +27,7 @@ TEST(vtkFoamGenerator, ProducesTheCoreNetwork)
   source->SetLloydIterations(2);
   source->Update();
   vtkPolyData* out = source->GetOutput();
-  ASSERT_EQ(out->GetNumberOfPolys(), 400);
+  ASSERT_EQ(out->GetNumberOfCells(), 400);
   foam::Mesh fromPipeline;
   std::string err;
   ASSERT_TRUE(foam::PolyDataToMesh(out, fromPipeline, &err)) << err;
@@ -61,7 +61,7 @@ TEST(vtkFoamGenerator, ImpossibleParametersReportAnError)
   source->Update();
   EXPECT_GE(errors->Count, 1);
   EXPECT_NE(errors->Last.find("impossible"), std::string::npos) << errors->Last;
-  EXPECT_EQ(source->GetOutput()->GetNumberOfPolys(), 0);
+  EXPECT_EQ(source->GetOutput()->GetNumberOfCells(), 0);
 }
 
 TEST(vtkFoamGenerator, PrintSelfAndClamps)
@@ -71,7 +71,7 @@ TEST(vtkFoamGenerator, PrintSelfAndClamps)
   source->SetSides(1); // clamped to 3
   EXPECT_EQ(source->GetSides(), 3);
   source->Update();
-  EXPECT_EQ(source->GetOutput()->GetNumberOfPolys(), 4);
+  EXPECT_EQ(source->GetOutput()->GetNumberOfCells(), 4);
   std::ostringstream s;
   source->PrintSelf(s, vtkIndent());
   for (const char* p : { "Kind: flower", "Boundary: free", "NumberOfCells: 1000", "Seed: 1",

@@ -46,7 +46,7 @@ TEST(vtkFoamRelax, RelaxesOurNetworksAndPlainPolygons)
     // Our network, and the same polygons without our arrays (what another program writes).
     vtkNew<vtkPolyData> plain;
     plain->SetPoints(generator->GetOutput()->GetPoints());
-    plain->SetPolys(generator->GetOutput()->GetPolys());
+    plain->SetPolys(foam::StripsAsPolygons(generator->GetOutput(), nullptr)->GetPolys());
     for (vtkPolyData* input : { generator->GetOutput(), plain.GetPointer() })
     {
       vtkNew<vtkFoamRelax> relax;
