@@ -1,12 +1,17 @@
 // foam check: are these networks (frames, series) valid? One line per file that is not.
 #include "FoamCommand.h"
 
+#include "FoamFrame.h"
 #include "FoamNetworkFile.h"
 #include "FoamText.h"
 #include "FoamTimeSeries.h"
 #include "FoamValidate.h"
 
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+
 #include <iostream>
+#include <utility>
 #include <vector>
 
 namespace foam
@@ -19,7 +24,8 @@ int CheckCommand(int argc, char** argv)
   po::options_description opts("Options");
   opts.add_options()
     ("input,i", po::value<std::vector<std::string>>()->value_name("FILE"),
-     "networks (.vtp) and series (.pvd: every frame it lists), also as plain arguments")
+     "networks (.vtp) and series (.pvd: every frame it lists, with its films), also as plain "
+     "arguments")
     ("quiet,q", "print only the files that are not valid");
   po::positional_options_description positional;
   positional.add("input", -1);
@@ -36,7 +42,7 @@ int CheckCommand(int argc, char** argv)
   {
     throw UsageError{ "no file to check (foam check FILE.vtp|SERIES.pvd ...)" };
   }
-  std::vector<std::string> files;
+  std::vector<std::pair<std::string, std::string>> files; // a network, and its films' file or ""
   for (const std::string& in : vm["input"].as<std::vector<std::string>>())
   {
     if (EndsWith(in, ".pvd"))
@@ -46,23 +52,23 @@ int CheckCommand(int argc, char** argv)
       if (!TimeSeriesWriter::ReadIndex(in, frames, &error))
       {
         std::cerr << "foam check: " << OneLine(error) << "\n";
-        files.push_back(""); // counted as not valid
+        files.emplace_back("", ""); // counted as not valid
         continue;
       }
       const std::string::size_type slash = in.find_last_of('/');
       const std::string folder = slash == std::string::npos ? "" : in.substr(0, slash + 1);
       for (const auto& f : frames)
       {
-        files.push_back(folder + f.file);
+        files.emplace_back(folder + f.file, f.films.empty() ? "" : folder + f.films);
       }
     }
     else
     {
-      files.push_back(in);
+      files.emplace_back(in, "");
     }
   }
   long long bad = 0, good = 0;
-  for (const std::string& f : files)
+  for (const auto& [f, films] : files)
   {
     if (f.empty())
     {
@@ -83,6 +89,16 @@ int CheckCommand(int argc, char** argv)
       std::cerr << "foam check: " << f << ": invalid network: " << OneLine(v.Summary()) << "\n";
       ++bad;
       continue;
+    }
+    if (!films.empty())
+    {
+      vtkSmartPointer<vtkPolyData> lines = ReadPolyDataFile(films, &error);
+      if (!lines || !CheckFilmsPolyData(lines, mesh, &error))
+      {
+        std::cerr << "foam check: " << (lines ? films + ": " : "") << OneLine(error) << "\n";
+        ++bad;
+        continue;
+      }
     }
     ++good;
   }

@@ -249,7 +249,8 @@ int SimulateCommand(int argc, char** argv)
     throw UsageError{ error };
   }
   auto write = [&]() {
-    if (!series.WriteFrame(FramePolyData(run.State(), o, InfoOf(run)), run.Step(), run.Time(), &error))
+    if (!series.WriteFrame(FramePolyData(run.State(), o, InfoOf(run)), run.Step(), run.Time(), &error,
+          FilmsPolyData(run.State())))
     {
       throw UsageError{ error };
     }

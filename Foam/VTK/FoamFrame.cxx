@@ -1,11 +1,13 @@
 #include "FoamFrame.h"
 
 #include "FoamGeometry.h"
+#include "FoamText.h"
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkIdList.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -15,6 +17,8 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <cmath>
+#include <string>
+#include <unordered_set>
 
 namespace foam
 {
@@ -171,6 +175,79 @@ vtkSmartPointer<vtkPolyData> FilmsPolyData(const Mesh& m, const PolyDataOptions&
   pd->GetCellData()->AddArray(length);
   pd->GetCellData()->AddArray(ids);
   return pd;
+}
+
+bool CheckFilmsPolyData(vtkPolyData* films, const Mesh& m, std::string* error)
+{
+  if (!films)
+  {
+    return Fail(error, "no films");
+  }
+  const vtkIdType ne = films->GetNumberOfLines();
+  if (films->GetNumberOfCells() != ne)
+  {
+    return Fail(error, Cat("the films have ", films->GetNumberOfCells() - ne,
+      " cells that are not polylines"));
+  }
+  if (ne != m.NumberOfFilms())
+  {
+    return Fail(error, Cat("there are ", ne, " film lines for the network's ", m.NumberOfFilms(),
+      " films"));
+  }
+  if (!CheckPlanarPoints(films, error))
+  {
+    return false;
+  }
+  vtkCellData* cd = films->GetCellData();
+  std::unordered_set<std::int64_t> ids{ -1 };
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      ids.insert(m.cells[f].id);
+    }
+  }
+  for (const char* name : { "Curvature", "Length", "BubbleIds" })
+  {
+    vtkDataArray* a = cd->GetArray(name);
+    const int components = std::string(name) == "BubbleIds" ? 2 : 1;
+    if (!a || a->GetNumberOfComponents() != components || a->GetNumberOfTuples() != ne)
+    {
+      return Fail(error, Cat("the films have no cell array ", name, " of ", components,
+        " component(s) per line"));
+    }
+    for (vtkIdType e = 0; e < ne; ++e)
+    {
+      for (int k = 0; k < components; ++k)
+      {
+        const double v = a->GetComponent(e, k);
+        const bool ok = components == 2 ? ids.count(static_cast<std::int64_t>(v)) > 0 &&
+            v == std::floor(v)
+                                        : std::isfinite(v) && (name[0] != 'L' || v > 0.0);
+        if (!ok)
+        {
+          return Fail(error, Cat("film ", e, " has ", name, " ", v));
+        }
+      }
+    }
+  }
+  vtkNew<vtkIdList> pts;
+  for (vtkIdType e = 0; e < ne; ++e)
+  {
+    films->GetLines()->GetCellAtId(e, pts);
+    if (pts->GetNumberOfIds() < 2)
+    {
+      return Fail(error, Cat("film ", e, " has fewer than two points"));
+    }
+    for (vtkIdType k = 0; k < pts->GetNumberOfIds(); ++k)
+    {
+      if (pts->GetId(k) < 0 || pts->GetId(k) >= films->GetNumberOfPoints())
+      {
+        return Fail(error, Cat("film ", e, " refers to point ", pts->GetId(k), ", which does not exist"));
+      }
+    }
+  }
+  return true;
 }
 
 } // namespace foam

@@ -72,6 +72,13 @@ vtkSmartPointer<vtkPolyData> FramePolyData(
  */
 vtkSmartPointer<vtkPolyData> FilmsPolyData(const Mesh& mesh, const PolyDataOptions& options = {});
 
+/**
+ * True when `films` is the films of `mesh` as FilmsPolyData writes them: one polyline per film
+ * and nothing else, finite points, Curvature and Length (finite, lengths positive) and BubbleIds
+ * (bubbles of the network, or -1 for the ghost) for every line. Else false with a one-line reason.
+ */
+bool CheckFilmsPolyData(vtkPolyData* films, const Mesh& mesh, std::string* error);
+
 } // namespace foam
 
 #endif

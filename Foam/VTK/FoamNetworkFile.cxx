@@ -100,11 +100,18 @@ void ClearPending()
   HavePending = 0;
 }
 
+char Unlisted[2][4096] = { { 0 }, { 0 } };
+volatile std::sig_atomic_t UnlistedCount = 0;
+
 extern "C" void RemovePendingAndExit(int sig)
 {
   if (HavePending)
   {
     ::unlink(PendingTemporary);
+  }
+  for (int k = 0; k < UnlistedCount && k < 2; ++k)
+  {
+    ::unlink(Unlisted[k]);
   }
   std::signal(sig, SIG_DFL);
   std::raise(sig);
@@ -116,6 +123,24 @@ std::string TemporaryName(const std::string& path)
   return Cat(path, ".tmp-", ::getpid(), "-", rd() % 1000000);
 }
 } // namespace
+
+void AddUnlistedFile(const std::string& path)
+{
+  const int k = UnlistedCount;
+  if (k >= 2)
+  {
+    return;
+  }
+  const std::size_t n = std::min(path.size(), sizeof(Unlisted[k]) - 1);
+  std::memcpy(Unlisted[k], path.data(), n);
+  Unlisted[k][n] = 0;
+  UnlistedCount = k + 1;
+}
+
+void ClearUnlistedFiles()
+{
+  UnlistedCount = 0;
+}
 
 void RemoveTemporaryFilesOnInterrupt()
 {

@@ -29,6 +29,15 @@ namespace foam
  */
 void RemoveTemporaryFilesOnInterrupt();
 
+/**
+ * Files that are complete but not yet listed by the index that makes them part of a series
+ * (a frame and its films, between their writes and the index's): the interrupt handlers remove
+ * them too, so that an interrupted series has no unlisted files. Up to two at a time; cleared by
+ * ClearUnlistedFiles once the index lists them.
+ */
+void AddUnlistedFile(const std::string& path);
+void ClearUnlistedFiles();
+
 /** Creates a folder and any missing parents (like mkdir -p); false with a one-line reason. */
 bool MakeFolders(const std::string& path, std::string* error);
 

@@ -19,6 +19,7 @@
 #include <csignal>
 #include <fstream>
 #include <iomanip>
+#include <set>
 #include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -54,7 +55,7 @@ bool IsRegularFile(const std::string& path)
   return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
 }
 
-/** True for NAME_dddddd.vtp, the frames this writer makes. */
+/** True for NAME_dddddd.vtp, the frames this writer makes (NAME_films_dddddd.vtp: their films). */
 bool IsFrameName(const std::string& file, const std::string& name)
 {
   const std::string prefix = name + "_";
@@ -88,7 +89,7 @@ void RemoveStaleTemporaryFiles(const std::string& folder, const std::string& nam
       continue;
     }
     const std::string base = file.substr(0, tmp);
-    if (base != name + ".pvd" && !IsFrameName(base, name))
+    if (base != name + ".pvd" && !IsFrameName(base, name) && !IsFrameName(base, name + "_films"))
     {
       continue;
     }
@@ -99,6 +100,39 @@ void RemoveStaleTemporaryFiles(const std::string& folder, const std::string& nam
     }
   }
   ::closedir(d);
+}
+/**
+ * Removes the frames and films of the series `name` in the folder that `keep` does not list: what
+ * a run killed between writing a frame (or its films) and the index left, or an old series.
+ */
+void RemoveUnlistedFrames(
+  const std::string& folder, const std::string& name, const std::vector<TimeSeriesWriter::Frame>& keep)
+{
+  std::set<std::string> listed;
+  for (const auto& f : keep)
+  {
+    listed.insert(f.file);
+    listed.insert(f.films);
+  }
+  DIR* d = ::opendir(folder.c_str());
+  if (!d)
+  {
+    return;
+  }
+  std::vector<std::string> remove;
+  while (const dirent* e = ::readdir(d))
+  {
+    const std::string file = e->d_name;
+    if ((IsFrameName(file, name) || IsFrameName(file, name + "_films")) && !listed.count(file))
+    {
+      remove.push_back(folder + "/" + file);
+    }
+  }
+  ::closedir(d);
+  for (const std::string& path : remove)
+  {
+    std::remove(path.c_str());
+  }
 }
 } // namespace
 
@@ -123,6 +157,7 @@ bool TimeSeriesWriter::ReadIndex(const std::string& pvd, std::vector<Frame>& fra
     return Fail(error, Cat(pvd, " is not a ParaView collection (.pvd) file"));
   }
   frames.clear();
+  std::string lastTimestep;
   for (auto at = s.find("<DataSet"); at != std::string::npos; at = s.find("<DataSet", at + 1))
   {
     const auto end = s.find('>', at);
@@ -134,6 +169,20 @@ bool TimeSeriesWriter::ReadIndex(const std::string& pvd, std::vector<Frame>& fra
     Frame f;
     f.file = Attribute(tag, "file");
     const std::string t = Attribute(tag, "timestep");
+    const std::string part = Attribute(tag, "part");
+    if (f.file.empty() || t.empty())
+    {
+      return Fail(error, Cat(pvd, ": a DataSet entry has no file or timestep"));
+    }
+    if (!part.empty() && part != "0")
+    {
+      // Part 1: the films of the frame of the same time step (listed after it); others: ignored.
+      if (part == "1" && !frames.empty() && Attribute(tag, "timestep") == lastTimestep)
+      {
+        frames.back().films = f.file;
+      }
+      continue;
+    }
     // The step is the number in the file name (NAME_000123.vtp), else the entry's position.
     std::string step;
     const auto us = f.file.rfind('_'), dot = f.file.rfind(".vtp");
@@ -145,10 +194,6 @@ bool TimeSeriesWriter::ReadIndex(const std::string& pvd, std::vector<Frame>& fra
         step.clear();
       }
     }
-    if (f.file.empty() || t.empty())
-    {
-      return Fail(error, Cat(pvd, ": a DataSet entry has no file or timestep"));
-    }
     try
     {
       f.time = std::stod(t);
@@ -159,6 +204,7 @@ bool TimeSeriesWriter::ReadIndex(const std::string& pvd, std::vector<Frame>& fra
       return Fail(error, Cat(pvd, ": a DataSet entry has a bad timestep '", t, "'"));
     }
     frames.push_back(f);
+    lastTimestep = t;
   }
   return true;
 }
@@ -211,36 +257,75 @@ bool TimeSeriesWriter::Open(
       if (IsRegularFile(this->Folder + "/" + f.file))
       {
         this->List.push_back(f);
+        if (!f.films.empty() && !IsRegularFile(this->FilmsPath(f)))
+        {
+          this->List.back().films.clear();
+        }
       }
     }
     if (this->List.empty())
     {
       return Fail(error, Cat(pvd, " lists no frame that is on disk; cannot resume"));
     }
+    RemoveUnlistedFrames(this->Folder, this->Name, this->List);
     return this->WriteIndex(error);
   }
   for (const Frame& f : old)
   {
     std::remove((this->Folder + "/" + f.file).c_str());
+    if (!f.films.empty())
+    {
+      std::remove((this->Folder + "/" + f.films).c_str());
+    }
   }
+  RemoveUnlistedFrames(this->Folder, this->Name, {});
   return this->WriteIndex(error);
 }
 
-bool TimeSeriesWriter::WriteFrame(vtkPolyData* data, int step, double time, std::string* error)
+bool TimeSeriesWriter::WriteFrame(
+  vtkPolyData* data, int step, double time, std::string* error, vtkPolyData* films)
 {
-  std::ostringstream file;
-  file << this->Name << "_" << std::setw(6) << std::setfill('0') << step << ".vtp";
-  Frame f{ step, time, file.str() };
+  std::ostringstream number;
+  number << std::setw(6) << std::setfill('0') << step << ".vtp";
+  Frame f{ step, time, this->Name + "_" + number.str(), std::string() };
+  // Files of a new step are unlisted until the index is written: an interrupt removes them. (A
+  // step written again keeps its files: the old index still lists them.)
+  const bool fresh = std::none_of(
+    this->List.begin(), this->List.end(), [&](const Frame& g) { return g.step == step; });
+  ClearUnlistedFiles();
+  if (films)
+  {
+    f.films = this->Name + "_films_" + number.str();
+    if (!WritePolyDataFile(films, this->FilmsPath(f), error))
+    {
+      return false;
+    }
+    if (fresh)
+    {
+      AddUnlistedFile(this->FilmsPath(f));
+    }
+  }
   if (!WritePolyDataFile(data, this->Folder + "/" + f.file, error))
   {
+    if (fresh && films)
+    {
+      std::remove(this->FilmsPath(f).c_str());
+    }
+    ClearUnlistedFiles();
     return false;
+  }
+  if (fresh)
+  {
+    AddUnlistedFile(this->Folder + "/" + f.file);
   }
   while (!this->List.empty() && this->List.back().step >= step)
   {
     this->List.pop_back();
   }
   this->List.push_back(f);
-  return this->WriteIndex(error);
+  const bool listed = this->WriteIndex(error);
+  ClearUnlistedFiles();
+  return listed;
 }
 
 bool TimeSeriesWriter::TruncateAfter(int step, std::string* error)
@@ -248,6 +333,10 @@ bool TimeSeriesWriter::TruncateAfter(int step, std::string* error)
   while (!this->List.empty() && this->List.back().step > step)
   {
     std::remove(this->Path(this->List.back()).c_str());
+    if (!this->List.back().films.empty())
+    {
+      std::remove(this->FilmsPath(this->List.back()).c_str());
+    }
     this->List.pop_back();
   }
   return this->WriteIndex(error);
@@ -262,17 +351,23 @@ bool TimeSeriesWriter::WriteIndex(std::string* error)
   s << std::setprecision(17);
   for (const Frame& f : this->List)
   {
-    s << "    <DataSet timestep=\"" << f.time << "\" group=\"\" part=\"0\" file=\"" << f.file
-      << "\"/>\n";
+    s << "    <DataSet timestep=\"" << f.time << "\" group=\"\" part=\"0\" name=\"Bubbles\" file=\""
+      << f.file << "\"/>\n";
+    if (!f.films.empty())
+    {
+      s << "    <DataSet timestep=\"" << f.time << "\" group=\"\" part=\"1\" name=\"Films\" file=\""
+        << f.films << "\"/>\n";
+    }
   }
   s << "  </Collection>\n</VTKFile>\n";
   return WriteTextFile(this->IndexPath(), s.str(), error);
 }
 
 bool WriteTimeSeries(vtkAlgorithm* algorithm, int port, const std::string& folder,
-  const std::string& name, int every, std::string* error)
+  const std::string& name, int every, std::string* error, int filmsPort)
 {
-  if (!algorithm || port < 0 || port >= algorithm->GetNumberOfOutputPorts() || every < 1)
+  if (!algorithm || port < 0 || port >= algorithm->GetNumberOfOutputPorts() || every < 1 ||
+    filmsPort >= algorithm->GetNumberOfOutputPorts() || filmsPort == port)
   {
     return Fail(error, "WriteTimeSeries: no algorithm, no such output port, or every < 1");
   }
@@ -319,7 +414,13 @@ bool WriteTimeSeries(vtkAlgorithm* algorithm, int port, const std::string& folde
     const double time = out->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP())
       ? out->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP())
       : times[i];
-    if (!writer.WriteFrame(out, step, time, error))
+    vtkPolyData* films =
+      filmsPort >= 0 ? vtkPolyData::SafeDownCast(algorithm->GetOutputDataObject(filmsPort)) : nullptr;
+    if (filmsPort >= 0 && !films)
+    {
+      return Fail(error, "the pipeline's films output is not a vtkPolyData");
+    }
+    if (!writer.WriteFrame(out, step, time, error, films))
     {
       return false;
     }

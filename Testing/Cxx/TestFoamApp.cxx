@@ -1,6 +1,7 @@
 // The foam program as a user runs it: help, outputs, reproducibility, config files, and one clear
 // line on stderr with a non-zero exit and no output file for every bad option.
 #include "FoamEquilibrium.h"
+#include "FoamFrame.h"
 #include "FoamMesh.h"
 #include "FoamNetworkFile.h"
 #include "FoamPolyData.h"
@@ -438,6 +439,11 @@ std::vector<foam::TimeSeriesWriter::Frame> CheckSeries(const std::string& dir)
     EXPECT_TRUE(foam::Validate(m).Ok()) << f.file;
     EXPECT_EQ(pd->GetFieldData()->GetArray("FoamStep")->GetComponent(0, 0), f.step);
     EXPECT_EQ(pd->GetFieldData()->GetArray("FoamTime")->GetComponent(0, 0), f.time);
+    // The films of every frame beside it, as part 1 of its time step.
+    EXPECT_EQ(f.films, "foam_films_" + f.file.substr(5));
+    listed.insert(f.films);
+    vtkSmartPointer<vtkPolyData> films = foam::ReadPolyDataFile(dir + "/" + f.films, &err);
+    EXPECT_TRUE(films && foam::CheckFilmsPolyData(films, m, &err)) << f.films << ": " << err;
   }
   // Nothing else in the folder: no stray temporary files, no unlisted frames.
   const std::string listing = Temp("series-listing.txt");
@@ -478,7 +484,7 @@ TEST(FoamApp, SimulateWritesAParaViewSeries)
   }
   EXPECT_EQ(steps, (std::vector<int>{ 0, 4, 8, 12, 16, 20, 24, 28, 30 }));
   const std::string pvd = Slurp(dir + "/foam.pvd");
-  EXPECT_NE(pvd.find("<DataSet timestep=\"28\" group=\"\" part=\"0\" file=\"foam_000028.vtp\"/>"), std::string::npos) << pvd;
+  EXPECT_NE(pvd.find("<DataSet timestep=\"28\" group=\"\" part=\"0\" name=\"Bubbles\" file=\"foam_000028.vtp\"/>"), std::string::npos) << pvd;
   vtkSmartPointer<vtkPolyData> last = foam::ReadPolyDataFile(dir + "/foam_000030.vtp", nullptr);
   ASSERT_TRUE(last);
   for (const char* name : { "FoamGamma", "FoamKappa", "FoamDt", "FoamTDist", "FoamTArea",
@@ -556,7 +562,7 @@ TEST(FoamApp, SimulateResumedOrInterruptedRunsMatchAStraightRun)
     SCOPED_TRACE("killed part way, resumed");
     const std::string cmd = std::string("'") + FOAM_EXECUTABLE + "' simulate" + common +
       "--steps 40 -o '" + killed + "' & pid=$!; while kill -0 $pid 2>/dev/null; do n=$(grep -c "
-      "'<DataSet' '" + killed + "/foam.pvd' 2>/dev/null); [ \"${n:-0}\" -ge 3 ] && break; "
+      "'part=\"0\"' '" + killed + "/foam.pvd' 2>/dev/null); [ \"${n:-0}\" -ge 3 ] && break; "
       "sleep 0.05; done; kill -TERM $pid; wait $pid; exit 0"; // killed once three frames are on
                                                                // disk, however long that takes
     ASSERT_EQ(std::system(cmd.c_str()), 0);
@@ -725,6 +731,13 @@ TEST(FoamApp, CheckNamesEveryInvalidFrame)
   EXPECT_EQ(Lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("foam_000002.vtp"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
+  // The films of another frame (step 0's, before step 3's removals): named, one line, exit 1.
+  ASSERT_EQ(std::system(("cp '" + dir + "/foam_films_000000.vtp' '" + dir + "/foam_films_000003.vtp'")
+                          .c_str()), 0);
+  r = Foam("check -q '" + dir + "/foam_000000.vtp' '" + dir + "/foam.pvd'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(Lines(r.err), 2) << r.err;
+  EXPECT_NE(r.err.find("foam_films_000003.vtp: there are "), std::string::npos) << r.err;
   r = Foam("check");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no file to check"), std::string::npos) << r.err;

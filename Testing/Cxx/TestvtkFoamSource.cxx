@@ -5,6 +5,7 @@
 #include "FoamCoarsening.h"
 #include "FoamEquilibrium.h"
 #include "FoamGeometry.h"
+#include "FoamFrame.h"
 #include "FoamNetworkFile.h"
 #include "FoamPolyData.h"
 #include "FoamTimeSeries.h"
@@ -239,13 +240,19 @@ TEST(vtkFoamSource, APipelineWrittenAsATimeSeries)
   vtkNew<vtkFoamSource> s;
   Configure(s);
   std::string err;
-  ASSERT_TRUE(foam::WriteTimeSeries(s, 0, dir, "run", 3, &err)) << err;
+  ASSERT_TRUE(foam::WriteTimeSeries(s, 0, dir, "run", 3, &err, 1)) << err;
   std::vector<foam::TimeSeriesWriter::Frame> frames;
   ASSERT_TRUE(foam::TimeSeriesWriter::ReadIndex(dir + "/run.pvd", frames, &err)) << err;
   std::vector<int> steps;
   for (const auto& f : frames)
   {
     steps.push_back(f.step);
+    // The films port's output of the same time, beside each frame.
+    foam::Mesh m;
+    ASSERT_TRUE(foam::ReadNetworkFile(dir + "/" + f.file, m, &err)) << err;
+    EXPECT_EQ(f.films, "run_films_" + f.file.substr(4));
+    vtkSmartPointer<vtkPolyData> films = foam::ReadPolyDataFile(dir + "/" + f.films, &err);
+    EXPECT_TRUE(films && foam::CheckFilmsPolyData(films, m, &err)) << f.films << ": " << err;
   }
   EXPECT_EQ(steps, (std::vector<int>{ 0, 3, 6, 9, 12 }));
   foam::Mesh fromFile;
