@@ -62,7 +62,7 @@ if(FOAMVTK_PVBATCH)
   set(_plugin "${CMAKE_LIBRARY_OUTPUT_DIRECTORY}/paraview-5.11/plugins/FoamVTK/FoamVTK.so")
   set(_tests Coarsening Generator)
   if(FOAMVTK_FOAM_EXECUTABLE)
-    list(APPEND _tests Statistics)
+    list(APPEND _tests Statistics Frames)
   endif()
   foreach(test IN LISTS _tests)
     add_test(NAME ParaView.${test}
@@ -70,6 +70,18 @@ if(FOAMVTK_PVBATCH)
         "${_plugin}" "${FOAMVTK_ROOT}/Data" "${FOAMVTK_FOAM_EXECUTABLE}")
     set_tests_properties(ParaView.${test} PROPERTIES TIMEOUT 600)
   endforeach()
+  # Rendering: Debian's ParaView draws through GLX only (offscreen rendering aborts), so under a
+  # virtual X server (xvfb, which the set-up installs).
+  find_program(FOAMVTK_XVFB_RUN xvfb-run)
+  if(FOAMVTK_FOAM_EXECUTABLE AND FOAMVTK_XVFB_RUN)
+    add_test(NAME ParaView.Rendering
+      COMMAND "${FOAMVTK_XVFB_RUN}" -a -s "-screen 0 1024x768x24" "${FOAMVTK_PVBATCH}"
+        "${CMAKE_CURRENT_SOURCE_DIR}/Testing/TestRendering.py"
+        "${_plugin}" "${FOAMVTK_ROOT}/Data" "${FOAMVTK_FOAM_EXECUTABLE}")
+    set_tests_properties(ParaView.Rendering PROPERTIES TIMEOUT 600)
+  elseif(FOAMVTK_FOAM_EXECUTABLE)
+    message(WARNING "FoamVTK plugin: no xvfb-run: no rendering test")
+  endif()
 else()
   message(WARNING "FoamVTK plugin: no pvbatch under ${_pv_prefix}/bin: no tests")
 endif()

@@ -51,3 +51,41 @@ def finish():
         sys.exit(1)
     print("all checks passed")
     sys.exit(0)
+
+
+def polygons_of_strips(strips):
+    """The same bubbles as polygons of the strips' outlines (what the frames were before): a
+    vtkPolyData with the points, the cell data and one polygon per strip."""
+    from vtkmodules.vtkCommonCore import vtkIdList
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+    polys = vtkCellArray()
+    ids = vtkIdList()
+    for c in range(strips.GetNumberOfCells()):
+        strips.GetCellPoints(c, ids)
+        s = [ids.GetId(k) for k in range(ids.GetNumberOfIds())]
+        uses, directed = {}, []
+        for i in range(len(s) - 2):
+            a, b, q = s[i], s[i + 1], s[i + 2]
+            if a == b or b == q or a == q:
+                continue
+            if i % 2:
+                a, b = b, a
+            for e in ((a, b), (b, q), (q, a)):
+                directed.append(e)
+                key = tuple(sorted(e))
+                uses[key] = uses.get(key, 0) + 1
+        nxt = {a: b for (a, b) in directed if uses[tuple(sorted((a, b)))] == 1}
+        start = next(iter(nxt))
+        loop, p = [start], nxt[start]
+        while p != start:
+            loop.append(p)
+            p = nxt[p]
+        polys.InsertNextCell(len(loop))
+        for p in loop:
+            polys.InsertCellPoint(p)
+    out = vtkPolyData()
+    out.SetPoints(strips.GetPoints())
+    out.SetPolys(polys)
+    out.GetCellData().ShallowCopy(strips.GetCellData())
+    return out
