@@ -17,12 +17,14 @@
 #ifndef vtkFoamCoarseningStatistics_h
 #define vtkFoamCoarseningStatistics_h
 
+#include "FoamVTKFiltersModule.h" // the export macro (VTK module FoamVTK::Filters)
+
 #include <vtkTableAlgorithm.h>
 
 #include <memory>
 #include <vector>
 
-class vtkFoamCoarseningStatistics : public vtkTableAlgorithm
+class FOAMVTKFILTERS_EXPORT vtkFoamCoarseningStatistics : public vtkTableAlgorithm
 {
 public:
   static vtkFoamCoarseningStatistics* New();

@@ -19,9 +19,11 @@
 #ifndef vtkFoamNetworkStatistics_h
 #define vtkFoamNetworkStatistics_h
 
+#include "FoamVTKFiltersModule.h" // the export macro (VTK module FoamVTK::Filters)
+
 #include <vtkTableAlgorithm.h>
 
-class vtkFoamNetworkStatistics : public vtkTableAlgorithm
+class FOAMVTKFILTERS_EXPORT vtkFoamNetworkStatistics : public vtkTableAlgorithm
 {
 public:
   static vtkFoamNetworkStatistics* New();

@@ -17,9 +17,11 @@
 #ifndef vtkFoamGenerator_h
 #define vtkFoamGenerator_h
 
+#include "FoamVTKFiltersModule.h" // the export macro (VTK module FoamVTK::Filters)
+
 #include <vtkPolyDataAlgorithm.h>
 
-class vtkFoamGenerator : public vtkPolyDataAlgorithm
+class FOAMVTKFILTERS_EXPORT vtkFoamGenerator : public vtkPolyDataAlgorithm
 {
 public:
   static vtkFoamGenerator* New();

@@ -20,9 +20,11 @@
 #ifndef vtkFoamRelax_h
 #define vtkFoamRelax_h
 
+#include "FoamVTKFiltersModule.h" // the export macro (VTK module FoamVTK::Filters)
+
 #include <vtkPolyDataAlgorithm.h>
 
-class vtkFoamRelax : public vtkPolyDataAlgorithm
+class FOAMVTKFILTERS_EXPORT vtkFoamRelax : public vtkPolyDataAlgorithm
 {
 public:
   static vtkFoamRelax* New();

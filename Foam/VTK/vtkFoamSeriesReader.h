@@ -11,11 +11,13 @@
 #ifndef vtkFoamSeriesReader_h
 #define vtkFoamSeriesReader_h
 
+#include "FoamVTKFiltersModule.h" // the export macro (VTK module FoamVTK::Filters)
+
 #include <vtkPolyDataAlgorithm.h>
 
 #include <memory>
 
-class vtkFoamSeriesReader : public vtkPolyDataAlgorithm
+class FOAMVTKFILTERS_EXPORT vtkFoamSeriesReader : public vtkPolyDataAlgorithm
 {
 public:
   static vtkFoamSeriesReader* New();

@@ -33,6 +33,8 @@
 #ifndef vtkFoamSource_h
 #define vtkFoamSource_h
 
+#include "FoamVTKFiltersModule.h" // the export macro (VTK module FoamVTK::Filters)
+
 #include <vtkPolyDataAlgorithm.h>
 
 #include <memory>
@@ -42,7 +44,7 @@ namespace foam
 struct CoarseningOptions;
 }
 
-class vtkFoamSource : public vtkPolyDataAlgorithm
+class FOAMVTKFILTERS_EXPORT vtkFoamSource : public vtkPolyDataAlgorithm
 {
 public:
   static vtkFoamSource* New();

@@ -3,7 +3,6 @@
 set(foam "${FOAMVTK_ROOT}/Foam/VTK")
 set(analysis "${FOAMVTK_ROOT}/Analysis/VTK")
 vtk_module_add_module(FoamVTK::Filters
-  FORCE_STATIC # linked into the plugin library
   SOURCES
     "${foam}/vtkFoamSource.cxx"
     "${foam}/vtkFoamGenerator.cxx"
