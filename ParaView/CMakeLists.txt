@@ -82,6 +82,15 @@ if(FOAMVTK_PVBATCH)
   elseif(FOAMVTK_FOAM_EXECUTABLE)
     message(WARNING "FoamVTK plugin: no xvfb-run: no rendering test")
   endif()
+  # The GUI itself, under xvfb-run: its exit code does not tell a failed script, so the script
+  # writes a file on success.
+  find_program(FOAMVTK_PARAVIEW_GUI paraview HINTS "${_pv_prefix}/bin" NO_DEFAULT_PATH)
+  if(FOAMVTK_XVFB_RUN AND FOAMVTK_PARAVIEW_GUI)
+    set(_ok "${CMAKE_CURRENT_BINARY_DIR}/gui-test-passed")
+    add_test(NAME ParaView.GUI
+      COMMAND sh -c "rm -f '${_ok}' && FOAMVTK_PLUGIN='${_plugin}' FOAMVTK_GUI_OK='${_ok}' '${FOAMVTK_XVFB_RUN}' -a -s '-screen 0 1280x1024x24' '${FOAMVTK_PARAVIEW_GUI}' --script='${CMAKE_CURRENT_SOURCE_DIR}/Testing/TestGUI.py' --exit && test -f '${_ok}'")
+    set_tests_properties(ParaView.GUI PROPERTIES TIMEOUT 600)
+  endif()
 else()
   message(WARNING "FoamVTK plugin: no pvbatch under ${_pv_prefix}/bin: no tests")
 endif()
