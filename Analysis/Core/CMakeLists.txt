@@ -2,6 +2,7 @@
 # scaling state); also built by the ParaView plugin's project.
 add_library(FoamAnalysisCore
   FoamCellNetwork.cxx
+  FoamEnsemble.cxx
   FoamStatistics.cxx)
 add_library(FoamVTK::AnalysisCore ALIAS FoamAnalysisCore)
 set_target_properties(FoamAnalysisCore PROPERTIES EXPORT_NAME AnalysisCore OUTPUT_NAME foamvtk_analysis_core)

@@ -1,7 +1,10 @@
 #include "FoamStatistics.h"
 
+#include "FoamRandom.h"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace foam
 {
@@ -94,6 +97,42 @@ const SideClass* NetworkStatistics::Find(int n) const
   return nullptr;
 }
 
+namespace
+{
+/** The bootstrap standard error of the variance of the used cells' side numbers. */
+double BootstrapVarianceError(const CellNetwork& net, const std::vector<Index>& used)
+{
+  const std::size_t n = used.size();
+  if (n < 2)
+  {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  std::vector<int> sides(n);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    sides[k] = net.Sides(used[k]);
+  }
+  constexpr int resamples = 200;
+  Random random(20061403); // fixed: the same network, the same error
+  double sum = 0.0, sum2 = 0.0;
+  for (int b = 0; b < resamples; ++b)
+  {
+    double s1 = 0.0, s2 = 0.0;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      const double x = sides[std::min(n - 1, static_cast<std::size_t>(random.Uniform() * n))];
+      s1 += x;
+      s2 += x * x;
+    }
+    const double mean = s1 / n, variance = s2 / n - mean * mean;
+    sum += variance;
+    sum2 += variance * variance;
+  }
+  const double mean = sum / resamples;
+  return std::sqrt(std::max(0.0, (sum2 / resamples - mean * mean) * resamples / (resamples - 1.0)));
+}
+} // namespace
+
 NetworkStatistics ComputeStatistics(const CellNetwork& net, const StatisticsOptions& o)
 {
   NetworkStatistics s;
@@ -126,6 +165,7 @@ NetworkStatistics ComputeStatistics(const CellNetwork& net, const StatisticsOpti
   }
   s.meanSides = sumN / N;
   s.mu2 = sumN2 / N - s.meanSides * s.meanSides;
+  s.mu2Error = BootstrapVarianceError(net, used);
   // Per cell: the mean side number of its neighbours.
   auto neighbourMean = [&](Index c) {
     double sum = 0.0;
@@ -228,6 +268,8 @@ bool SeriesAccumulator::Add(const SeriesFrame& f)
   row.cells = net.Cells();
   row.t1 = f.t1;
   row.t2 = f.t2;
+  row.t1Total = f.t1Total;
+  row.t2Total = f.t2Total;
   double total = 0.0;
   for (double a : net.area)
   {

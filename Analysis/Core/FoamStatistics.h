@@ -64,6 +64,9 @@ struct NetworkStatistics
   long long used = 0;     ///< cells in the statistics
   long long excluded = 0; ///< boundary cells left out
   double meanSides = 0.0, mu2 = 0.0, hexagons = 0.0;
+  /** Bootstrap standard error of mu2: its spread over 200 resamplings of the cells used (with
+   *  replacement, a fixed seed: the same network gives the same error). NaN below two cells. */
+  double mu2Error = 0.0;
   double meanArea = 0.0, meanPerimeter = 0.0; ///< over the cells used
   std::vector<SideClass> classes; ///< ascending n
   LinearFit aboav;            ///< n m_i against n_i
@@ -98,6 +101,7 @@ struct SeriesFrame
   double gamma = -1.0;    ///< -1: unknown (then no expected von Neumann slope)
   double kappa = -1.0;
   int t1 = -1, t2 = -1;   ///< events of the step that led to the frame (-1: unknown)
+  long long t1Total = -1, t2Total = -1; ///< events since the run's start (-1: unknown)
   CellNetwork network;
 };
 
@@ -111,6 +115,7 @@ struct ScalingRow
   double mu2 = 0.0;
   std::map<int, double> p;
   int t1 = -1, t2 = -1;
+  long long t1Total = -1, t2Total = -1;
 };
 
 struct VonNeumannBin

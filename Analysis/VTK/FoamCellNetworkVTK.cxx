@@ -7,6 +7,7 @@
 #include <vtkCellData.h>
 #include <vtkCleanPolyData.h>
 #include <vtkDataArray.h>
+#include <vtkFieldData.h>
 #include <vtkIdList.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -212,6 +213,28 @@ bool NetworkFromPolyData(vtkPolyData* data, CellNetwork& out, std::string* error
   {
     out.overTrivalent += corners[p] + outer[p] > 3;
   }
+  return true;
+}
+
+bool SeriesFrameFromPolyData(vtkPolyData* data, double time, SeriesFrame& out, std::string* error)
+{
+  out = SeriesFrame();
+  if (!NetworkFromPolyData(data, out.network, error))
+  {
+    return false;
+  }
+  auto field = [&](const char* name, double fallback) {
+    vtkDataArray* a = data->GetFieldData()->GetArray(name);
+    return a && a->GetNumberOfTuples() == 1 && std::isfinite(a->GetTuple1(0)) ? a->GetTuple1(0) : fallback;
+  };
+  out.time = field("FoamTime", time);
+  out.step = static_cast<int>(field("FoamStep", -1.0));
+  out.gamma = field("FoamGamma", -1.0);
+  out.kappa = field("FoamKappa", -1.0);
+  out.t1 = static_cast<int>(field("FoamStepT1", -1.0));
+  out.t2 = static_cast<int>(field("FoamStepT2", -1.0));
+  out.t1Total = static_cast<long long>(field("FoamTotalT1", -1.0));
+  out.t2Total = static_cast<long long>(field("FoamTotalT2", -1.0));
   return true;
 }
 

@@ -16,6 +16,7 @@
 #define FoamCellNetworkVTK_h
 
 #include "FoamCellNetwork.h"
+#include "FoamStatistics.h"
 
 #include <string>
 
@@ -26,6 +27,12 @@ namespace foam
 
 /** False with a one-line reason when the data is no cell network. */
 bool NetworkFromPolyData(vtkPolyData* data, CellNetwork& out, std::string* error);
+
+/**
+ * A frame of a series for SeriesAccumulator: its network, and from its field data FoamTime (else
+ * `time`), FoamStep, FoamGamma, FoamKappa, FoamStepT1/T2 and FoamTotalT1/T2 (unknown: -1).
+ */
+bool SeriesFrameFromPolyData(vtkPolyData* data, double time, SeriesFrame& out, std::string* error);
 
 } // namespace foam
 

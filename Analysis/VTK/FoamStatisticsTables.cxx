@@ -99,7 +99,8 @@ void AddNetworkSummary(vtkTable* t, const NetworkStatistics& input)
   AddSummaryRow(t, "cells_excluded", double(s.excluded), 0.0, s.excluded,
     "boundary cells left out (touching the ghost or an unshared edge)");
   AddSummaryRow(t, "mean_sides", s.meanSides, nan, s.used, "<n>");
-  AddSummaryRow(t, "mu2", s.mu2, nan, s.used, "<n^2> - <n>^2");
+  AddSummaryRow(t, "mu2", s.mu2, s.mu2Error, s.used,
+    "<n^2> - <n>^2; error: bootstrap over the cells (200 resamplings)");
   const SideClass* six = s.Find(6);
   AddSummaryRow(t, "hexagon_fraction", s.hexagons, six ? six->pError : 0.0, s.used, "p(6)");
   AddSummaryRow(t, "aboav_a", s.a, s.aError, s.aboav.points,
@@ -197,6 +198,60 @@ vtkSmartPointer<vtkTable> ScalingTable(const SeriesStatistics& s)
     }
   }
   return t;
+}
+
+vtkSmartPointer<vtkTable> EnsembleTable(const EnsembleStatistics& e)
+{
+  auto t = vtkSmartPointer<vtkTable>::New();
+  vtkDoubleArray* low = Column(t, "clock_low");
+  vtkDoubleArray* high = Column(t, "clock_high");
+  vtkDoubleArray* runs = Column(t, "runs");
+  std::vector<std::string> names = { "clock", "time", "cells", "used", "mean_area", "mu2" };
+  for (int n = 3; n <= 10; ++n)
+  {
+    names.push_back("p" + std::to_string(n));
+  }
+  std::vector<std::pair<vtkDoubleArray*, vtkDoubleArray*>> c;
+  for (const auto& n : names)
+  {
+    vtkDoubleArray* value = Column(t, n.c_str());
+    c.emplace_back(value, Column(t, (n + "_error").c_str()));
+  }
+  for (const EnsembleRow& r : e.rows)
+  {
+    low->InsertNextValue(r.clockLow);
+    high->InsertNextValue(r.clockHigh);
+    runs->InsertNextValue(double(r.runs));
+    std::vector<EnsembleValue> v = { r.clock, r.time, r.cells, r.used, r.meanArea, r.mu2 };
+    for (int n = 3; n <= 10; ++n)
+    {
+      const auto it = r.p.find(n);
+      EnsembleValue zero;
+      zero.runs = r.runs;
+      zero.error = r.runs > 1 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+      v.push_back(it == r.p.end() ? zero : it->second);
+    }
+    for (std::size_t i = 0; i < c.size(); ++i)
+    {
+      c[i].first->InsertNextValue(v[i].mean);
+      c[i].second->InsertNextValue(v[i].error);
+    }
+  }
+  return t;
+}
+
+void AddEnsembleSummary(vtkTable* t, const EnsembleStatistics& e)
+{
+  AddSummaryRow(t, "runs", double(e.runs), std::numeric_limits<double>::quiet_NaN(), 0,
+    std::string("series in the ensemble; clock ") + EnsembleClockName(e.clock));
+  AddSummaryRow(t, "vonneumann_slope", e.vonNeumannSlope.mean, e.vonNeumannSlope.error,
+    e.vonNeumannSlope.runs, "mean over the runs of their fitted dA/dt against n - 6 (cells: runs)");
+  AddSummaryRow(t, "vonneumann_expected_slope", e.expectedSlope.mean, e.expectedSlope.error,
+    e.expectedSlope.runs, "(2 pi/3) gamma kappa from the field data (cells: runs)");
+  AddSummaryRow(t, "t1_per_vanished_cell", e.t1PerVanished.mean, e.t1PerVanished.error,
+    e.t1PerVanished.runs, "T1 flips over cells lost, from the first frame to the last (cells: runs)");
+  AddSummaryRow(t, "t2_per_vanished_cell", e.t2PerVanished.mean, e.t2PerVanished.error,
+    e.t2PerVanished.runs, "T2 removals over cells lost (cells: runs)");
 }
 
 vtkSmartPointer<vtkTable> VonNeumannTable(const SeriesStatistics& s)

@@ -10,10 +10,13 @@
  *    6a + mu2, the sum rule, the Lewis and Desch fits, and von Neumann numbers where known).
  *  - scaling (series): time, step, cells, used, mean_area, mu2, p3 ... p10, T1, T2.
  *  - vonneumann (series): n, samples, rate, rate_error, law (the expected rate, or NaN).
+ *  - ensemble (runs): clock_low, clock_high, runs, then value and error of clock, time, cells,
+ *    used, mean_area, mu2, p3 ... p10 (FoamEnsemble.h: errors from the spread over the runs).
  */
 #ifndef FoamStatisticsTables_h
 #define FoamStatisticsTables_h
 
+#include "FoamEnsemble.h"
 #include "FoamStatistics.h"
 
 #include <vtkSmartPointer.h>
@@ -37,6 +40,10 @@ void AddSeriesSummary(vtkTable* t, const SeriesStatistics& s);
 
 vtkSmartPointer<vtkTable> ScalingTable(const SeriesStatistics& s);
 vtkSmartPointer<vtkTable> VonNeumannTable(const SeriesStatistics& s);
+
+vtkSmartPointer<vtkTable> EnsembleTable(const EnsembleStatistics& e);
+/** The ensemble's summary rows: runs, the von Neumann slope, T1 and T2 per vanished cell. */
+void AddEnsembleSummary(vtkTable* t, const EnsembleStatistics& e);
 
 /** Writes the table as CSV (header row, full double precision), atomically. */
 bool WriteTableCSV(vtkTable* table, const std::string& path, std::string* error);

@@ -85,26 +85,16 @@ int vtkFoamCoarseningStatistics::RequestData(
     o.includeBoundary = this->IncludeBoundary;
     s.accumulator.reset(new foam::SeriesAccumulator(o));
   }
-  auto field = [&](const char* name, double fallback) {
-    vtkDataArray* a = input->GetFieldData()->GetArray(name);
-    return a && a->GetNumberOfTuples() == 1 ? a->GetTuple1(0) : fallback;
-  };
   foam::SeriesFrame frame;
   std::string error;
-  if (!foam::NetworkFromPolyData(input, frame.network, &error))
+  const double requested = s.times.empty() ? 0.0 : s.times[s.current];
+  if (!foam::SeriesFrameFromPolyData(input, requested, frame, &error))
   {
+    vtkErrorMacro(<< "frame " << s.current << ": " << error);
     s.current = 0;
     request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
-    vtkErrorMacro(<< "frame " << s.current << ": " << error);
     return 0;
   }
-  const double requested = s.times.empty() ? 0.0 : s.times[s.current];
-  frame.time = field("FoamTime", requested);
-  frame.step = static_cast<int>(field("FoamStep", -1.0));
-  frame.gamma = field("FoamGamma", -1.0);
-  frame.kappa = field("FoamKappa", -1.0);
-  frame.t1 = static_cast<int>(field("FoamStepT1", -1.0));
-  frame.t2 = static_cast<int>(field("FoamStepT2", -1.0));
   s.accumulator->Add(frame); // a repeated frame (a run that ended early) is ignored
   ++s.current;
   this->UpdateProgress(s.times.empty() ? 1.0 : double(s.current) / s.times.size());

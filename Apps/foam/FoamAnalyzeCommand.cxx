@@ -3,6 +3,7 @@
 #include "FoamCommand.h"
 
 #include "FoamCellNetworkVTK.h"
+#include "FoamEnsemble.h"
 #include "FoamNetworkFile.h"
 #include "FoamStatisticsTables.h"
 #include "FoamText.h"
@@ -22,6 +23,7 @@
 #include <iomanip>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -200,11 +202,131 @@ std::string Plot(const std::string& dir, const std::string& plots, bool series,
 }
 } // namespace
 
+/** Appends the series a manifest lists (relative paths are relative to its folder). */
+void ReadManifest(const std::string& manifest, std::vector<std::string>& inputs)
+{
+  std::ifstream in(manifest);
+  if (!in)
+  {
+    throw UsageError{ "cannot read the manifest " + manifest };
+  }
+  const std::string folder = TimeSeriesWriter::FolderOf(manifest);
+  int lineNumber = 0;
+  for (std::string line; std::getline(in, line);)
+  {
+    ++lineNumber;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos)
+    {
+      line.erase(hash);
+    }
+    const auto first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
+    if (first == std::string::npos)
+    {
+      continue;
+    }
+    line = line.substr(first, last - first + 1);
+    if (!EndsWith(line, ".pvd"))
+    {
+      throw UsageError{ Cat(manifest, ": line ", lineNumber, " ('", line, "') is not a .pvd series") };
+    }
+    inputs.push_back(line[0] == '/' ? line : folder + "/" + line);
+  }
+}
+
+/** foam analyze over several series: the ensemble's tables (FoamEnsemble.h). */
+int AnalyzeEnsemble(const std::vector<std::string>& inputs, const po::variables_map& vm)
+{
+  const std::string dir = vm["output"].as<std::string>();
+  EnsembleOptions options;
+  if (!ParseEnsembleClock(vm["clock"].as<std::string>(), options.clock))
+  {
+    throw UsageError{ "--clock must be area-ratio, cell-ratio, time or step (got '" +
+      vm["clock"].as<std::string>() + "')" };
+  }
+  options.bins = vm.count("bins") ? vm["bins"].as<int>() : (inputs.size() > 1 ? 20 : 0);
+  if (options.bins < 0 || options.bins > 100000)
+  {
+    throw UsageError{ "--bins must be between 0 and 100000" };
+  }
+  for (const char* k : { "gamma", "kappa", "step", "plots" })
+  {
+    if (vm.count(k))
+    {
+      throw UsageError{ Cat("--", k, " is not for an ensemble") };
+    }
+  }
+  StatisticsOptions statistics;
+  statistics.includeBoundary = vm.count("include-boundary") > 0;
+  std::vector<SeriesStatistics> runs;
+  std::string error;
+  for (const std::string& input : inputs)
+  {
+    if (!EndsWith(input, ".pvd"))
+    {
+      throw UsageError{ "an ensemble is made of .pvd series (got '" + input + "')" };
+    }
+    std::vector<TimeSeriesWriter::Frame> frames;
+    if (!TimeSeriesWriter::ReadIndex(input, frames, &error))
+    {
+      throw UsageError{ error };
+    }
+    if (frames.empty())
+    {
+      throw UsageError{ input + " lists no frame" };
+    }
+    const std::string folder = TimeSeriesWriter::FolderOf(input);
+    SeriesAccumulator accumulator(statistics);
+    for (const auto& f : frames)
+    {
+      vtkSmartPointer<vtkPolyData> pd = ReadPolyDataFile(folder + "/" + f.file, &error);
+      SeriesFrame frame;
+      if (!pd || !SeriesFrameFromPolyData(pd, f.time, frame, &error))
+      {
+        throw UsageError{ input + ": " + f.file + ": " + error };
+      }
+      accumulator.Add(frame);
+    }
+    runs.push_back(accumulator.Result());
+  }
+  const EnsembleStatistics e = ComputeEnsemble(runs, options);
+  vtkSmartPointer<vtkTable> summary = NewSummaryTable();
+  AddEnsembleSummary(summary, e);
+  vtkSmartPointer<vtkTable> table = EnsembleTable(e);
+  std::string folderError;
+  if (!MakeFolders(dir, &folderError))
+  {
+    throw UsageError{ folderError };
+  }
+  if (!WriteTableCSV(table, dir + "/ensemble.csv", &error) ||
+    !WriteTableCSV(summary, dir + "/ensemble-summary.csv", &error))
+  {
+    throw UsageError{ error };
+  }
+  if (!vm.count("quiet"))
+  {
+    const auto n = Numbers(summary);
+    auto get = [&](const char* k) {
+      const auto it = n.find(k);
+      return it == n.end() ? std::make_pair(std::nan(""), std::nan("")) : it->second;
+    };
+    std::cout << "ensemble of " << e.runs << " series on the clock " << EnsembleClockName(e.clock)
+              << ": " << e.rows.size() << " rows in " << dir << "/ensemble.csv\n"
+              << "von Neumann slope " << Number(get("vonneumann_slope").first, get("vonneumann_slope").second)
+              << " (expected " << Number(get("vonneumann_expected_slope").first, 0) << "); T1 per vanished cell "
+              << Number(get("t1_per_vanished_cell").first, get("t1_per_vanished_cell").second)
+              << ", T2 per vanished cell "
+              << Number(get("t2_per_vanished_cell").first, get("t2_per_vanished_cell").second) << "\n";
+  }
+  return 0;
+}
+
 int AnalyzeCommand(int argc, char** argv)
 {
   po::options_description opts("Options");
   opts.add_options()
-    ("input,i", po::value<std::string>()->value_name("FILE"), "FILE.vtp (a frame) or FILE.pvd (a series)")
+    ("input,i", po::value<std::vector<std::string>>()->value_name("FILE"),
+     "FILE.vtp (a frame) or FILE.pvd (a series); several .pvd: an ensemble of runs")
     ("output,o", po::value<std::string>()->value_name("DIR"), "folder for the tables (required)")
     ("include-boundary", "keep the boundary cells (touching the ghost or an unshared edge)")
     ("plots", po::value<std::string>()->value_name("DIR"), "draw the plots (gnuplot) into DIR")
@@ -213,24 +335,54 @@ int AnalyzeCommand(int argc, char** argv)
     ("step", po::value<int>()->value_name("S"),
      "series: the frame of step S for the network numbers (default: the last frame with at "
      "least 50 cells in the statistics)")
+    ("ensemble", "treat the series as an ensemble of runs (also for a single one)")
+    ("manifest", po::value<std::string>()->value_name("FILE"),
+     "ensemble: the series listed in FILE, one .pvd path per line (relative to FILE's folder; "
+     "blank lines and # comments skipped), besides any given as arguments")
+    ("clock", po::value<std::string>()->default_value("area-ratio")->value_name("C"),
+     "ensemble: the common scaled time: area-ratio (<A>(t)/<A>(0)), cell-ratio (N(0)/N(t)), "
+     "time, step")
+    ("bins", po::value<int>()->value_name("B"),
+     "ensemble: clock bins (default 20, logarithmic for the ratio clocks; 0: one per distinct "
+     "clock value)")
     ("quiet,q", "print nothing but errors");
   po::positional_options_description positional;
-  positional.add("input", 1);
+  positional.add("input", -1);
   po::variables_map vm;
-  if (!ParseOptions("analyze", "FILE.vtp|FILE.pvd -o DIR [--include-boundary] [--plots DIR]", opts,
+  if (!ParseOptions("analyze", "FILE.vtp|FILE.pvd|SERIES.pvd... -o DIR [--include-boundary] [--plots DIR]", opts,
         argc, argv, vm, &positional))
   {
     return 0;
   }
-  if (!vm.count("input"))
+  std::vector<std::string> inputs;
+  if (vm.count("input"))
   {
-    throw UsageError{ "no input (foam analyze FILE.vtp|FILE.pvd -o DIR)" };
+    inputs = vm["input"].as<std::vector<std::string>>();
+  }
+  if (vm.count("manifest"))
+  {
+    ReadManifest(vm["manifest"].as<std::string>(), inputs);
+  }
+  if (inputs.empty())
+  {
+    throw UsageError{ "no input (foam analyze FILE.vtp|FILE.pvd ... -o DIR)" };
   }
   if (!vm.count("output"))
   {
     throw UsageError{ "the option '--output' (-o DIR) is required" };
   }
-  const std::string input = vm["input"].as<std::string>();
+  if (inputs.size() > 1 || vm.count("ensemble") || vm.count("manifest"))
+  {
+    return AnalyzeEnsemble(inputs, vm);
+  }
+  for (const char* k : { "clock", "bins" })
+  {
+    if (vm.count(k) && !vm[k].defaulted())
+    {
+      throw UsageError{ Cat("--", k, " is for an ensemble (several series, or --ensemble)") };
+    }
+  }
+  const std::string input = inputs.front();
   const std::string dir = vm["output"].as<std::string>();
   const bool series = EndsWith(input, ".pvd");
   if (!series && !EndsWith(input, ".vtp"))

@@ -30,6 +30,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 #include <map>
 #include <random>
 #include <unistd.h>
@@ -387,4 +388,180 @@ TEST(FoamAnalysis, ReadsTheOutputOfVtkVoronoi2D)
   EXPECT_NEAR(s.meanSides, 6.0, 0.1); // inside cells of a planar tessellation
   EXPECT_NEAR(s.mu2, 1.781, 0.2);
   EXPECT_NEAR(s.Find(6)->p, 0.2945, 5 * s.Find(6)->pError);
+}
+
+// ---- ensembles ------------------------------------------------------------------------------
+
+namespace
+{
+/** A coarsening run's series statistics, frame by frame from vtkFoamSource. */
+SeriesStatistics RunSeries(vtkIdType seed, int steps)
+{
+  vtkNew<vtkFoamSource> source;
+  source->SetNumberOfCells(120);
+  source->SetSeed(seed);
+  source->SetNumberOfSteps(steps);
+  SeriesAccumulator accumulator;
+  for (int k = 0; k <= steps; ++k)
+  {
+    source->UpdateTimeStep(static_cast<double>(k));
+    SeriesFrame frame;
+    std::string err;
+    EXPECT_TRUE(SeriesFrameFromPolyData(source->GetOutput(), k, frame, &err)) << err;
+    accumulator.Add(frame);
+  }
+  return accumulator.Result();
+}
+
+/** A run of one frame: a periodic Poisson-Voronoi tessellation. */
+SeriesStatistics VoronoiRun(Index cells, std::uint64_t seed)
+{
+  SeriesFrame frame;
+  frame.time = 0.0;
+  frame.network = NetworkFromMesh(Generate(NetworkKind::Voronoi, Boundary::Periodic, cells, seed));
+  SeriesAccumulator accumulator;
+  accumulator.Add(frame);
+  return accumulator.Result();
+}
+} // namespace
+
+TEST(FoamEnsemble, OneRunIsThatRun)
+{
+  const SeriesStatistics run = RunSeries(5, 12);
+  for (EnsembleClock clock : { EnsembleClock::Time, EnsembleClock::Step })
+  {
+    EnsembleOptions o;
+    o.clock = clock;
+    const EnsembleStatistics e = ComputeEnsemble({ run }, o);
+    ASSERT_EQ(e.rows.size(), run.rows.size());
+    for (std::size_t k = 0; k < run.rows.size(); ++k)
+    {
+      const EnsembleRow& r = e.rows[k];
+      const ScalingRow& s = run.rows[k];
+      EXPECT_EQ(r.runs, 1);
+      EXPECT_EQ(r.time.mean, s.time);
+      EXPECT_EQ(r.cells.mean, double(s.cells));
+      EXPECT_EQ(r.meanArea.mean, s.meanArea);
+      EXPECT_EQ(r.mu2.mean, s.mu2);
+      EXPECT_TRUE(std::isnan(r.mu2.error)) << "one run has no spread";
+      for (const auto& [n, p] : s.p)
+      {
+        ASSERT_TRUE(r.p.count(n));
+        EXPECT_EQ(r.p.at(n).mean, p);
+      }
+    }
+    EXPECT_EQ(e.vonNeumannSlope.mean, run.rateFit.slope);
+    // T1 and T2 per vanished cell from the frames' totals.
+    const double lost = double(run.rows.front().cells - run.rows.back().cells);
+    ASSERT_GT(lost, 0.0);
+    EXPECT_EQ(e.t2PerVanished.mean,
+      double(run.rows.back().t2Total - run.rows.front().t2Total) / lost);
+    EXPECT_GT(e.t2PerVanished.mean, 0.5);
+  }
+}
+
+TEST(FoamEnsemble, EachRunCountsOncePerBin)
+{
+  // Two runs by hand: <A> 1, 2, 4 and 1, 3, 9; two logarithmic bins of the area ratio, [1, 3)
+  // and [3, 9]: the first run has two frames in the first bin (their mean counts once) and one
+  // in the second, the second run one in the first and two in the second.
+  auto run = [](std::vector<double> areas, std::vector<double> mu2) {
+    SeriesStatistics s;
+    for (std::size_t k = 0; k < areas.size(); ++k)
+    {
+      ScalingRow r;
+      r.time = double(k);
+      r.cells = 100;
+      r.meanArea = areas[k];
+      r.mu2 = mu2[k];
+      r.p[6] = 0.5;
+      s.rows.push_back(r);
+    }
+    return s;
+  };
+  EnsembleOptions o;
+  o.bins = 2;
+  const EnsembleStatistics e = ComputeEnsemble({ run({ 1, 2, 4 }, { 1.0, 2.0, 3.0 }),
+                                                 run({ 1, 3, 9 }, { 4.0, 5.0, 6.0 }) }, o);
+  ASSERT_EQ(e.rows.size(), 2u);
+  EXPECT_DOUBLE_EQ(e.rows[0].clockLow, 1.0);
+  EXPECT_DOUBLE_EQ(e.rows[0].clockHigh, 3.0);
+  EXPECT_DOUBLE_EQ(e.rows[1].clockHigh, 9.0);
+  EXPECT_EQ(e.rows[0].runs, 2);
+  // First bin: run one's mean of 1 and 2 (1.5), run two's 4: mean 2.75, error |4 - 1.5| / 2.
+  EXPECT_DOUBLE_EQ(e.rows[0].mu2.mean, 2.75);
+  EXPECT_DOUBLE_EQ(e.rows[0].mu2.error, 1.25);
+  // Second bin: run one's 3, run two's mean of 5 and 6.
+  EXPECT_DOUBLE_EQ(e.rows[1].mu2.mean, (3.0 + 5.5) / 2);
+  EXPECT_DOUBLE_EQ(e.rows[1].clock.mean, (4.0 + 6.0) / 2);
+  EXPECT_DOUBLE_EQ(e.rows[1].p.at(6).mean, 0.5);
+  EXPECT_DOUBLE_EQ(e.rows[1].p.at(6).error, 0.0);
+}
+
+TEST(FoamEnsemble, ErrorsShrinkAsOneOverTheSquareRootOfTheRunsOnPoissonVoronoi)
+{
+  // Runs of one Poisson-Voronoi tessellation each: the ensemble's p(n) and mu2 agree with Hinde
+  // and Miles within their errors, and 4 times the runs halve the errors.
+  const Index cells = 400;
+  const int many = 64;
+  std::vector<SeriesStatistics> runs;
+  for (int r = 0; r < many; ++r)
+  {
+    runs.push_back(VoronoiRun(cells, 1000 + r));
+  }
+  EnsembleOptions o;
+  o.clock = EnsembleClock::Time;
+  const EnsembleStatistics all = ComputeEnsemble(runs, o);
+  ASSERT_EQ(all.rows.size(), 1u);
+  const EnsembleRow& a = all.rows[0];
+  EXPECT_EQ(a.runs, many);
+  // The four disjoint quarters of the runs, each an ensemble of its own: their errors, averaged
+  // over the quarters (an error from a few runs scatters), are twice the whole ensemble's.
+  std::vector<EnsembleRow> quarters;
+  for (int k = 0; k < 4; ++k)
+  {
+    const auto first = runs.begin() + k * (many / 4);
+    const EnsembleStatistics q =
+      ComputeEnsemble(std::vector<SeriesStatistics>(first, first + many / 4), o);
+    ASSERT_EQ(q.rows.size(), 1u);
+    quarters.push_back(q.rows[0]);
+  }
+  const double hm[] = { 0.0112, 0.1068, 0.2594, 0.2945, 0.1989, 0.0902, 0.0295, 0.0074 };
+  double ratios = 0.0;
+  int counted = 0;
+  for (int n = 4; n <= 8; ++n)
+  {
+    const EnsembleValue& p = a.p.at(n);
+    EXPECT_NEAR(p.mean, hm[n - 3], 4.0 * p.error) << "p(" << n << ")";
+    for (const EnsembleRow& q : quarters)
+    {
+      ratios += q.p.at(n).error / p.error;
+      ++counted;
+    }
+  }
+  // sqrt(4) = 2, within the scatter of errors estimated from 16 runs each.
+  EXPECT_GT(ratios / counted, 1.6);
+  EXPECT_LT(ratios / counted, 2.5);
+  // mu2: 1.781 (the variance of 400 side numbers is biased by a factor 399/400 only).
+  EXPECT_NEAR(a.mu2.mean, 1.781, 4.0 * a.mu2.error);
+  double mu2Ratio = 0.0;
+  for (const EnsembleRow& q : quarters)
+  {
+    mu2Ratio += q.mu2.error / a.mu2.error / 4.0;
+  }
+  EXPECT_GT(mu2Ratio, 1.5);
+  EXPECT_LT(mu2Ratio, 2.6);
+  // The bootstrap error of one frame's mu2 is the spread of mu2 between frames of its size.
+  const double spread = a.mu2.error * std::sqrt(double(many));
+  double bootstrap = 0.0;
+  for (int r = 0; r < 8; ++r)
+  {
+    bootstrap += ComputeStatistics(NetworkFromMesh(Generate(NetworkKind::Voronoi, Boundary::Periodic,
+      cells, 1000 + r))).mu2Error / 8.0;
+  }
+  EXPECT_GT(bootstrap / spread, 0.6);
+  EXPECT_LT(bootstrap / spread, 1.6);
+  std::cout << "mu2 " << a.mu2.mean << " +- " << a.mu2.error << " over " << many << " runs; "
+            << "errors of quarters / whole: p(n) " << ratios / counted << ", mu2 " << mu2Ratio
+            << "; spread " << spread << ", mean bootstrap error " << bootstrap << "\n";
 }

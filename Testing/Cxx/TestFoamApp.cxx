@@ -978,6 +978,111 @@ TEST(FoamApp, AnalyzeWritesTablesPlotsAndRefusesBadInput)
   EXPECT_EQ(std::system(("rm -rf '" + dir + "' '" + dir2 + "' '" + dir2 + "b' '" + dir2 + ".err'").c_str()), 0);
 }
 
+namespace
+{
+/** A CSV table as rows of name -> value. */
+std::vector<std::map<std::string, std::string>> ReadCSVRows(const std::string& path)
+{
+  std::istringstream in(Slurp(path));
+  std::vector<std::map<std::string, std::string>> rows;
+  std::vector<std::string> header;
+  for (std::string line; std::getline(in, line);)
+  {
+    std::vector<std::string> cells;
+    std::istringstream l(line);
+    for (std::string c; std::getline(l, c, ',');)
+    {
+      cells.push_back(c);
+    }
+    if (header.empty())
+    {
+      header = cells;
+      continue;
+    }
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < header.size() && k < cells.size(); ++k)
+    {
+      row[header[k]] = cells[k];
+    }
+    rows.push_back(row);
+  }
+  return rows;
+}
+} // namespace
+
+TEST(FoamApp, AnalyzeAnEnsembleOfRuns)
+{
+  const std::string dir = Temp("ensemble");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  for (int seed = 1; seed <= 3; ++seed)
+  {
+    ASSERT_EQ(Foam("simulate -q --cells 60 --seed " + std::to_string(seed) + " --steps 12 -o '" + dir +
+      "/run" + std::to_string(seed) + "'").code, 0);
+  }
+  // One run as an ensemble on the step clock, one bin per step: the run's own scaling table.
+  Result r = Foam("analyze '" + dir + "/run1/foam.pvd' --ensemble --clock step -o '" + dir + "/one'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(Foam("analyze -q '" + dir + "/run1/foam.pvd' -o '" + dir + "/single'").code, 0);
+  const auto one = ReadCSVRows(dir + "/one/ensemble.csv");
+  const auto single = ReadCSVRows(dir + "/single/scaling.csv");
+  ASSERT_EQ(one.size(), single.size());
+  ASSERT_EQ(one.size(), 13u);
+  for (std::size_t k = 0; k < one.size(); ++k)
+  {
+    for (const char* q : { "time", "cells", "mean_area", "mu2", "p5", "p6" })
+    {
+      EXPECT_EQ(std::stod(one[k].at(q)), std::stod(single[k].at(q))) << q << " at row " << k;
+    }
+    EXPECT_EQ(one[k].at("mu2_error"), "nan");
+    EXPECT_EQ(one[k].at("runs"), "1");
+  }
+  // Three runs from a manifest (relative paths, a comment), and the same given as arguments.
+  {
+    std::ofstream m(dir + "/runs.txt");
+    m << "# three seeds\nrun1/foam.pvd\n\nrun2/foam.pvd  # the second\n" << dir << "/run3/foam.pvd\n";
+  }
+  r = Foam("analyze --manifest '" + dir + "/runs.txt' --bins 4 -o '" + dir + "/three'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ensemble of 3 series on the clock area-ratio"), std::string::npos) << r.out;
+  ASSERT_EQ(Foam("analyze -q '" + dir + "/run1/foam.pvd' '" + dir + "/run2/foam.pvd' '" + dir +
+    "/run3/foam.pvd' --bins 4 -o '" + dir + "/args'").code, 0);
+  EXPECT_EQ(Slurp(dir + "/three/ensemble.csv"), Slurp(dir + "/args/ensemble.csv"));
+  const auto three = ReadCSVRows(dir + "/three/ensemble.csv");
+  ASSERT_GE(three.size(), 2u);
+  EXPECT_EQ(three.front().at("runs"), "3");
+  for (const auto& row : three)
+  {
+    // A bin's runs have their frames inside it (a free cluster's <A> first shrinks a little).
+    EXPECT_LE(std::stod(row.at("clock_low")), std::stod(row.at("clock")));
+    EXPECT_LE(std::stod(row.at("clock")), std::stod(row.at("clock_high")));
+  }
+  EXPECT_GT(std::stod(three.front().at("mu2_error")), 0.0);
+  const auto summary = ReadCSVRows(dir + "/three/ensemble-summary.csv");
+  bool slope = false;
+  for (const auto& row : summary)
+  {
+    if (row.at("quantity") == "vonneumann_slope")
+    {
+      slope = true;
+      EXPECT_EQ(row.at("cells"), "3");
+    }
+  }
+  EXPECT_TRUE(slope);
+  // Bad ensembles: one line, exit 2, no output folder.
+  const std::string bad = Temp("ensemble-bad");
+  for (const std::string& args : std::vector<std::string>{ "--clock fortnight '" + dir + "/run1/foam.pvd' --ensemble",
+         "'" + dir + "/run1/foam.pvd' '" + dir + "/run1/foam_000000.vtp'", "--manifest /nonexistent.txt",
+         "--bins -1 '" + dir + "/run1/foam.pvd' '" + dir + "/run2/foam.pvd'",
+         "--clock step '" + dir + "/run1/foam.pvd'", "--manifest '" + dir + "/runs.txt' --plots x" })
+  {
+    const Result b = Foam("analyze " + args + " -o '" + bad + "'");
+    EXPECT_EQ(b.code, 2) << args;
+    EXPECT_EQ(Lines(b.err), 1) << args << ": " << b.err;
+    EXPECT_FALSE(Exists(bad)) << args;
+  }
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
 // ---- foam render ------------------------------------------------------------------------------
 
 TEST(FoamApp, RenderAFrameAndASeries)
