@@ -5,6 +5,8 @@
 #include <limits>
 #include <set>
 
+#include <boost/math/distributions/chi_squared.hpp>
+
 namespace foam
 {
 
@@ -109,7 +111,11 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
   {
     for (const ScalingRow& row : runs[r].rows)
     {
-      const double c = ClockOf(runs[r], row, o.clock);
+      double c = ClockOf(runs[r], row, o.clock);
+      if (o.clockLow <= o.clockHigh && !(c >= o.clockLow && c <= o.clockHigh))
+      {
+        c = std::numeric_limits<double>::quiet_NaN(); // outside the range: left out
+      }
       clocks[r].push_back(c);
       if (std::isfinite(c))
       {
@@ -134,6 +140,11 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
   }
   else
   {
+    if (o.clockLow <= o.clockHigh)
+    {
+      lo = o.clockLow;
+      hi = o.clockHigh;
+    }
     const bool logarithmic = IsRatio(o.clock) && lo > 0.0;
     for (int i = 0; i <= o.bins; ++i)
     {
@@ -161,9 +172,12 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
     int frames = 0;
     double clock = 0, time = 0, cells = 0, used = 0, meanArea = 0, mu2 = 0;
     std::map<int, double> p;
+    std::vector<double> density = std::vector<double>(AreaHistogramBins, 0.0);
   };
   std::vector<std::vector<double>> clock(nb), time(nb), cells(nb), used(nb), area(nb), mu2(nb);
   std::vector<std::map<int, std::vector<double>>> p(nb);
+  std::vector<std::vector<std::vector<double>>> density(
+    nb, std::vector<std::vector<double>>(AreaHistogramBins));
   for (std::size_t r = 0; r < runs.size(); ++r)
   {
     std::vector<Sums> sum(nb);
@@ -188,6 +202,10 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
         const auto it = row.p.find(n);
         s.p[n] += it == row.p.end() ? 0.0 : it->second;
       }
+      for (std::size_t i = 0; i < row.areaDensity.size() && i < s.density.size(); ++i)
+      {
+        s.density[i] += row.areaDensity[i];
+      }
     }
     for (std::size_t b = 0; b < nb; ++b)
     {
@@ -206,6 +224,10 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
       for (const auto& [n, v] : s.p)
       {
         p[b][n].push_back(v / k);
+      }
+      for (int i = 0; i < AreaHistogramBins; ++i)
+      {
+        density[b][i].push_back(s.density[i] / k);
       }
     }
   }
@@ -228,6 +250,10 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
     for (const auto& [n, v] : p[b])
     {
       row.p[n] = OverRuns(v);
+    }
+    for (int i = 0; i < AreaHistogramBins; ++i)
+    {
+      row.areaDensity.push_back(OverRuns(density[b][i]));
     }
     e.rows.push_back(row);
   }
@@ -273,6 +299,199 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
   e.t1PerVanished = OverRuns(t1);
   e.t2PerVanished = OverRuns(t2);
   return e;
+}
+
+namespace
+{
+/** The chi-square p-value of `chi2` with `dof` degrees of freedom (1 for dof < 1). */
+double PValue(double chi2, int dof)
+{
+  if (dof < 1)
+  {
+    return 1.0;
+  }
+  if (!std::isfinite(chi2))
+  {
+    return 0.0;
+  }
+  return boost::math::cdf(boost::math::complement(boost::math::chi_squared(dof), chi2));
+}
+
+/**
+ * What a row's squared deviation in units of its error is expected to be: 1 for known errors,
+ * nu / (nu - 2) for errors estimated from `runs` runs (the deviation over the estimated error
+ * is t-distributed with nu = runs - 1). The chi-squares below are divided by it.
+ */
+double EstimatedErrorFactor(long long runs)
+{
+  const double nu = double(runs - 1);
+  return nu > 2.0 ? nu / (nu - 2.0) : std::numeric_limits<double>::infinity();
+}
+
+/** Stationarity of values with errors: the p-value of their chi-square about the weighted mean.
+ *  Equal values pass whatever their errors; a zero error with differing values fails. */
+double StationaryPValue(const std::vector<EnsembleValue>& v, double factor)
+{
+  bool equal = true;
+  for (const auto& x : v)
+  {
+    equal = equal && x.mean == v.front().mean;
+  }
+  if (equal)
+  {
+    return 1.0;
+  }
+  double sw = 0.0, swx = 0.0;
+  for (const auto& x : v)
+  {
+    if (!(x.error > 0.0))
+    {
+      return 0.0;
+    }
+    sw += 1.0 / (x.error * x.error);
+    swx += x.mean / (x.error * x.error);
+  }
+  const double mean = swx / sw;
+  double chi2 = 0.0;
+  for (const auto& x : v)
+  {
+    chi2 += (x.mean - mean) * (x.mean - mean) / (x.error * x.error);
+  }
+  return PValue(chi2 / factor, static_cast<int>(v.size()) - 1);
+}
+
+/** Weighted straight line y(x) through values with errors, and its chi-square p-value. */
+LinearFit WeightedLine(
+  const std::vector<double>& x, const std::vector<EnsembleValue>& y, double factor, double& pValue)
+{
+  LinearFit f;
+  pValue = 0.0;
+  double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+  {
+    if (!(y[k].error > 0.0))
+    {
+      return f;
+    }
+    const double w = 1.0 / (y[k].error * y[k].error);
+    sw += w;
+    sx += w * x[k];
+    sy += w * y[k].mean;
+    sxx += w * x[k] * x[k];
+    sxy += w * x[k] * y[k].mean;
+  }
+  const double d = sw * sxx - sx * sx;
+  if (!(d > 0.0))
+  {
+    return f;
+  }
+  f.valid = true;
+  f.points = static_cast<long long>(x.size());
+  f.slope = (sw * sxy - sx * sy) / d;
+  f.intercept = (sxx * sy - sx * sxy) / d;
+  f.slopeError = std::sqrt(sw / d);
+  f.interceptError = std::sqrt(sxx / d);
+  double chi2 = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+  {
+    const double r = (y[k].mean - f.slope * x[k] - f.intercept) / y[k].error;
+    chi2 += r * r;
+  }
+  pValue = PValue(chi2 / factor, static_cast<int>(x.size()) - 2);
+  return f;
+}
+} // namespace
+
+ScalingWindow FindScalingWindow(const std::vector<SeriesStatistics>& runs, const EnsembleStatistics& e,
+  const EnsembleOptions& options, const ScalingWindowOptions& o)
+{
+  ScalingWindow best;
+  const std::size_t nr = e.rows.size();
+  const std::size_t minRows = static_cast<std::size_t>(std::max(3, o.minRows));
+  if (nr < minRows)
+  {
+    best.why = "fewer ensemble rows than the shortest window";
+    return best;
+  }
+  bool anyCandidate = false;
+  for (std::size_t i = 0; i < nr; ++i)
+  {
+    for (std::size_t j = i + minRows - 1; j < nr; ++j)
+    {
+      if (best.found && j - i <= best.last - best.first)
+      {
+        continue; // not longer than the best so far
+      }
+      bool usable = true;
+      std::vector<EnsembleValue> mu2, area;
+      std::vector<double> time;
+      std::map<int, std::vector<EnsembleValue>> p;
+      long long fewest = std::numeric_limits<long long>::max();
+      for (std::size_t k = i; k <= j && usable; ++k)
+      {
+        const EnsembleRow& r = e.rows[k];
+        usable = r.runs >= std::max<long long>(4, o.minRuns) && r.mu2.error > 0.0 &&
+          r.meanArea.error > 0.0;
+        fewest = std::min(fewest, r.runs);
+        mu2.push_back(r.mu2);
+        area.push_back(r.meanArea);
+        time.push_back(r.time.mean);
+        for (int n : o.sides)
+        {
+          const auto it = r.p.find(n);
+          EnsembleValue zero;
+          zero.error = 0.0;
+          p[n].push_back(it == r.p.end() ? zero : it->second);
+        }
+      }
+      if (!usable)
+      {
+        continue;
+      }
+      anyCandidate = true;
+      const double factor = EstimatedErrorFactor(fewest);
+      const double mu2P = StationaryPValue(mu2, factor);
+      bool stationary = mu2P >= o.pValue;
+      for (const auto& [n, values] : p)
+      {
+        stationary = stationary && StationaryPValue(values, factor) >= o.pValue;
+      }
+      double areaP = 0.0;
+      const LinearFit line = stationary ? WeightedLine(time, area, factor, areaP) : LinearFit();
+      if (!stationary || !line.valid || !(line.slope > 0.0) || areaP < o.pValue)
+      {
+        continue;
+      }
+      best.found = true;
+      best.first = i;
+      best.last = j;
+      best.meanAreaFit = line;
+      best.mu2PValue = mu2P;
+      best.meanAreaPValue = areaP;
+    }
+  }
+  if (!best.found)
+  {
+    best.why = anyCandidate
+      ? "no stretch of rows where mu2 and p(n) are stationary and <A> grows linearly"
+      : "no rows with errors from at least four runs";
+    return best;
+  }
+  best.clockLow = e.rows[best.first].clockLow;
+  best.clockHigh = e.rows[best.last].clockHigh;
+  best.timeLow = e.rows[best.first].time.mean;
+  best.timeHigh = e.rows[best.last].time.mean;
+  // The window's statistics afresh: every run's frames inside the window's clock range, one bin.
+  EnsembleOptions inside = options;
+  inside.bins = 1;
+  inside.clockLow = best.clockLow;
+  inside.clockHigh = best.clockHigh;
+  const EnsembleStatistics w = ComputeEnsemble(runs, inside);
+  if (!w.rows.empty())
+  {
+    best.average = w.rows.front();
+  }
+  return best;
 }
 
 } // namespace foam

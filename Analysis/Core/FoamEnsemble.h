@@ -42,6 +42,9 @@ struct EnsembleOptions
    *  run on any). Else this many bins from the smallest to the largest clock value, spaced
    *  evenly in its logarithm for the ratio clocks, evenly for time and step. */
   int bins = 0;
+  /** When clockLow <= clockHigh: only the frames with a clock in [clockLow, clockHigh] count,
+   *  and the bins span that range. */
+  double clockLow = 1.0, clockHigh = 0.0;
 };
 
 /** A quantity over the runs: mean, standard error of the mean (NaN below two runs), runs. */
@@ -59,6 +62,7 @@ struct EnsembleRow
   long long runs = 0;                     ///< runs with a frame in the bin
   EnsembleValue clock, time, cells, used, meanArea, mu2;
   std::map<int, EnsembleValue> p; ///< p(n), 0 for a run whose frames have no n-sided cell
+  std::vector<EnsembleValue> areaDensity; ///< f(A/<A>) (ScalingRow::areaDensity's bins)
 };
 
 struct EnsembleStatistics
@@ -73,6 +77,39 @@ struct EnsembleStatistics
 };
 
 EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, const EnsembleOptions& options = {});
+
+struct ScalingWindowOptions
+{
+  int minRows = 5;        ///< the shortest window, in rows of the ensemble
+  long long minRuns = 4;  ///< rows with fewer runs are not candidates (at least 4: see below)
+  double pValue = 0.01;   ///< a test passes when its chi-square p-value is at least this
+  std::vector<int> sides{ 4, 5, 6, 7, 8 }; ///< the p(n) that must be stationary
+};
+
+/**
+ * The scaling window: the longest run of consecutive ensemble rows (the earliest of equal length)
+ * in which mu2 and p(n) (n in sides) are stationary (chi-square of their rows about their
+ * error-weighted mean, with the rows' errors, p-value >= pValue) and <A> is linear in time (the
+ * same test on the weighted straight line through <A>(t), with a positive slope). The errors
+ * are estimated from the runs, so a row's deviation over its error is t-distributed with
+ * runs - 1 degrees of freedom: the chi-squares are divided by its variance (nu / (nu - 2), hence
+ * at least four runs). Rows are bins of the same runs, so they are not independent: the test is
+ * a criterion, not an exact probability. `average` is the window's statistics computed afresh, each run counting once
+ * with the mean of its frames in the window's clock range.
+ */
+struct ScalingWindow
+{
+  bool found = false;
+  std::string why;            ///< why there is none (or "")
+  std::size_t first = 0, last = 0; ///< rows of the ensemble, inclusive
+  double clockLow = 0.0, clockHigh = 0.0, timeLow = 0.0, timeHigh = 0.0;
+  LinearFit meanAreaFit;      ///< weighted <A>(t) over the window's rows
+  double mu2PValue = 0.0, meanAreaPValue = 0.0;
+  EnsembleRow average;
+};
+
+ScalingWindow FindScalingWindow(const std::vector<SeriesStatistics>& runs, const EnsembleStatistics& e,
+  const EnsembleOptions& options, const ScalingWindowOptions& window = {});
 
 } // namespace foam
 

@@ -100,10 +100,10 @@ const SideClass* NetworkStatistics::Find(int n) const
 namespace
 {
 /** The bootstrap standard error of the variance of the used cells' side numbers. */
-double BootstrapVarianceError(const CellNetwork& net, const std::vector<Index>& used)
+double BootstrapVarianceError(const CellNetwork& net, const std::vector<Index>& used, int resamples)
 {
   const std::size_t n = used.size();
-  if (n < 2)
+  if (n < 2 || resamples < 2)
   {
     return std::numeric_limits<double>::quiet_NaN();
   }
@@ -112,7 +112,6 @@ double BootstrapVarianceError(const CellNetwork& net, const std::vector<Index>& 
   {
     sides[k] = net.Sides(used[k]);
   }
-  constexpr int resamples = 200;
   Random random(20061403); // fixed: the same network, the same error
   double sum = 0.0, sum2 = 0.0;
   for (int b = 0; b < resamples; ++b)
@@ -165,7 +164,7 @@ NetworkStatistics ComputeStatistics(const CellNetwork& net, const StatisticsOpti
   }
   s.meanSides = sumN / N;
   s.mu2 = sumN2 / N - s.meanSides * s.meanSides;
-  s.mu2Error = BootstrapVarianceError(net, used);
+  s.mu2Error = BootstrapVarianceError(net, used, o.bootstrapResamples);
   // Per cell: the mean side number of its neighbours.
   auto neighbourMean = [&](Index c) {
     double sum = 0.0;
@@ -276,7 +275,23 @@ bool SeriesAccumulator::Add(const SeriesFrame& f)
     total += a;
   }
   row.meanArea = row.cells ? total / row.cells : 0.0;
-  const NetworkStatistics s = ComputeStatistics(net, this->Options);
+  StatisticsOptions frameOptions = this->Options;
+  frameOptions.bootstrapResamples = 0; // a row has no mu2 error (the ensemble's is over runs)
+  const NetworkStatistics s = ComputeStatistics(net, frameOptions);
+  // f(A/<A>) over the cells used.
+  row.areaDensity.assign(AreaHistogramBins, 0.0);
+  if (s.used > 0 && s.meanArea > 0.0)
+  {
+    const double width = AreaHistogramMax / AreaHistogramBins;
+    for (Index c = 0; c < net.Cells(); ++c)
+    {
+      if (this->Options.includeBoundary || !net.IsBoundary(c))
+      {
+        const int b = std::min(AreaHistogramBins - 1, static_cast<int>(net.area[c] / s.meanArea / width));
+        row.areaDensity[std::max(0, b)] += 1.0 / (double(s.used) * width);
+      }
+    }
+  }
   row.used = s.used;
   row.mu2 = s.mu2;
   for (const SideClass& k : s.classes)

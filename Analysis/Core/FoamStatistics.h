@@ -45,7 +45,13 @@ LinearFit FitLine(const std::vector<double>& x, const std::vector<double>& y);
 struct StatisticsOptions
 {
   bool includeBoundary = false;
+  int bootstrapResamples = 200; ///< for NetworkStatistics::mu2Error (0: no bootstrap, NaN)
 };
+
+/** The area distribution f(A/<A>) of the frames of a series: this many bins of width
+ *  AreaHistogramMax / AreaHistogramBins from 0, the last one open above. */
+constexpr int AreaHistogramBins = 40;
+constexpr double AreaHistogramMax = 4.0;
 
 /** What the cells with n sides look like. */
 struct SideClass
@@ -64,8 +70,9 @@ struct NetworkStatistics
   long long used = 0;     ///< cells in the statistics
   long long excluded = 0; ///< boundary cells left out
   double meanSides = 0.0, mu2 = 0.0, hexagons = 0.0;
-  /** Bootstrap standard error of mu2: its spread over 200 resamplings of the cells used (with
-   *  replacement, a fixed seed: the same network gives the same error). NaN below two cells. */
+  /** Bootstrap standard error of mu2: its spread over StatisticsOptions::bootstrapResamples
+   *  resamplings of the cells used (with replacement, a fixed seed: the same network gives the
+   *  same error). NaN below two cells. */
   double mu2Error = 0.0;
   double meanArea = 0.0, meanPerimeter = 0.0; ///< over the cells used
   std::vector<SideClass> classes; ///< ascending n
@@ -116,6 +123,9 @@ struct ScalingRow
   std::map<int, double> p;
   int t1 = -1, t2 = -1;
   long long t1Total = -1, t2Total = -1;
+  /** f(A/<A>) over the cells used: the fraction in each of AreaHistogramBins bins divided by
+   *  the bin width (a density; the last bin holds everything above AreaHistogramMax). */
+  std::vector<double> areaDensity;
 };
 
 struct VonNeumannBin

@@ -254,6 +254,60 @@ void AddEnsembleSummary(vtkTable* t, const EnsembleStatistics& e)
     e.t2PerVanished.runs, "T2 removals over cells lost (cells: runs)");
 }
 
+void AddScalingWindowSummary(vtkTable* t, const ScalingWindow& w)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  AddSummaryRow(t, "window_found", w.found ? 1.0 : 0.0, nan, w.average.runs,
+    w.found ? "rows where mu2 and p(4..8) are stationary and <A> grows linearly (cells: runs)"
+            : "no scaling window: " + w.why);
+  if (!w.found)
+  {
+    return;
+  }
+  AddSummaryRow(t, "window_first_row", double(w.first), nan, 0, "rows of ensemble.csv, from 0");
+  AddSummaryRow(t, "window_last_row", double(w.last), nan, 0, "");
+  AddSummaryRow(t, "window_clock_low", w.clockLow, nan, 0, "");
+  AddSummaryRow(t, "window_clock_high", w.clockHigh, nan, 0, "");
+  AddSummaryRow(t, "window_time_low", w.timeLow, nan, 0, "mean time of the first row");
+  AddSummaryRow(t, "window_time_high", w.timeHigh, nan, 0, "mean time of the last row");
+  AddSummaryRow(t, "window_mu2", w.average.mu2.mean, w.average.mu2.error, w.average.runs,
+    "over the window, each run counting once (cells: runs)");
+  AddSummaryRow(t, "window_mu2_p_value", w.mu2PValue, nan, 0, "chi-square test of stationarity");
+  for (const auto& [n, v] : w.average.p)
+  {
+    AddSummaryRow(t, "window_p" + std::to_string(n), v.mean, v.error, v.runs, "");
+  }
+  AddSummaryRow(t, "window_cells", w.average.cells.mean, w.average.cells.error, w.average.runs,
+    "mean number of cells in the window");
+  AddSummaryRow(t, "window_mean_area_rate", w.meanAreaFit.slope, w.meanAreaFit.slopeError,
+    w.meanAreaFit.points, "d<A>/dt: weighted line through the window's rows (cells: rows)");
+  AddSummaryRow(t, "window_mean_area_p_value", w.meanAreaPValue, nan, 0,
+    "chi-square test of the straight line");
+}
+
+vtkSmartPointer<vtkTable> AreaDensityTable(const EnsembleRow& row)
+{
+  auto t = vtkSmartPointer<vtkTable>::New();
+  vtkDoubleArray* low = Column(t, "x_low");
+  vtkDoubleArray* high = Column(t, "x_high");
+  vtkDoubleArray* x = Column(t, "x");
+  vtkDoubleArray* f = Column(t, "f");
+  vtkDoubleArray* error = Column(t, "f_error");
+  vtkDoubleArray* runs = Column(t, "runs");
+  const double width = AreaHistogramMax / AreaHistogramBins;
+  for (std::size_t i = 0; i < row.areaDensity.size(); ++i)
+  {
+    const bool last = i + 1 == row.areaDensity.size();
+    low->InsertNextValue(i * width);
+    high->InsertNextValue(last ? std::numeric_limits<double>::infinity() : (i + 1) * width);
+    x->InsertNextValue((i + 0.5) * width);
+    f->InsertNextValue(row.areaDensity[i].mean);
+    error->InsertNextValue(row.areaDensity[i].error);
+    runs->InsertNextValue(double(row.areaDensity[i].runs));
+  }
+  return t;
+}
+
 vtkSmartPointer<vtkTable> VonNeumannTable(const SeriesStatistics& s)
 {
   auto t = vtkSmartPointer<vtkTable>::New();

@@ -45,6 +45,11 @@ vtkSmartPointer<vtkTable> EnsembleTable(const EnsembleStatistics& e);
 /** The ensemble's summary rows: runs, the von Neumann slope, T1 and T2 per vanished cell. */
 void AddEnsembleSummary(vtkTable* t, const EnsembleStatistics& e);
 
+/** The scaling window's rows (found, its clock and time range, the statistics over it). */
+void AddScalingWindowSummary(vtkTable* t, const ScalingWindow& w);
+/** f(A/<A>) of an ensemble row (or a window's average): x_low, x_high, x, f, f_error, runs. */
+vtkSmartPointer<vtkTable> AreaDensityTable(const EnsembleRow& row);
+
 /** Writes the table as CSV (header row, full double precision), atomically. */
 bool WriteTableCSV(vtkTable* table, const std::string& path, std::string* error);
 

@@ -234,6 +234,79 @@ void ReadManifest(const std::string& manifest, std::vector<std::string>& inputs)
   }
 }
 
+/** The ensemble's plots: mu2 and <A> against the clock with the window, f(A/<A>), p(n). */
+std::string PlotEnsemble(const std::string& dir, const std::string& plots, const ScalingWindow& w)
+{
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0)
+  {
+    return "gnuplot is not installed (Debian: gnuplot-nox): plots skipped, the CSV tables are written";
+  }
+  std::string error;
+  if (!MakeFolders(plots, &error))
+  {
+    return error + ": plots skipped";
+  }
+  const std::string table = Quote(dir + "/ensemble.csv");
+  std::ostringstream g;
+  g.precision(17);
+  g << "set terminal pngcairo size 800,600 enhanced font 'sans,12'\n"
+       "set datafile separator ','\nset grid\nset key top right\nset logscale x\n";
+  if (w.found)
+  {
+    g << "set object 1 rect from " << w.clockLow << ", graph 0 to " << w.clockHigh
+      << ", graph 1 fc rgb '#d0e8ff' fs solid 0.5 behind\n";
+  }
+  g << "set output " << Quote(plots + "/mu2.png") << "\n"
+    << "set title 'mu2 over the ensemble" << (w.found ? " (shaded: the scaling window)" : " (no scaling window)")
+    << "'\nset xlabel 'clock'\nset ylabel 'mu2'\n"
+    << "plot " << table << " every ::1 using 4:14:15 with yerrorlines title 'mu2'\n";
+  g << "set output " << Quote(plots + "/mean-area.png") << "\n"
+    << "unset logscale x\nset title '<A>(t) over the ensemble'\nset xlabel 't'\nset ylabel '<A>'\n";
+  if (w.found)
+  {
+    g << "set object 1 rect from " << w.timeLow << ", graph 0 to " << w.timeHigh << ", graph 1\n"
+      << "fit_a = " << w.meanAreaFit.slope << "\nfit_b = " << w.meanAreaFit.intercept << "\n"
+      << "plot " << table << " every ::1 using 6:12:13 with yerrorbars title '<A>', (x >= "
+      << w.timeLow << " && x <= " << w.timeHigh << ") ? fit_a * x + fit_b : 1/0 lw 2 title "
+      << "sprintf('window fit: d<A>/dt = %.4g', fit_a)\n";
+  }
+  else
+  {
+    g << "plot " << table << " every ::1 using 6:12:13 with yerrorbars title '<A>'\n";
+  }
+  g << "unset object 1\n";
+  if (w.found)
+  {
+    const std::string area = Quote(dir + "/window-area.csv");
+    g << "set output " << Quote(plots + "/area-distribution.png") << "\n"
+      << "set title 'f(A/<A>) in the scaling window'\nset xlabel 'A/<A>'\nset ylabel 'f'\n"
+      << "set xrange [0:" << AreaHistogramMax << "]\n"
+      << "plot " << area << " every ::1 using 3:4:5 with yerrorbars title 'f(A/<A>)'\n"
+      << "set autoscale x\nset output " << Quote(plots + "/pn.png") << "\n"
+      << "set title 'p(n) in the scaling window'\nset xlabel 'n'\nset ylabel 'p(n)'\n"
+      << "set style fill solid 0.5\nset boxwidth 0.6\n"
+      << "$w << EOD\n";
+    for (const auto& [n, v] : w.average.p)
+    {
+      g << n << "," << v.mean << "," << (std::isfinite(v.error) ? v.error : 0.0) << "\n";
+    }
+    g << "EOD\n$hm << EOD\n3,0.0112\n4,0.1068\n5,0.2594\n6,0.2945\n7,0.1989\n8,0.0902\n9,0.0295\n10,0.0074\nEOD\n"
+      << "plot $w using 1:2 with boxes title 'window', $w using 1:2:3 with yerrorbars lc rgb 'black' "
+      << "pt 0 notitle, $hm using 1:2 with points pt 7 lc rgb 'red' title 'Poisson-Voronoi (the "
+      << "usual start; Hinde and Miles 1980)'\n";
+  }
+  const std::string script = plots + "/ensemble.gnuplot";
+  if (!WriteTextFile(script, g.str(), &error))
+  {
+    return error + ": plots skipped";
+  }
+  if (std::system(("gnuplot " + Quote(script) + " 2> " + Quote(plots + "/gnuplot.log")).c_str()) != 0)
+  {
+    return "gnuplot failed (see " + plots + "/gnuplot.log): some plots are missing";
+  }
+  return "";
+}
+
 /** foam analyze over several series: the ensemble's tables (FoamEnsemble.h). */
 int AnalyzeEnsemble(const std::vector<std::string>& inputs, const po::variables_map& vm)
 {
@@ -249,7 +322,7 @@ int AnalyzeEnsemble(const std::vector<std::string>& inputs, const po::variables_
   {
     throw UsageError{ "--bins must be between 0 and 100000" };
   }
-  for (const char* k : { "gamma", "kappa", "step", "plots" })
+  for (const char* k : { "gamma", "kappa", "step" })
   {
     if (vm.count(k))
     {
@@ -290,8 +363,10 @@ int AnalyzeEnsemble(const std::vector<std::string>& inputs, const po::variables_
     runs.push_back(accumulator.Result());
   }
   const EnsembleStatistics e = ComputeEnsemble(runs, options);
+  const ScalingWindow window = FindScalingWindow(runs, e, options);
   vtkSmartPointer<vtkTable> summary = NewSummaryTable();
   AddEnsembleSummary(summary, e);
+  AddScalingWindowSummary(summary, window);
   vtkSmartPointer<vtkTable> table = EnsembleTable(e);
   std::string folderError;
   if (!MakeFolders(dir, &folderError))
@@ -299,9 +374,19 @@ int AnalyzeEnsemble(const std::vector<std::string>& inputs, const po::variables_
     throw UsageError{ folderError };
   }
   if (!WriteTableCSV(table, dir + "/ensemble.csv", &error) ||
-    !WriteTableCSV(summary, dir + "/ensemble-summary.csv", &error))
+    !WriteTableCSV(summary, dir + "/ensemble-summary.csv", &error) ||
+    (window.found && !WriteTableCSV(AreaDensityTable(window.average), dir + "/window-area.csv", &error)))
   {
     throw UsageError{ error };
+  }
+  std::string skipped;
+  if (vm.count("plots"))
+  {
+    skipped = PlotEnsemble(dir, vm["plots"].as<std::string>(), window);
+    if (!skipped.empty())
+    {
+      std::cerr << "foam analyze: " << skipped << "\n";
+    }
   }
   if (!vm.count("quiet"))
   {
@@ -317,6 +402,18 @@ int AnalyzeEnsemble(const std::vector<std::string>& inputs, const po::variables_
               << Number(get("t1_per_vanished_cell").first, get("t1_per_vanished_cell").second)
               << ", T2 per vanished cell "
               << Number(get("t2_per_vanished_cell").first, get("t2_per_vanished_cell").second) << "\n";
+    if (window.found)
+    {
+      std::cout << "scaling window: rows " << window.first << "-" << window.last << " (clock "
+                << window.clockLow << " to " << window.clockHigh << ", time " << window.timeLow
+                << " to " << window.timeHigh << "): mu2 = "
+                << Number(window.average.mu2.mean, window.average.mu2.error) << ", d<A>/dt = "
+                << Number(window.meanAreaFit.slope, window.meanAreaFit.slopeError) << "\n";
+    }
+    else
+    {
+      std::cout << "no scaling window: " << window.why << "\n";
+    }
   }
   return 0;
 }

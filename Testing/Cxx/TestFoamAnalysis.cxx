@@ -1,6 +1,8 @@
 // Analysis: exact values on hand-made networks, the sum rule, Poisson-Voronoi statistics, and the
 // VTK filters (one frame, and a series from vtkFoamSource and from a .pvd).
 #include "FoamCellNetworkVTK.h"
+#include "FoamEnsemble.h"
+#include "FoamRandom.h"
 #include "FoamGenerators.h"
 #include "FoamNetworkFile.h"
 #include "FoamPolyData.h"
@@ -29,6 +31,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <cstdlib>
 #include <iostream>
 #include <map>
@@ -564,4 +567,94 @@ TEST(FoamEnsemble, ErrorsShrinkAsOneOverTheSquareRootOfTheRunsOnPoissonVoronoi)
   std::cout << "mu2 " << a.mu2.mean << " +- " << a.mu2.error << " over " << many << " runs; "
             << "errors of quarters / whole: p(n) " << ratios / counted << ", mu2 " << mu2Ratio
             << "; spread " << spread << ", mean bootstrap error " << bootstrap << "\n";
+}
+
+namespace
+{
+/** Eight synthetic runs of 30 frames: <A>(t) = area(t), mu2(t) = mu2(t), each with its own noise
+ *  (mu2 +- 0.03, <A> +- 0.5 %, p(6) +- 0.01). */
+std::vector<SeriesStatistics> SyntheticRuns(
+  const std::function<double(int)>& area, const std::function<double(int)>& mu2)
+{
+  Random random(7);
+  std::vector<SeriesStatistics> runs(8);
+  for (SeriesStatistics& run : runs)
+  {
+    for (int k = 0; k < 30; ++k)
+    {
+      ScalingRow r;
+      r.time = k;
+      r.step = k;
+      r.cells = 1000;
+      r.used = 1000;
+      r.meanArea = area(k) * (1.0 + 0.005 * random.Normal());
+      r.mu2 = mu2(k) + 0.03 * random.Normal();
+      r.p[5] = 0.3 + 0.01 * random.Normal();
+      r.p[6] = 0.35 + 0.01 * random.Normal();
+      run.rows.push_back(r);
+    }
+  }
+  return runs;
+}
+} // namespace
+
+TEST(FoamEnsemble, ScalingWindowAfterATransient)
+{
+  // mu2 relaxes from 2.2 to 1.24 over the first frames; <A> grows linearly throughout.
+  const auto runs = SyntheticRuns([](int k) { return 1.0 + 0.2 * k; },
+    [](int k) { return 1.24 + 1.0 * std::exp(-k / 2.0); });
+  EnsembleOptions o;
+  o.clock = EnsembleClock::Time;
+  const EnsembleStatistics e = ComputeEnsemble(runs, o);
+  ASSERT_EQ(e.rows.size(), 30u);
+  ScalingWindowOptions w;
+  w.sides = { 5, 6 };
+  const ScalingWindow s = FindScalingWindow(runs, e, o, w);
+  ASSERT_TRUE(s.found) << s.why;
+  // The transient is 1.0 exp(-k/2) against errors of 0.03 / sqrt(8): gone below one error
+  // from k = 8 on.
+  EXPECT_GE(s.first, 5u);
+  EXPECT_LE(s.first, 12u);
+  EXPECT_EQ(s.last, 29u);
+  // The window's average is that of the synthetic mu2 over its frames (what is left of the
+  // transient at the window's start is below a row's error, not below the average's).
+  double expected = 0.0;
+  for (std::size_t k = s.first; k <= s.last; ++k)
+  {
+    expected += (1.24 + 1.0 * std::exp(-double(k) / 2.0)) / double(s.last - s.first + 1);
+  }
+  EXPECT_NEAR(s.average.mu2.mean, expected, 4.0 * s.average.mu2.error);
+  EXPECT_EQ(s.average.runs, 8);
+  EXPECT_NEAR(s.meanAreaFit.slope, 0.2, 4.0 * s.meanAreaFit.slopeError);
+  EXPECT_DOUBLE_EQ(s.timeLow, double(s.first));
+}
+
+TEST(FoamEnsemble, NoScalingWindowWhenTheSeriesDrifts)
+{
+  ScalingWindowOptions w;
+  w.sides = { 5, 6 };
+  EnsembleOptions o;
+  o.clock = EnsembleClock::Time;
+  // mu2 drifts by 0.05 a frame (five errors of a row: no four rows agree).
+  auto runs = SyntheticRuns([](int k) { return 1.0 + 0.2 * k; }, [](int k) { return 1.24 + 0.05 * k; });
+  ScalingWindow s = FindScalingWindow(runs, ComputeEnsemble(runs, o), o, w);
+  EXPECT_FALSE(s.found);
+  EXPECT_NE(s.why.find("stationary"), std::string::npos) << s.why;
+  // mu2 steady, but <A> accelerates: not the scaling state either (over at least 10 rows; a few
+  // rows of any smooth curve are a straight line within errors).
+  runs = SyntheticRuns([](int k) { return 1.0 + 0.02 * k * k; }, [](int) { return 1.24; });
+  w.minRows = 10;
+  s = FindScalingWindow(runs, ComputeEnsemble(runs, o), o, w);
+  EXPECT_FALSE(s.found);
+  w.minRows = 5;
+  // The same steady mu2 with linear <A>: the whole series is the window.
+  runs = SyntheticRuns([](int k) { return 1.0 + 0.2 * k; }, [](int) { return 1.24; });
+  s = FindScalingWindow(runs, ComputeEnsemble(runs, o), o, w);
+  ASSERT_TRUE(s.found) << s.why;
+  EXPECT_EQ(s.first, 0u);
+  EXPECT_EQ(s.last, 29u);
+  // One run: no spread, so no errors and no window.
+  s = FindScalingWindow({ runs[0] }, ComputeEnsemble({ runs[0] }, o), o, w);
+  EXPECT_FALSE(s.found);
+  EXPECT_NE(s.why.find("four runs"), std::string::npos) << s.why;
 }

@@ -1058,7 +1058,7 @@ TEST(FoamApp, AnalyzeAnEnsembleOfRuns)
   }
   EXPECT_GT(std::stod(three.front().at("mu2_error")), 0.0);
   const auto summary = ReadCSVRows(dir + "/three/ensemble-summary.csv");
-  bool slope = false;
+  bool slope = false, window = false;
   for (const auto& row : summary)
   {
     if (row.at("quantity") == "vonneumann_slope")
@@ -1066,14 +1066,32 @@ TEST(FoamApp, AnalyzeAnEnsembleOfRuns)
       slope = true;
       EXPECT_EQ(row.at("cells"), "3");
     }
+    if (row.at("quantity") == "window_found")
+    {
+      window = true;
+      // Four bins, and errors from three runs: no window.
+      EXPECT_EQ(row.at("value"), "0");
+      EXPECT_NE(row.at("note").find("no scaling window: "), std::string::npos) << row.at("note");
+    }
   }
   EXPECT_TRUE(slope);
+  EXPECT_TRUE(window);
+  EXPECT_NE(r.out.find("no scaling window"), std::string::npos) << r.out;
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0)
+  {
+    ASSERT_EQ(Foam("analyze -q --manifest '" + dir + "/runs.txt' -o '" + dir + "/p' --plots '" + dir +
+      "/p/plots'").code, 0);
+    for (const char* f : { "mu2.png", "mean-area.png" })
+    {
+      EXPECT_EQ(Slurp(dir + "/p/plots/" + f).substr(1, 3), "PNG") << f;
+    }
+  }
   // Bad ensembles: one line, exit 2, no output folder.
   const std::string bad = Temp("ensemble-bad");
   for (const std::string& args : std::vector<std::string>{ "--clock fortnight '" + dir + "/run1/foam.pvd' --ensemble",
          "'" + dir + "/run1/foam.pvd' '" + dir + "/run1/foam_000000.vtp'", "--manifest /nonexistent.txt",
          "--bins -1 '" + dir + "/run1/foam.pvd' '" + dir + "/run2/foam.pvd'",
-         "--clock step '" + dir + "/run1/foam.pvd'", "--manifest '" + dir + "/runs.txt' --plots x" })
+         "--clock step '" + dir + "/run1/foam.pvd'", "--manifest '" + dir + "/runs.txt' --gamma 2" })
   {
     const Result b = Foam("analyze " + args + " -o '" + bad + "'");
     EXPECT_EQ(b.code, 2) << args;
