@@ -10,8 +10,11 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 grep -v '^#' Data/Analysis/cases.tsv | while IFS=$'\t' read -r name input options; do
   [ -n "$name" ] || continue
+  options=${options//@DATA@/Data}
+  args=()
+  [ "$input" = "-" ] || args=("Data/Analysis/$input")
   # shellcheck disable=SC2086
-  build/bin/foam analyze -q "Data/Analysis/$input" -o "$tmp/$name" $options
+  build/bin/foam analyze -q "${args[@]}" -o "$tmp/$name" $options
   awk -F, 'NR == 1 { print "key,value,tolerance"; next }
     { v = $2; t = (v == "nan") ? 0 : (v < 0 ? -v : v) * 1e-9; if (t < 1e-12) t = 1e-12;
       printf "%s,%s,%.3g\n", $1, v, t }' "$tmp/$name/numbers.csv" > "Data/Analysis/$name.expected.csv"

@@ -373,7 +373,12 @@ int AnalyzeEnsemble(const std::vector<std::string>& inputs, const po::variables_
   {
     throw UsageError{ folderError };
   }
-  if (!WriteTableCSV(table, dir + "/ensemble.csv", &error) ||
+  std::ostringstream numbers;
+  numbers << "key,value\n";
+  Flatten(table, "ensemble", nullptr, numbers);
+  Flatten(summary, "summary", nullptr, numbers);
+  if (!WriteTextFile(dir + "/numbers.csv", numbers.str(), &error) ||
+    !WriteTableCSV(table, dir + "/ensemble.csv", &error) ||
     !WriteTableCSV(summary, dir + "/ensemble-summary.csv", &error) ||
     (window.found && !WriteTableCSV(AreaDensityTable(window.average), dir + "/window-area.csv", &error)))
   {

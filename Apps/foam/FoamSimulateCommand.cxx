@@ -84,6 +84,8 @@ int SimulateCommand(int argc, char** argv)
     ("ghost-pressure", po::value<double>()->value_name("P"), "pressure of the atmosphere (free)")
     ("steps", po::value<int>()->default_value(0)->value_name("N"),
      "stop after step N (0: run until two cells are left, or three on a torus)")
+    ("until-cells", po::value<int>()->default_value(0)->value_name("N"),
+     "stop after the step that leaves at most N cells, that step written (0: no such limit)")
     ("every", po::value<int>()->default_value(1)->value_name("K"), "write every K-th step")
     ("max-seconds", po::value<double>()->default_value(0.0)->value_name("S"),
      "stop after the step during which S seconds have passed, that step written (0: no limit; "
@@ -136,6 +138,11 @@ int SimulateCommand(int argc, char** argv)
   if (every < 1)
   {
     throw UsageError{ "--every must be at least 1" };
+  }
+  const int untilCells = vm["until-cells"].as<int>();
+  if (untilCells < 0)
+  {
+    throw UsageError{ "--until-cells must not be negative" };
   }
   const double maxSeconds = vm["max-seconds"].as<double>();
   if (!std::isfinite(maxSeconds) || maxSeconds < 0.0)
@@ -294,7 +301,9 @@ int SimulateCommand(int argc, char** argv)
     stepSeconds = elapsed() / (now - firstStep);
     const bool failed = result == CoarseningRun::Status::Failed;
     outOfTime = maxSeconds > 0.0 && elapsed() >= maxSeconds;
-    if (now % every == 0 || failed || run.Ended() || (maxSteps > 0 && now >= maxSteps) || outOfTime)
+    const bool fewEnough = untilCells > 0 && run.State().NumberOfCells() <= untilCells;
+    if (now % every == 0 || failed || run.Ended() || (maxSteps > 0 && now >= maxSteps) || outOfTime ||
+      fewEnough)
     {
       write();
       written = now;
@@ -325,6 +334,10 @@ int SimulateCommand(int argc, char** argv)
       std::cerr << (quiet ? "" : "\n") << "foam simulate: " << run.Why()
                 << " (its state is the last frame)\n";
       status = 3;
+      break;
+    }
+    if (fewEnough)
+    {
       break;
     }
   }

@@ -870,7 +870,14 @@ TEST_P(FoamAnalysisData, EveryNumberAsExpected)
   const std::string data = std::string(FOAMVTK_DATA_DIR) + "/Analysis/";
   const std::string dir = Temp("analysis-" + c.name);
   ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
-  const Result r = Foam("analyze -q '" + data + c.input + "' -o '" + dir + "' " + c.options);
+  // "-": no input file (the options name them, e.g. --manifest); @DATA@: the data folder.
+  std::string options = c.options;
+  for (auto at = options.find("@DATA@"); at != std::string::npos; at = options.find("@DATA@"))
+  {
+    options.replace(at, 6, FOAMVTK_DATA_DIR);
+  }
+  const std::string input = c.input == "-" ? std::string() : "'" + data + c.input + "' ";
+  const Result r = Foam("analyze -q " + input + "-o '" + dir + "' " + options);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto got = ReadCSV(Slurp(dir + "/numbers.csv"));
   const auto expected = ReadCSV(Slurp(data + c.name + ".expected.csv"));
