@@ -4,6 +4,7 @@
 # Lloyd-relaxed, polydisperse), JOBS at a time; then the ensemble analysis of each start and of
 # all runs together, with plots. Run times go to OUT/times.csv, one line per run.
 #   CELLS=2000 UNTIL=200 SEEDS=8 JOBS=2 OUT=scaling bash scripts/scaling-runs.sh
+#   STARTS=poisson CELLS=10000 UNTIL=500 EVERY=10 ... (some of the starts only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 CELLS=${CELLS:-2000}
@@ -12,12 +13,13 @@ SEEDS=${SEEDS:-8}
 JOBS=${JOBS:-1}
 EVERY=${EVERY:-5}
 OUT=${OUT:-scaling}
+STARTS=${STARTS:-poisson lloyd polydisperse}
 [ -x build/bin/foam ] || bash scripts/setup.sh
 foam=$(pwd)/build/bin/foam
 mkdir -p "$OUT"
 declare -A START=( [poisson]="" [lloyd]="--lloyd 10" [polydisperse]="--polydispersity 0.5" )
 jobs=()
-for start in poisson lloyd polydisperse; do
+for start in $STARTS; do
   for seed in $(seq 1 "$SEEDS"); do
     jobs+=("$start $seed")
   done
@@ -39,7 +41,7 @@ for job in "${jobs[@]}"; do
   run $job &
 done
 wait
-for start in poisson lloyd polydisperse; do
+for start in $STARTS; do
   ls "$OUT/$start"/seed*/foam.pvd > "$OUT/$start/runs.txt"
   sed -i "s|^$OUT/$start/||" "$OUT/$start/runs.txt"
   "$foam" analyze --manifest "$OUT/$start/runs.txt" -o "$OUT/$start/stats" --plots "$OUT/$start/stats/plots"
