@@ -202,6 +202,22 @@ std::string Plot(const std::string& dir, const std::string& plots, bool series,
 }
 } // namespace
 
+/** The frames a series' index lists (at least one), or a UsageError. */
+std::vector<TimeSeriesWriter::Frame> ListedFrames(const std::string& pvd)
+{
+  std::vector<TimeSeriesWriter::Frame> frames;
+  std::string error;
+  if (!TimeSeriesWriter::ReadIndex(pvd, frames, &error))
+  {
+    throw UsageError{ error };
+  }
+  if (frames.empty())
+  {
+    throw UsageError{ pvd + " lists no frame" };
+  }
+  return frames;
+}
+
 /** Appends the series a manifest lists (relative paths are relative to its folder). */
 void ReadManifest(const std::string& manifest, std::vector<std::string>& inputs)
 {
@@ -339,15 +355,7 @@ int AnalyzeEnsemble(const std::vector<std::string>& inputs, const po::variables_
     {
       throw UsageError{ "an ensemble is made of .pvd series (got '" + input + "')" };
     }
-    std::vector<TimeSeriesWriter::Frame> frames;
-    if (!TimeSeriesWriter::ReadIndex(input, frames, &error))
-    {
-      throw UsageError{ error };
-    }
-    if (frames.empty())
-    {
-      throw UsageError{ input + " lists no frame" };
-    }
+    const std::vector<TimeSeriesWriter::Frame> frames = ListedFrames(input);
     const std::string folder = TimeSeriesWriter::FolderOf(input);
     SeriesAccumulator accumulator(statistics);
     for (const auto& f : frames)
@@ -509,15 +517,7 @@ int AnalyzeCommand(int argc, char** argv)
   if (series)
   {
     reader->SetFileName(input.c_str());
-    std::vector<TimeSeriesWriter::Frame> frames;
-    if (!TimeSeriesWriter::ReadIndex(input, frames, &error))
-    {
-      throw UsageError{ error };
-    }
-    if (frames.empty())
-    {
-      throw UsageError{ input + " lists no frame" };
-    }
+    const std::vector<TimeSeriesWriter::Frame> frames = ListedFrames(input);
     const std::string folder = TimeSeriesWriter::FolderOf(input);
     // The frame of the network numbers: --step, else the last with at least 50 cells in the
     // statistics (else the one with the most).
