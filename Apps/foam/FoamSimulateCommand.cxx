@@ -90,6 +90,8 @@ int SimulateCommand(int argc, char** argv)
     ("max-seconds", po::value<double>()->default_value(0.0)->value_name("S"),
      "stop after the step during which S seconds have passed, that step written (0: no limit; "
      "continue later with --resume)")
+    ("no-films", "write the frames without their films files (NAME_films_000123.vtp: about as "
+     "large as the frames)")
     ("quiet,q", "no progress line and no summary");
   AddSolverOptions(opts, SolverUse::Simulate);
   po::variables_map vm;
@@ -139,6 +141,7 @@ int SimulateCommand(int argc, char** argv)
   {
     throw UsageError{ "--every must be at least 1" };
   }
+  const bool films = !vm.count("no-films");
   const int untilCells = vm["until-cells"].as<int>();
   if (untilCells < 0)
   {
@@ -257,7 +260,7 @@ int SimulateCommand(int argc, char** argv)
   }
   auto write = [&]() {
     if (!series.WriteFrame(FramePolyData(run.State(), o, InfoOf(run)), run.Step(), run.Time(), &error,
-          FilmsPolyData(run.State())))
+          films ? FilmsPolyData(run.State()) : nullptr))
     {
       throw UsageError{ error };
     }

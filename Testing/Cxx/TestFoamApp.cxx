@@ -1026,6 +1026,11 @@ TEST(FoamApp, AnalyzeAnEnsembleOfRuns)
     ASSERT_EQ(Foam("simulate -q --cells 60 --seed " + std::to_string(seed) + " --steps 12 -o '" + dir +
       "/run" + std::to_string(seed) + "'").code, 0);
   }
+  // Without films: the frames alone, and the index has no part 1.
+  ASSERT_EQ(Foam("simulate -q --cells 60 --seed 1 --steps 3 --no-films -o '" + dir + "/bare'").code, 0);
+  EXPECT_TRUE(Exists(dir + "/bare/foam_000003.vtp"));
+  EXPECT_FALSE(Exists(dir + "/bare/foam_films_000003.vtp"));
+  EXPECT_EQ(Slurp(dir + "/bare/foam.pvd").find("part=\"1\""), std::string::npos);
   // One run as an ensemble on the step clock, one bin per step: the run's own scaling table.
   Result r = Foam("analyze '" + dir + "/run1/foam.pvd' --ensemble --clock step -o '" + dir + "/one'");
   ASSERT_EQ(r.code, 0) << r.err;
