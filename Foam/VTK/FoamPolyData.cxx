@@ -337,11 +337,48 @@ vtkSmartPointer<vtkPolyData> MeshToPolyData(const Mesh& m, const PolyDataOptions
 
 namespace
 {
+/** A small open-addressing table of a strip's edges (a 10^5-cell frame has some 10^7 edges). */
+struct EdgeTable
+{
+  struct Slot
+  {
+    vtkIdType a = -1, b = -1; ///< the edge as first seen (a -> b); a = -1: empty
+    int uses = 0;
+  };
+  std::vector<Slot> slots;
+  std::size_t mask = 0;
+  void Reset(std::size_t edges)
+  {
+    std::size_t size = 16;
+    while (size < 2 * edges)
+    {
+      size *= 2;
+    }
+    slots.assign(size, Slot());
+    mask = size - 1;
+  }
+  Slot& Find(vtkIdType a, vtkIdType b)
+  {
+    const std::uint64_t lo = static_cast<std::uint64_t>(std::min(a, b));
+    const std::uint64_t hi = static_cast<std::uint64_t>(std::max(a, b));
+    std::size_t h = static_cast<std::size_t>((lo * 0x9E3779B97F4A7C15ull) ^ (hi * 0xC2B2AE3D27D4EB4Full));
+    for (;; ++h)
+    {
+      Slot& slot = slots[(h ^ (h >> 29)) & mask];
+      if (slot.a < 0 || (std::min(slot.a, slot.b) == std::min(a, b) && std::max(slot.a, slot.b) == std::max(a, b)))
+      {
+        return slot;
+      }
+    }
+  }
+};
+
 bool StripOutline(const vtkIdType* s, vtkIdType n, std::vector<vtkIdType>& outline, std::string* error)
 {
   outline.clear();
-  std::map<std::pair<vtkIdType, vtkIdType>, int> uses; // undirected edge -> triangles using it
-  std::vector<std::pair<vtkIdType, vtkIdType>> directed;
+  thread_local EdgeTable edges;
+  edges.Reset(3 * static_cast<std::size_t>(std::max<vtkIdType>(n, 0)));
+  bool any = false;
   for (vtkIdType i = 0; i + 2 < n; ++i)
   {
     vtkIdType a = s[i], b = s[i + 1];
@@ -354,46 +391,67 @@ bool StripOutline(const vtkIdType* s, vtkIdType n, std::vector<vtkIdType>& outli
     {
       std::swap(a, b);
     }
-    for (const auto& e : { std::make_pair(a, b), std::make_pair(b, c), std::make_pair(c, a) })
+    any = true;
+    for (const auto& [p, q] : { std::make_pair(a, b), std::make_pair(b, c), std::make_pair(c, a) })
     {
-      directed.push_back(e);
-      if (++uses[std::minmax(e.first, e.second)] > 2)
+      EdgeTable::Slot& slot = edges.Find(p, q);
+      if (slot.a < 0)
       {
-        return Fail(error, Cat("the edge between points ", e.first, " and ", e.second,
+        slot.a = p;
+        slot.b = q;
+      }
+      if (++slot.uses > 2)
+      {
+        return Fail(error, Cat("the edge between points ", std::min(p, q), " and ", std::max(p, q),
           " is in more than two of its triangles"));
       }
     }
   }
-  if (directed.empty())
+  if (!any)
   {
     return Fail(error, "it has no triangle of three distinct points");
   }
-  std::map<vtkIdType, vtkIdType> next;
-  for (const auto& e : directed)
+  // The boundary: the edges of one triangle, as that triangle goes.
+  using Edge = std::array<vtkIdType, 2>;
+  thread_local std::vector<Edge> boundary;
+  boundary.clear();
+  for (const EdgeTable::Slot& slot : edges.slots)
   {
-    if (uses[std::minmax(e.first, e.second)] == 1 && !next.emplace(e.first, e.second).second)
+    if (slot.a >= 0 && slot.uses == 1)
     {
-      return Fail(error, Cat("its boundary passes point ", e.first, " twice"));
+      boundary.push_back({ slot.a, slot.b });
     }
   }
-  if (next.empty())
+  if (boundary.empty())
   {
     return Fail(error, "its triangles have no boundary");
   }
-  vtkIdType p = next.begin()->first;
+  std::sort(boundary.begin(), boundary.end());
+  for (std::size_t k = 1; k < boundary.size(); ++k)
+  {
+    if (boundary[k][0] == boundary[k - 1][0])
+    {
+      return Fail(error, Cat("its boundary passes point ", boundary[k][0], " twice"));
+    }
+  }
+  auto next = [&](vtkIdType p) -> vtkIdType {
+    const auto it = std::lower_bound(boundary.begin(), boundary.end(), Edge{ p, 0 },
+      [](const Edge& x, const Edge& y) { return x[0] < y[0]; });
+    return it != boundary.end() && (*it)[0] == p ? (*it)[1] : -1;
+  };
+  vtkIdType p = boundary.front()[0];
   do
   {
     outline.push_back(p);
-    auto it = next.find(p);
-    if (it == next.end() || outline.size() > next.size())
+    p = next(p);
+    if (p < 0 || outline.size() > boundary.size())
     {
       return Fail(error, "its boundary is not one closed loop (triangles of both orientations?)");
     }
-    p = it->second;
   } while (p != outline.front());
-  if (outline.size() != next.size())
+  if (outline.size() != boundary.size())
   {
-    return Fail(error, Cat("its boundary is ", next.size(), " edges of which one loop has ",
+    return Fail(error, Cat("its boundary is ", boundary.size(), " edges of which one loop has ",
       outline.size(), " (a hole, or two pieces)"));
   }
   return true;
