@@ -172,10 +172,11 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
     int frames = 0;
     double clock = 0, time = 0, cells = 0, used = 0, meanArea = 0, mu2 = 0;
     std::map<int, double> p;
+    std::map<int, std::pair<double, int>> m; ///< sum of m(n) and frames that have n-sided cells
     std::vector<double> density = std::vector<double>(AreaHistogramBins, 0.0);
   };
   std::vector<std::vector<double>> clock(nb), time(nb), cells(nb), used(nb), area(nb), mu2(nb);
-  std::vector<std::map<int, std::vector<double>>> p(nb);
+  std::vector<std::map<int, std::vector<double>>> p(nb), m(nb);
   std::vector<std::vector<std::vector<double>>> density(
     nb, std::vector<std::vector<double>>(AreaHistogramBins));
   for (std::size_t r = 0; r < runs.size(); ++r)
@@ -202,6 +203,11 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
         const auto it = row.p.find(n);
         s.p[n] += it == row.p.end() ? 0.0 : it->second;
       }
+      for (const auto& [n, value] : row.m)
+      {
+        s.m[n].first += value;
+        s.m[n].second += 1;
+      }
       for (std::size_t i = 0; i < row.areaDensity.size() && i < s.density.size(); ++i)
       {
         s.density[i] += row.areaDensity[i];
@@ -224,6 +230,10 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
       for (const auto& [n, v] : s.p)
       {
         p[b][n].push_back(v / k);
+      }
+      for (const auto& [n, sum] : s.m)
+      {
+        m[b][n].push_back(sum.first / sum.second);
       }
       for (int i = 0; i < AreaHistogramBins; ++i)
       {
@@ -250,6 +260,10 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
     for (const auto& [n, v] : p[b])
     {
       row.p[n] = OverRuns(v);
+    }
+    for (const auto& [n, v] : m[b])
+    {
+      row.m[n] = OverRuns(v);
     }
     for (int i = 0; i < AreaHistogramBins; ++i)
     {
@@ -490,6 +504,24 @@ ScalingWindow FindScalingWindow(const std::vector<SeriesStatistics>& runs, const
   if (!w.rows.empty())
   {
     best.average = w.rows.front();
+    // Aboav-Weaire over the window's m(n): n m(n) against n, weighted by their errors.
+    std::vector<double> x;
+    std::vector<EnsembleValue> y;
+    for (const auto& [n, v] : best.average.m)
+    {
+      if (v.runs >= 2 && v.error > 0.0)
+      {
+        x.push_back(n);
+        EnsembleValue nm = v;
+        nm.mean *= n;
+        nm.error *= n;
+        y.push_back(nm);
+      }
+    }
+    double p = 0.0;
+    best.aboav = WeightedLine(x, y, 1.0, p);
+    best.aboavA = 6.0 - best.aboav.slope;
+    best.aboavAError = best.aboav.slopeError;
   }
   return best;
 }

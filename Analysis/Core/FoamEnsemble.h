@@ -62,6 +62,8 @@ struct EnsembleRow
   long long runs = 0;                     ///< runs with a frame in the bin
   EnsembleValue clock, time, cells, used, meanArea, mu2;
   std::map<int, EnsembleValue> p; ///< p(n), 0 for a run whose frames have no n-sided cell
+  /** m(n) over the runs whose frames in the bin have n-sided cells (the mean of those frames'). */
+  std::map<int, EnsembleValue> m;
   std::vector<EnsembleValue> areaDensity; ///< f(A/<A>) (ScalingRow::areaDensity's bins)
 };
 
@@ -104,6 +106,10 @@ struct ScalingWindow
   std::size_t first = 0, last = 0; ///< rows of the ensemble, inclusive
   double clockLow = 0.0, clockHigh = 0.0, timeLow = 0.0, timeHigh = 0.0;
   LinearFit meanAreaFit;      ///< weighted <A>(t) over the window's rows
+  /** Aboav-Weaire over the window's m(n): weighted n m(n) against n (n with errors from at
+   *  least two runs); a = 6 - slope. */
+  LinearFit aboav;
+  double aboavA = 0.0, aboavAError = 0.0;
   double mu2PValue = 0.0, meanAreaPValue = 0.0;
   EnsembleRow average;
 };

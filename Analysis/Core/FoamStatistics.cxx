@@ -297,6 +297,7 @@ bool SeriesAccumulator::Add(const SeriesFrame& f)
   for (const SideClass& k : s.classes)
   {
     row.p[k.n] = k.p;
+    row.m[k.n] = k.m;
   }
   this->Rows.push_back(row);
   if (f.gamma > 0.0 && f.kappa > 0.0 && this->Expected < 0.0)

@@ -121,6 +121,7 @@ struct ScalingRow
   double meanArea = 0.0; ///< over all cells
   double mu2 = 0.0;
   std::map<int, double> p;
+  std::map<int, double> m; ///< m(n): mean side number of the neighbours of the n-sided cells
   int t1 = -1, t2 = -1;
   long long t1Total = -1, t2Total = -1;
   /** f(A/<A>) over the cells used: the fraction in each of AreaHistogramBins bins divided by

@@ -277,6 +277,15 @@ void AddScalingWindowSummary(vtkTable* t, const ScalingWindow& w)
   {
     AddSummaryRow(t, "window_p" + std::to_string(n), v.mean, v.error, v.runs, "");
   }
+  for (const auto& [n, v] : w.average.m)
+  {
+    AddSummaryRow(t, "window_m" + std::to_string(n), v.mean, v.error, v.runs,
+      n == w.average.m.begin()->first ? "m(n): mean sides of the neighbours of n-sided cells" : "");
+  }
+  AddSummaryRow(t, "window_aboav_a", w.aboavA, w.aboavAError, w.aboav.points,
+    "m(n) = 6 - a + (6a + mu2)/n: a = 6 - slope of the weighted n m(n) against n (cells: classes)");
+  AddSummaryRow(t, "window_aboav_intercept", w.aboav.intercept, w.aboav.interceptError,
+    w.aboav.points, "beside 6a + mu2");
   AddSummaryRow(t, "window_cells", w.average.cells.mean, w.average.cells.error, w.average.runs,
     "mean number of cells in the window");
   AddSummaryRow(t, "window_mean_area_rate", w.meanAreaFit.slope, w.meanAreaFit.slopeError,

@@ -310,6 +310,21 @@ std::string PlotEnsemble(const std::string& dir, const std::string& plots, const
       << "plot $w using 1:2 with boxes title 'window', $w using 1:2:3 with yerrorbars lc rgb 'black' "
       << "pt 0 notitle, $hm using 1:2 with points pt 7 lc rgb 'red' title 'Poisson-Voronoi (the "
       << "usual start; Hinde and Miles 1980)'\n";
+    if (w.aboav.valid)
+    {
+      g << "unset style\nset output " << Quote(plots + "/aboav.png") << "\n"
+        << "set title sprintf('Aboav-Weaire in the scaling window: a = %.3g +- %.2g', " << w.aboavA
+        << ", " << w.aboavAError << ")\nset xlabel 'n'\nset ylabel 'm(n)'\n$m << EOD\n";
+      for (const auto& [n, v] : w.average.m)
+      {
+        if (v.runs >= 2 && v.error > 0.0)
+        {
+          g << n << "," << v.mean << "," << v.error << "\n";
+        }
+      }
+      g << "EOD\nplot $m using 1:2:3 with yerrorbars pt 7 title 'm(n)', " << w.aboav.slope << " + "
+        << w.aboav.intercept << " / x lw 2 title 'fit: (6 - a) + b / n'\n";
+    }
   }
   const std::string script = plots + "/ensemble.gnuplot";
   if (!WriteTextFile(script, g.str(), &error))
@@ -421,7 +436,8 @@ int AnalyzeEnsemble(const std::vector<std::string>& inputs, const po::variables_
                 << window.clockLow << " to " << window.clockHigh << ", time " << window.timeLow
                 << " to " << window.timeHigh << "): mu2 = "
                 << Number(window.average.mu2.mean, window.average.mu2.error) << ", d<A>/dt = "
-                << Number(window.meanAreaFit.slope, window.meanAreaFit.slopeError) << "\n";
+                << Number(window.meanAreaFit.slope, window.meanAreaFit.slopeError)
+                << ", Aboav-Weaire a = " << Number(window.aboavA, window.aboavAError) << "\n";
     }
     else
     {

@@ -591,6 +591,11 @@ std::vector<SeriesStatistics> SyntheticRuns(
       r.mu2 = mu2(k) + 0.03 * random.Normal();
       r.p[5] = 0.3 + 0.01 * random.Normal();
       r.p[6] = 0.35 + 0.01 * random.Normal();
+      // Aboav-Weaire with a = 1.2, mu2 = 1.24: m(n) = 4.8 + 8.44 / n, +- 0.02.
+      for (int n = 4; n <= 8; ++n)
+      {
+        r.m[n] = 4.8 + 8.44 / n + 0.02 * random.Normal();
+      }
       run.rows.push_back(r);
     }
   }
@@ -612,10 +617,11 @@ TEST(FoamEnsemble, ScalingWindowAfterATransient)
   const ScalingWindow s = FindScalingWindow(runs, e, o, w);
   ASSERT_TRUE(s.found) << s.why;
   // The transient is 1.0 exp(-k/2) against errors of 0.03 / sqrt(8): gone below one error
-  // from k = 8 on.
+  // from k = 8 on. The window's edges move with the noise by a few rows (over ten noise seeds
+  // of these runs: first 6-13, last 27-29); the bounds leave a little room beyond that.
   EXPECT_GE(s.first, 5u);
-  EXPECT_LE(s.first, 12u);
-  EXPECT_EQ(s.last, 29u);
+  EXPECT_LE(s.first, 15u);
+  EXPECT_GE(s.last, 25u);
   // The window's average is that of the synthetic mu2 over its frames (what is left of the
   // transient at the window's start is below a row's error, not below the average's).
   double expected = 0.0;
@@ -626,6 +632,11 @@ TEST(FoamEnsemble, ScalingWindowAfterATransient)
   EXPECT_NEAR(s.average.mu2.mean, expected, 4.0 * s.average.mu2.error);
   EXPECT_EQ(s.average.runs, 8);
   EXPECT_NEAR(s.meanAreaFit.slope, 0.2, 4.0 * s.meanAreaFit.slopeError);
+  ASSERT_TRUE(s.aboav.valid);
+  EXPECT_EQ(s.aboav.points, 5);
+  EXPECT_GT(s.aboavAError, 0.0);
+  EXPECT_NEAR(s.aboavA, 1.2, 4.0 * s.aboavAError);
+  EXPECT_NEAR(s.aboav.intercept, 8.44, 4.0 * s.aboav.interceptError);
   EXPECT_DOUBLE_EQ(s.timeLow, double(s.first));
 }
 
