@@ -308,6 +308,36 @@ EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, co
       t2.push_back(removals / lost);
     }
   }
+  std::set<int> vanishedN;
+  for (const SeriesStatistics& run : runs)
+  {
+    for (const auto& [n, count] : run.vanished)
+    {
+      vanishedN.insert(n);
+    }
+  }
+  std::map<int, std::vector<double>> fractions;
+  for (const SeriesStatistics& run : runs)
+  {
+    long long total = 0;
+    for (const auto& [n, count] : run.vanished)
+    {
+      total += count;
+    }
+    if (total == 0)
+    {
+      continue;
+    }
+    for (int n : vanishedN)
+    {
+      const auto it = run.vanished.find(n);
+      fractions[n].push_back(it == run.vanished.end() ? 0.0 : double(it->second) / double(total));
+    }
+  }
+  for (const auto& [n, values] : fractions)
+  {
+    e.vanishedSides[n] = OverRuns(values);
+  }
   e.vonNeumannSlope = OverRuns(slopes);
   e.expectedSlope = OverRuns(expected);
   e.t1PerVanished = OverRuns(t1);

@@ -76,6 +76,9 @@ struct EnsembleStatistics
   EnsembleValue expectedSlope;   ///< (2 pi / 3) gamma kappa of the runs that state it
   EnsembleValue t1PerVanished;   ///< T1 flips over cells lost, of the runs that lost cells
   EnsembleValue t2PerVanished;   ///< T2 removals over cells lost
+  /** The fraction of the vanished cells that had n sides in the frame before (each run's
+   *  fractions, over the runs that lost cells; SeriesStatistics::vanished). */
+  std::map<int, EnsembleValue> vanishedSides;
 };
 
 EnsembleStatistics ComputeEnsemble(const std::vector<SeriesStatistics>& runs, const EnsembleOptions& options = {});

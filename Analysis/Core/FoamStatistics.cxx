@@ -336,6 +336,20 @@ bool SeriesAccumulator::Add(const SeriesFrame& f)
     }
     now[net.id[c]] = std::move(p);
   }
+  if (this->HaveLast)
+  {
+    // Cells of the previous frame that are in no cell of this one vanished; their side number
+    // is the one they had there (one step before they went when every step is a frame).
+    std::vector<std::int64_t> present(net.id.begin(), net.id.end());
+    std::sort(present.begin(), present.end());
+    for (const auto& [id, previous] : this->Last)
+    {
+      if (!std::binary_search(present.begin(), present.end(), id))
+      {
+        ++this->Vanished[previous.sides];
+      }
+    }
+  }
   this->Last = std::move(now);
   this->LastTime = f.time;
   this->HaveLast = true;
@@ -346,6 +360,7 @@ SeriesStatistics SeriesAccumulator::Result() const
 {
   SeriesStatistics s;
   s.rows = this->Rows;
+  s.vanished = this->Vanished;
   std::vector<double> t, a;
   for (const ScalingRow& r : this->Rows)
   {

@@ -147,6 +147,9 @@ struct SeriesStatistics
   LinearFit sameNeighboursFit;
   double expectedSlope = -1.0; ///< (2 pi / 3) gamma kappa from the frames (-1: unknown)
   long long samples = 0;   ///< cell intervals used (same side number at both ends, both used)
+  /** Cells of a frame (those in the statistics) that are in no cell of the next frame, by their
+   *  side number in that frame. */
+  std::map<int, long long> vanished;
 };
 
 /** Accumulates a series frame by frame (only the previous frame is kept). */
@@ -175,6 +178,7 @@ private:
   bool HaveLast = false;
   std::vector<double> SampleX, SampleY, SameX, SameY;
   std::map<int, std::vector<double>> Rates;
+  std::map<int, long long> Vanished;
   double Expected = -1.0;
 };
 

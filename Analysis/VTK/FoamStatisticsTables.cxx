@@ -252,6 +252,13 @@ void AddEnsembleSummary(vtkTable* t, const EnsembleStatistics& e)
     e.t1PerVanished.runs, "T1 flips over cells lost, from the first frame to the last (cells: runs)");
   AddSummaryRow(t, "t2_per_vanished_cell", e.t2PerVanished.mean, e.t2PerVanished.error,
     e.t2PerVanished.runs, "T2 removals over cells lost (cells: runs)");
+  for (const auto& [n, v] : e.vanishedSides)
+  {
+    AddSummaryRow(t, "vanished_sides_" + std::to_string(n), v.mean, v.error, v.runs,
+      n == e.vanishedSides.begin()->first
+        ? "fraction of the vanished cells with n sides in the frame before they went (cells: runs)"
+        : "");
+  }
 }
 
 void AddScalingWindowSummary(vtkTable* t, const ScalingWindow& w)

@@ -460,6 +460,22 @@ TEST(FoamEnsemble, OneRunIsThatRun)
     EXPECT_EQ(e.t2PerVanished.mean,
       double(run.rows.back().t2Total - run.rows.front().t2Total) / lost);
     EXPECT_GT(e.t2PerVanished.mean, 0.5);
+    // Every cell that went is counted once, by its side number a frame (here a step) before.
+    long long vanished = 0;
+    for (const auto& [n, count] : run.vanished)
+    {
+      vanished += count;
+      EXPECT_GE(n, 2);
+      EXPECT_LE(n, 5) << "a cell vanishes from few sides within one step";
+    }
+    EXPECT_GT(vanished, 0);
+    EXPECT_LE(double(vanished), lost); // boundary cells are not in the statistics
+    double sum = 0.0;
+    for (const auto& [n, v] : e.vanishedSides)
+    {
+      sum += v.mean;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12);
   }
 }
 
