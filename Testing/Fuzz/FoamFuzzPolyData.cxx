@@ -1,7 +1,9 @@
 // libFuzzer target: the .vtp reader (foam::ReadPolyDataBuffer: FoamXMLCheck, then VTK's
 // vtkXMLPolyDataReader, then the cell check) and the network built from what it read
-// (foam::PolyDataToMesh, exact or from plain polygons). Any input must give a one-line refusal
+// (foam::PolyDataToMesh, exact or from plain polygons or strips), and the films check of a
+// series' films files (foam::CheckFilmsPolyData). Any input must give a one-line refusal
 // or consistent data; a crash, a leak, undefined behaviour or a hang is a finding.
+#include "FoamFrame.h"
 #include "FoamNetworkFile.h"
 #include "FoamPolyData.h"
 #include "FoamValidate.h"
@@ -39,6 +41,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (foam::PolyDataToMesh(pd, mesh, &error) && !foam::Validate(mesh).Ok())
   {
     std::fprintf(stderr, "a network that PolyDataToMesh accepted is invalid\n");
+    std::abort();
+  }
+  // The same data read as a films file (against the network, or an empty one).
+  error.clear();
+  if (!foam::CheckFilmsPolyData(pd, mesh, &error) &&
+    (error.empty() || error.find('\n') != std::string::npos))
+  {
+    std::fprintf(stderr, "films refused without a one-line reason: '%s'\n", error.c_str());
     std::abort();
   }
   return 0;
