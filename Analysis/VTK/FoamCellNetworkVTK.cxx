@@ -223,18 +223,21 @@ bool SeriesFrameFromPolyData(vtkPolyData* data, double time, SeriesFrame& out, s
   {
     return false;
   }
-  auto field = [&](const char* name, double fallback) {
+  // A number of the field data, else the fallback; counts only when in range of their integers
+  // (casting 1e300 to an integer is undefined).
+  auto field = [&](const char* name, double fallback, double limit = 1e300) {
     vtkDataArray* a = data->GetFieldData()->GetArray(name);
-    return a && a->GetNumberOfTuples() == 1 && std::isfinite(a->GetTuple1(0)) ? a->GetTuple1(0) : fallback;
+    const double v = a && a->GetNumberOfTuples() == 1 ? a->GetTuple1(0) : fallback;
+    return std::isfinite(v) && std::abs(v) < limit ? v : fallback;
   };
   out.time = field("FoamTime", time);
-  out.step = static_cast<int>(field("FoamStep", -1.0));
+  out.step = static_cast<int>(field("FoamStep", -1.0, 2e9));
   out.gamma = field("FoamGamma", -1.0);
   out.kappa = field("FoamKappa", -1.0);
-  out.t1 = static_cast<int>(field("FoamStepT1", -1.0));
-  out.t2 = static_cast<int>(field("FoamStepT2", -1.0));
-  out.t1Total = static_cast<long long>(field("FoamTotalT1", -1.0));
-  out.t2Total = static_cast<long long>(field("FoamTotalT2", -1.0));
+  out.t1 = static_cast<int>(field("FoamStepT1", -1.0, 2e9));
+  out.t2 = static_cast<int>(field("FoamStepT2", -1.0, 2e9));
+  out.t1Total = static_cast<long long>(field("FoamTotalT1", -1.0, 9e18));
+  out.t2Total = static_cast<long long>(field("FoamTotalT2", -1.0, 9e18));
   return true;
 }
 

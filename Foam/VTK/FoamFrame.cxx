@@ -112,10 +112,11 @@ RunParameters ReadRunParameters(vtkPolyData* pd)
   number("FoamTime", time);
   number("FoamTotalT1", t1);
   number("FoamTotalT2", t2);
-  p.step = std::isfinite(step) ? static_cast<int>(step) : 0;
+  // Whole numbers in range only (casting 1e300 to an integer is undefined).
+  p.step = std::isfinite(step) && std::abs(step) < 2e9 ? static_cast<int>(step) : 0;
   p.time = std::isfinite(time) ? time : 0.0;
-  p.t1Total = std::isfinite(t1) ? static_cast<long long>(t1) : 0;
-  p.t2Total = std::isfinite(t2) ? static_cast<long long>(t2) : 0;
+  p.t1Total = std::isfinite(t1) && std::abs(t1) < 9e18 ? static_cast<long long>(t1) : 0;
+  p.t2Total = std::isfinite(t2) && std::abs(t2) < 9e18 ? static_cast<long long>(t2) : 0;
   return p;
 }
 
@@ -221,9 +222,12 @@ bool CheckFilmsPolyData(vtkPolyData* films, const Mesh& m, std::string* error)
       for (int k = 0; k < components; ++k)
       {
         const double v = a->GetComponent(e, k);
-        const bool ok = components == 2 ? ids.count(static_cast<std::int64_t>(v)) > 0 &&
-            v == std::floor(v)
-                                        : std::isfinite(v) && (name[0] != 'L' || v > 0.0);
+        // (An id is compared only once it is a whole number in range: casting NaN or 1e300 to
+        // an integer is undefined.)
+        const bool ok = components == 2
+          ? std::isfinite(v) && v == std::floor(v) && std::abs(v) < 9.0e18 &&
+            ids.count(static_cast<std::int64_t>(v)) > 0
+          : std::isfinite(v) && (name[0] != 'L' || v > 0.0);
         if (!ok)
         {
           return Fail(error, Cat("film ", e, " has ", name, " ", v));
