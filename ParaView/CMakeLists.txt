@@ -32,6 +32,8 @@ target_compile_options(foamvtk_warnings INTERFACE $<$<CXX_COMPILER_ID:GNU,Clang>
 
 # The VTK-free core and statistics, from the main tree's sources.
 set(FOAMVTK_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/..")
+# The plugin's solver runs in the ParaView process on one rank: no PETSc back-end there.
+set(FOAMVTK_USE_PETSC OFF CACHE BOOL "Build the PETSc back-end when PETSc is found" FORCE)
 add_subdirectory("${FOAMVTK_ROOT}/Foam/Core" FoamCore)
 add_subdirectory("${FOAMVTK_ROOT}/Analysis/Core" FoamAnalysisCore)
 

@@ -49,6 +49,10 @@ if(FOAMVTK_BUILD_APPS)
     FOAM_EXECUTABLE="$<TARGET_FILE:foam>" FOAMVTK_DATA_DIR="${FOAMVTK_DATA_DIR}"
     FOAMVTK_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(FoamAppTests foam)
+  get_property(_mpiexec GLOBAL PROPERTY FOAMVTK_MPIEXEC)
+  if(_mpiexec)
+    target_compile_definitions(FoamAppTests PRIVATE FOAM_MPIEXEC="${_mpiexec}")
+  endif()
   gtest_discover_tests(FoamAppTests DISCOVERY_TIMEOUT 60)
 endif()
 

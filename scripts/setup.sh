@@ -6,7 +6,8 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ libvtk9-dev libcgal-dev libeigen3-dev
   libboost-program-options-dev libgtest-dev googletest libsuitesparse-dev gnuplot-nox
-  libcairo2-dev pkg-config libopenblas0-serial libmumps-seq-dev libexpat1-dev zlib1g-dev)
+  libcairo2-dev pkg-config libopenblas0-serial libmumps-seq-dev libexpat1-dev zlib1g-dev
+  libopenmpi-dev openmpi-bin petsc-dev)
 # More packages for the caller (scripts/test.sh: clang and libFuzzer for the fuzz tree).
 read -r -a extra <<< "${FOAMVTK_EXTRA_PACKAGES:-}"
 packages+=("${extra[@]}")

@@ -77,7 +77,9 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "each-iteration (after every iteration; levenberg-marquardt's default)")
     ("linear-solver", po::value<std::string>()->default_value("auto")->value_name("L"),
      "Newton's factorization: auto (MUMPS for newton, CHOLMOD for levenberg-marquardt) | mumps | "
-     "cholmod | eigen")
+     "cholmod | eigen | petsc (PETSc's solvers: by default its Cholesky with MUMPS; any KSP and "
+     "PC through PETSC_OPTIONS with the prefix foam_, e.g. \"-foam_ksp_type gmres -foam_pc_type "
+     "asm\")")
     ("jacobian", po::value<std::string>()->default_value("closed-form")->value_name("J"),
      "levenberg-marquardt's Jacobian: closed-form | differences (central differences, for "
      "comparison)")
@@ -130,7 +132,7 @@ SolverChoice SolverOptionsFrom(const po::variables_map& vm, SolverUse use)
   if (!ParseLinearBackend(vm["linear-solver"].as<std::string>(), o.linearSolver))
   {
     throw UsageError{ "unknown --linear-solver '" + vm["linear-solver"].as<std::string>() +
-      "' (auto, mumps, cholmod or eigen)" };
+      "' (auto, mumps, cholmod, eigen or petsc)" };
   }
   if (!LinearBackendAvailable(o.linearSolver))
   {

@@ -1,5 +1,7 @@
 // foam: generate, relax, simulate, analyse and render two-dimensional dry foams.
 #include "FoamCommand.h"
+#include "FoamLinearSolver.h"
+#include "FoamMpi.h"
 #include "FoamNetworkFile.h"
 #include "FoamText.h"
 
@@ -80,7 +82,7 @@ void Usage(std::ostream& out)
 }
 }
 
-int main(int argc, char** argv)
+static int Run(int argc, char** argv)
 {
   if (argc < 2)
   {
@@ -100,6 +102,18 @@ int main(int argc, char** argv)
   {
     Usage(std::cout);
     return 0;
+  }
+  if (foam::app::mpi::Size() > 1 && cmd != "simulate")
+  {
+    // Every rank would do the same work and write the same files.
+    if (foam::app::mpi::Rank() == 0)
+    {
+      std::cerr << "foam " << cmd << ": error: under an MPI launcher with " << foam::app::mpi::Size()
+                << " ranks only 'foam simulate --seeds A-B' divides its work (one run per seed); "
+                   "run 'foam "
+                << cmd << "' on one rank\n";
+    }
+    return 2;
   }
   try
   {
@@ -134,7 +148,11 @@ int main(int argc, char** argv)
   }
   catch (const foam::app::UsageError& e)
   {
-    std::cerr << "foam " << cmd << ": error: " << foam::OneLine(e.message) << "\n";
+    // Under an MPI launcher every rank meets the same usage error: one says it.
+    if (foam::app::mpi::Rank() == 0)
+    {
+      std::cerr << "foam " << cmd << ": error: " << foam::OneLine(e.message) << "\n";
+    }
     return 2;
   }
   catch (const std::bad_alloc&)
@@ -149,4 +167,13 @@ int main(int argc, char** argv)
   }
   std::cerr << "foam: error: unknown command '" << cmd << "' (try 'foam --help')\n";
   return 2;
+}
+
+int main(int argc, char** argv)
+{
+  foam::app::mpi::Start(&argc, &argv);
+  const int code = Run(argc, argv);
+  foam::StopPetsc(); // before MPI, which PETSc may have started
+  foam::app::mpi::Stop();
+  return code;
 }

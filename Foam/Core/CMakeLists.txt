@@ -16,7 +16,7 @@ add_library(FoamCore
   FoamLevenbergMarquardtSystem.cxx
   FoamLinearSolver.cxx
   FoamLinearSolverCholmod.cxx
-  FoamLinearSolverMumps.cxx
+  FoamLinearSolverPetsc.cxx
   FoamMesh.cxx
   FoamNewton.cxx
   FoamSaddlePointSystem.cxx
@@ -46,18 +46,60 @@ if(FOAMVTK_CHOLMOD_INCLUDE AND FOAMVTK_CHOLMOD_LIBRARY)
   target_link_libraries(FoamCore PRIVATE ${FOAMVTK_CHOLMOD_LIBRARY})
   message(STATUS "FoamVTK: using CHOLMOD (${FOAMVTK_CHOLMOD_LIBRARY})")
 endif()
+# Sequential MUMPS goes into a shared library of its own, libfoamvtk_mumps.so, linked with the
+# static archives of Debian's libmumps-seq-dev and exporting none of their symbols: the sequential
+# library's stub of MPI (MPI_Init, mpi_allreduce_, ...) and its dmumps_c would otherwise clash with
+# Open MPI and PETSc's parallel MUMPS in the same process (foam under mpirun, pvbatch).
 find_path(FOAMVTK_MUMPS_INCLUDE dmumps_c.h)
 find_path(FOAMVTK_MUMPS_SEQ_INCLUDE mpi.h PATH_SUFFIXES mumps_seq NO_DEFAULT_PATH
   PATHS /usr/include /usr/local/include)
-find_library(FOAMVTK_MUMPS_LIBRARY dmumps_seq)
-find_library(FOAMVTK_MUMPS_COMMON_LIBRARY mumps_common_seq)
-find_library(FOAMVTK_MUMPS_MPISEQ_LIBRARY mpiseq_seq)
-if(FOAMVTK_MUMPS_INCLUDE AND FOAMVTK_MUMPS_SEQ_INCLUDE AND FOAMVTK_MUMPS_LIBRARY
-    AND FOAMVTK_MUMPS_COMMON_LIBRARY AND FOAMVTK_MUMPS_MPISEQ_LIBRARY)
-  target_include_directories(FoamCore PRIVATE ${FOAMVTK_MUMPS_INCLUDE} ${FOAMVTK_MUMPS_SEQ_INCLUDE})
-  target_compile_definitions(FoamCore PRIVATE FOAMVTK_HAVE_MUMPS)
-  target_link_libraries(FoamCore PRIVATE ${FOAMVTK_MUMPS_LIBRARY}
-    ${FOAMVTK_MUMPS_COMMON_LIBRARY} ${FOAMVTK_MUMPS_MPISEQ_LIBRARY})
-  message(STATUS "FoamVTK: using MUMPS (${FOAMVTK_MUMPS_LIBRARY})")
+foreach(_lib dmumps_seq mumps_common_seq pord_seq mpiseq_seq)
+  string(TOUPPER ${_lib} _LIB)
+  find_library(FOAMVTK_${_LIB}_ARCHIVE lib${_lib}.a)
+endforeach()
+find_library(FOAMVTK_MUMPS_ESMUMPS_LIBRARY esmumps)
+find_library(FOAMVTK_MUMPS_SCOTCH_LIBRARY scotch)
+find_library(FOAMVTK_MUMPS_SCOTCHERR_LIBRARY scotcherr)
+find_library(FOAMVTK_MUMPS_LAPACK_LIBRARY lapack)
+find_library(FOAMVTK_MUMPS_BLAS_LIBRARY blas)
+find_library(FOAMVTK_MUMPS_GFORTRAN_LIBRARY gfortran PATHS /usr/lib/gcc/x86_64-linux-gnu/12)
+if(FOAMVTK_MUMPS_INCLUDE AND FOAMVTK_MUMPS_SEQ_INCLUDE AND FOAMVTK_DMUMPS_SEQ_ARCHIVE
+    AND FOAMVTK_MUMPS_COMMON_SEQ_ARCHIVE AND FOAMVTK_PORD_SEQ_ARCHIVE AND FOAMVTK_MPISEQ_SEQ_ARCHIVE
+    AND FOAMVTK_MUMPS_ESMUMPS_LIBRARY AND FOAMVTK_MUMPS_SCOTCH_LIBRARY
+    AND FOAMVTK_MUMPS_LAPACK_LIBRARY AND FOAMVTK_MUMPS_BLAS_LIBRARY AND FOAMVTK_MUMPS_GFORTRAN_LIBRARY)
+  add_library(FoamMumps SHARED FoamLinearSolverMumps.cxx)
+  add_library(FoamVTK::Mumps ALIAS FoamMumps)
+  set_target_properties(FoamMumps PROPERTIES EXPORT_NAME Mumps OUTPUT_NAME foamvtk_mumps)
+  target_include_directories(FoamMumps PRIVATE ${FOAMVTK_MUMPS_INCLUDE} ${FOAMVTK_MUMPS_SEQ_INCLUDE})
+  target_compile_definitions(FoamMumps PRIVATE FOAMVTK_HAVE_MUMPS)
+  target_link_libraries(FoamMumps PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:foamvtk_warnings>
+    ${FOAMVTK_DMUMPS_SEQ_ARCHIVE} ${FOAMVTK_MUMPS_COMMON_SEQ_ARCHIVE} ${FOAMVTK_PORD_SEQ_ARCHIVE}
+    ${FOAMVTK_MPISEQ_SEQ_ARCHIVE} ${FOAMVTK_MUMPS_ESMUMPS_LIBRARY} ${FOAMVTK_MUMPS_SCOTCH_LIBRARY}
+    ${FOAMVTK_MUMPS_SCOTCHERR_LIBRARY} ${FOAMVTK_MUMPS_LAPACK_LIBRARY} ${FOAMVTK_MUMPS_BLAS_LIBRARY}
+    ${FOAMVTK_MUMPS_GFORTRAN_LIBRARY})
+  target_link_options(FoamMumps PRIVATE -Wl,--exclude-libs,ALL)
+  target_link_libraries(FoamCore PRIVATE FoamMumps)
+  install(TARGETS FoamMumps EXPORT FoamVTKTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  message(STATUS "FoamVTK: using MUMPS (${FOAMVTK_DMUMPS_SEQ_ARCHIVE}, symbols kept inside libfoamvtk_mumps)")
+else()
+  target_sources(FoamCore PRIVATE FoamLinearSolverMumps.cxx)
 endif()
-
+# PETSc (Debian: petsc-dev, with Open MPI): the iterative back-end (--linear-solver iterative).
+option(FOAMVTK_USE_PETSC "Build the PETSc back-end when PETSc is found" ON)
+if(FOAMVTK_USE_PETSC)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(FOAMVTK_PETSC QUIET IMPORTED_TARGET PETSc)
+  endif()
+endif()
+if(FOAMVTK_PETSC_FOUND)
+  find_package(MPI QUIET COMPONENTS CXX) # PETSc's headers include mpi.h
+endif()
+if(FOAMVTK_PETSC_FOUND AND MPI_CXX_FOUND)
+  set_source_files_properties(FoamLinearSolverPetsc.cxx PROPERTIES
+    COMPILE_DEFINITIONS FOAMVTK_HAVE_PETSC
+    INCLUDE_DIRECTORIES "${FOAMVTK_PETSC_INCLUDE_DIRS};${MPI_CXX_INCLUDE_DIRS}")
+  # Full paths (not the imported target) so that the exported package needs no pkg-config.
+  target_link_libraries(FoamCore PRIVATE ${FOAMVTK_PETSC_LINK_LIBRARIES} ${MPI_mpi_LIBRARY})
+  message(STATUS "FoamVTK: using PETSc ${FOAMVTK_PETSC_VERSION}")
+endif()

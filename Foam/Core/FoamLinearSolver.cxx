@@ -19,14 +19,16 @@ const char* LinearBackendName(LinearBackend b)
       return "cholmod";
     case LinearBackend::Eigen:
       return "eigen";
+    case LinearBackend::Petsc:
+      return "petsc";
   }
   return "?";
 }
 
 bool ParseLinearBackend(const std::string& text, LinearBackend& out)
 {
-  for (LinearBackend b :
-    { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Cholmod, LinearBackend::Eigen })
+  for (LinearBackend b : { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Cholmod,
+         LinearBackend::Eigen, LinearBackend::Petsc })
   {
     if (text == LinearBackendName(b))
     {
@@ -45,6 +47,8 @@ bool LinearBackendAvailable(LinearBackend b)
       return MakeMumpsSolver(MatrixKind::Indefinite) != nullptr;
     case LinearBackend::Cholmod:
       return MakeCholmodSolver(MatrixKind::PositiveDefinite) != nullptr;
+    case LinearBackend::Petsc:
+      return PetscBuilt();
     default:
       return true;
   }
@@ -75,6 +79,9 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
       break;
     case LinearBackend::Eigen:
       s = MakeEigenSolver(kind);
+      break;
+    case LinearBackend::Petsc:
+      s = MakePetscSolver(kind);
       break;
   }
   if (!s && why)

@@ -17,6 +17,13 @@
  *    normal equations of Levenberg-Marquardt); its simplicial LDL^T for symmetric quasi-definite
  *    matrices when MUMPS is missing (no pivoting: the inertia is read from D).
  *  - Eigen's SimplicialLDLT: always there; the fallback of both kinds.
+ *  - PETSc (Debian petsc-dev, Open MPI): any of PETSc's solvers through its options database
+ *    (prefix foam_, e.g. PETSC_OPTIONS="-foam_ksp_type gmres -foam_pc_type asm"); by default
+ *    its Cholesky (LDL^T) with MUMPS, which gives the inertia (NegativeEigenvalues is -1 for a
+ *    preconditioner that is no factorization). A field split (-foam_pc_type fieldsplit) gets the
+ *    saddle point's two blocks (SetSaddlePointBlocks). The base of runs over MPI ranks; no
+ *    iterative configuration has yet been found to converge on the saddle-point systems (see
+ *    README).
  */
 #ifndef FoamLinearSolver_h
 #define FoamLinearSolver_h
@@ -54,11 +61,12 @@ enum class LinearBackend
   Auto,
   Mumps,
   Cholmod,
-  Eigen
+  Eigen,
+  Petsc ///< PETSc's KSP and PC (its options database)
 };
 
 const char* LinearBackendName(LinearBackend b);
-/** Parses "auto", "mumps", "cholmod", "eigen"; false otherwise. */
+/** Parses "auto", "mumps", "cholmod", "eigen", "petsc"; false otherwise. */
 bool ParseLinearBackend(const std::string& text, LinearBackend& out);
 /** Whether the back-end was built in (Auto and Eigen always are). */
 bool LinearBackendAvailable(LinearBackend b);
@@ -82,12 +90,18 @@ public:
   /** Floating-point operations of one factorization as the analysis predicts them (-1: this
    *  back-end cannot tell). */
   virtual double PredictedFlops() const { return -1.0; }
-  /** Factorizes a, whose pattern is the analysed one. */
+  /** A hint before Analyse: the unknowns are a saddle point's, the first `primal` of them its
+   *  first block (the rest its multipliers). Direct back-ends need no hint. */
+  virtual void SetSaddlePointBlocks(int primal) { (void)primal; }
+  /** Factorizes a, whose pattern is the analysed one (an iterative back-end builds its
+   *  preconditioner). */
   virtual LinearStatus Factorize(const SymmetricMatrix& a) = 0;
   /** The number of negative eigenvalues of the factorized matrix (-1 if this back-end cannot tell). */
   virtual int NegativeEigenvalues() const = 0;
   /** Solves with the last factorization: b in, x out. False on failure. */
   virtual bool Solve(Eigen::VectorXd& x) = 0;
+  /** Krylov iterations of every solve so far (0 for a direct back-end). */
+  virtual long long KrylovIterations() const { return 0; }
   /** Why the last call failed, in one line. */
   const std::string& Message() const { return this->Why; }
 
@@ -107,6 +121,13 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeCholmodSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind);
+std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind);
+/** Whether the PETSc back-end was built in (without starting PETSc). */
+bool PetscBuilt();
+
+/** Finalizes PETSc if a PETSc solver started it (programs: at the end, after every solver is
+ *  gone, before MPI is finalized). */
+void StopPetsc();
 
 } // namespace foam
 

@@ -255,6 +255,7 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
   // The unknowns are the same after T1 flips (a flip keeps every index): the ordering may stay.
   const bool same = this->Analyses > 1 && this->N == this->LastN;
   this->LastN = this->N;
+  this->Solver.SetSaddlePointBlocks(this->Ny);
   const LinearStatus status = this->Solver.Analyse(this->K, this->O.maxFactorBytes, same);
   if (status == LinearStatus::TooLarge)
   {

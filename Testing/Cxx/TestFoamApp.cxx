@@ -4,6 +4,8 @@
 #include "FoamFrame.h"
 #include "FoamMesh.h"
 #include "FoamNetworkFile.h"
+#include "FoamTestUtilities.h"
+#include "FoamText.h"
 #include "FoamPolyData.h"
 #include "FoamTimeSeries.h"
 #include "FoamValidate.h"
@@ -419,12 +421,18 @@ TEST(FoamApp, RelaxBadOptions)
 namespace
 {
 /** The frames a .pvd lists; each must exist and hold a valid network with its FoamStep. */
-std::vector<foam::TimeSeriesWriter::Frame> CheckSeries(const std::string& dir)
+/** The series in dir is complete and valid, and nothing else is there (but the run record of a
+ *  run of an ensemble, when `ensembleRun`). */
+std::vector<foam::TimeSeriesWriter::Frame> CheckSeries(const std::string& dir, bool ensembleRun = false)
 {
   std::vector<foam::TimeSeriesWriter::Frame> frames;
   std::string err;
   EXPECT_TRUE(foam::TimeSeriesWriter::ReadIndex(dir + "/foam.pvd", frames, &err)) << err;
   std::set<std::string> listed{ "foam.pvd" };
+  if (ensembleRun)
+  {
+    listed.insert("run.csv");
+  }
   for (const auto& f : frames)
   {
     listed.insert(f.file);
@@ -576,6 +584,95 @@ TEST(FoamApp, SimulateResumedOrInterruptedRunsMatchAStraightRun)
   }
   EXPECT_EQ(std::system(("rm -rf '" + straight + "' '" + resumed + "' '" + fromFrame + "' '" +
                           killed + "'").c_str()), 0);
+}
+
+TEST(FoamApp, EnsembleOverTwoRanksEqualsTheSeedsRunOneByOne)
+{
+#ifndef FOAM_MPIEXEC
+  GTEST_SKIP() << "built without MPI";
+#else
+  // Issue 15: 8 seeds x 1,000 cells (fewer under the sanitizers) over 2 MPI ranks give the same
+  // per-seed frames as the seeds run one by one with --seed, in the same folders; the manifest
+  // lists every series, the table says which rank ran which seed.
+  const long long cells = foamtest::Scaled(1000, 200);
+  const int seeds = 8;
+  const std::string mpi = Temp("ens-mpi"), single = Temp("ens-single");
+  ASSERT_EQ(std::system(("rm -rf '" + mpi + "' '" + single + "'").c_str()), 0);
+  const std::string common = foam::Cat(" --cells ", cells, " --boundary periodic --gas diffusion --steps 3 ");
+  const std::string cmd = std::string(FOAM_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 2 '" +
+    FOAM_EXECUTABLE + "' simulate --seeds 1-" + std::to_string(seeds) + common + "-o '" + mpi +
+    "' > '" + Temp("ens-mpi.txt") + "' 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(Temp("ens-mpi.txt"));
+  const std::string out = Slurp(Temp("ens-mpi.txt"));
+  EXPECT_NE(out.find("ensemble of 8 runs on 2 ranks"), std::string::npos) << out;
+  for (int s = 1; s <= seeds; ++s)
+  {
+    const std::string dir = single + "/seed-" + std::to_string(s);
+    ASSERT_EQ(Foam("simulate -q --seed " + std::to_string(s) + common + "-o '" + dir + "'").code, 0);
+    SCOPED_TRACE(foam::Cat("seed ", s));
+    const auto a = CheckSeries(mpi + "/seed-" + std::to_string(s), true);
+    const auto b = CheckSeries(dir);
+    ASSERT_EQ(a.size(), 4u);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t f = 0; f < a.size(); ++f)
+    {
+      EXPECT_EQ(a[f].step, b[f].step);
+      EXPECT_EQ(a[f].file, b[f].file);
+      std::string why;
+      EXPECT_TRUE(foam::SameNetwork(FrameMesh(mpi + "/seed-" + std::to_string(s) + "/" + a[f].file),
+        FrameMesh(dir + "/" + b[f].file), &why)) << a[f].file << ": " << why;
+    }
+  }
+  std::string manifest;
+  for (int s = 1; s <= seeds; ++s)
+  {
+    manifest += "seed-" + std::to_string(s) + "/foam.pvd\n";
+  }
+  EXPECT_EQ(Slurp(mpi + "/runs.txt"), manifest);
+  const std::string table = Slurp(mpi + "/runs.csv");
+  EXPECT_EQ(Lines(table), seeds + 1) << table;
+  EXPECT_NE(table.find("\n1,0,0,0,3,"), std::string::npos) << table; // seed 1 on rank 0
+  EXPECT_NE(table.find("\n2,1,0,0,3,"), std::string::npos) << table; // seed 2 on rank 1
+  // The analysis reads the manifest: all 8 runs in the ensemble.
+  const Result r = Foam("analyze --manifest '" + mpi + "/runs.txt' -o '" + mpi + "/stats'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ensemble of 8 series"), std::string::npos) << r.out;
+  EXPECT_EQ(std::system(("rm -rf '" + mpi + "' '" + single + "'").c_str()), 0);
+#endif
+}
+
+TEST(FoamApp, EnsembleFromSeparateProcessesAndItsRefusals)
+{
+  // The same folders and one manifest when each seed is its own process, as from a job array
+  // (here two at once, each finishing with the index rebuilt under a lock); a failed seed is
+  // recorded, the others run, the exit code is not zero.
+  const std::string dir = Temp("ens-array");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const std::string foam = std::string("'") + FOAM_EXECUTABLE + "' simulate -q --cells 60 --steps 2 -o '" + dir + "'";
+  ASSERT_EQ(std::system((foam + " --seeds 1 & " + foam + " --seeds 2 & " + foam + " --seeds 3; wait; wait").c_str()), 0);
+  EXPECT_EQ(Slurp(dir + "/runs.txt"), "seed-1/foam.pvd\nseed-2/foam.pvd\nseed-3/foam.pvd\n");
+  EXPECT_EQ(Lines(Slurp(dir + "/runs.csv")), 4);
+  // A seed whose start is refused (--cells 1 cannot make a foam): recorded with status 2.
+  Result r = Foam("simulate -q --cells 1 --steps 1 --seeds 5 -o '" + dir + "'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(Lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("seed 5"), std::string::npos) << r.err;
+  const std::string table = Slurp(dir + "/runs.csv");
+  EXPECT_NE(table.find("\n5,0,2,"), std::string::npos) << table;
+  EXPECT_EQ(Slurp(dir + "/runs.txt"), "seed-1/foam.pvd\nseed-2/foam.pvd\nseed-3/foam.pvd\n");
+  // --resume with --seeds continues each seed's series.
+  ASSERT_EQ(Foam("simulate -q --cells 60 --steps 4 --resume --seeds 1-2 -o '" + dir + "'").code, 0);
+  EXPECT_EQ(CheckSeries(dir + "/seed-1", true).back().step, 4);
+  EXPECT_EQ(CheckSeries(dir + "/seed-3", true).back().step, 2);
+  for (const char* bad : { "--seeds 3-1", "--seeds 1,1", "--seeds x", "--seeds -2", "--seeds 1-2 --seed 3",
+         "--seeds 1-2 -i nothing.vtp", "--seeds ''" })
+  {
+    r = Foam(std::string("simulate -q --cells 60 --steps 1 -o '") + dir + "-bad' " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_EQ(Lines(r.err), 1) << bad << ": " << r.err;
+  }
+  EXPECT_FALSE(Exists(dir + "-bad"));
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
 }
 
 TEST(FoamApp, SimulateResumeRefusesAForeignIndexAndCleansStaleTemporaryFiles)

@@ -182,26 +182,25 @@ TEST(SaddlePoint, StationaryExactlyAtTheEquilibrium)
   }
 }
 
-TEST(SaddlePoint, SameEquilibriumAsLevenbergMarquardt)
+/** The reference cases (FOAM-PHYSICS.md) from perturbed starts and random networks near
+ *  equilibrium, to be relaxed without T1 flips (the same topology). */
+std::vector<std::pair<std::string, Mesh>> ReferenceCases()
 {
-  // The reference cases (FOAM-PHYSICS.md) from perturbed starts and random networks near
-  // equilibrium, without T1 flips (the same topology): energy to 1e-10, pressures to 1e-8 gamma,
-  // junctions to 1e-8 (up to a rigid motion and, periodic, the pressure gauge).
   std::vector<std::pair<std::string, Mesh>> cases;
   std::string err;
   Mesh m;
-  ASSERT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, m, &err)) << err;
+  EXPECT_TRUE(MakeDoubleBubble(1.0, 1.0, Gamma, m, &err)) << err;
   m.junctions[1].pos.y += 0.03;
   cases.emplace_back("symmetric double bubble", m);
-  ASSERT_TRUE(MakeDoubleBubble(2.5, 1.0, Gamma, m, &err)) << err;
+  EXPECT_TRUE(MakeDoubleBubble(2.5, 1.0, Gamma, m, &err)) << err;
   m.junctions[0].pos.x -= 0.02;
   cases.emplace_back("unequal double bubble", m);
-  ASSERT_TRUE(MakeTripleBubble(1.0, Gamma, m, &err)) << err;
+  EXPECT_TRUE(MakeTripleBubble(1.0, Gamma, m, &err)) << err;
   m.junctions[0].pos.x += 0.02;
   cases.emplace_back("triple bubble", m);
-  ASSERT_TRUE(MakeFlower(5, 1.0, m, &err)) << err;
+  EXPECT_TRUE(MakeFlower(5, 1.0, m, &err)) << err;
   cases.emplace_back("flower (straight start)", m);
-  ASSERT_TRUE(MakePeriodicHoneycomb(4, 4, m, &err)) << err;
+  EXPECT_TRUE(MakePeriodicHoneycomb(4, 4, m, &err)) << err;
   ApplyPolydispersity(m, 0.05, 3);
   cases.emplace_back("perturbed periodic honeycomb", m);
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
@@ -228,6 +227,14 @@ TEST(SaddlePoint, SameEquilibriumAsLevenbergMarquardt)
     ApplyPolydispersity(r, 0.02, 17);
     cases.emplace_back(std::string("random ") + BoundaryName(b), r);
   }
+  return cases;
+}
+
+TEST(SaddlePoint, SameEquilibriumAsLevenbergMarquardt)
+{
+  // The reference cases: energy to 1e-10, pressures to 1e-8 gamma, junctions to 1e-8 (up to a
+  // rigid motion and, periodic, the pressure gauge).
+  const std::vector<std::pair<std::string, Mesh>> cases = ReferenceCases();
   for (const auto& [name, start] : cases)
   {
     SCOPED_TRACE(name);
@@ -242,6 +249,64 @@ TEST(SaddlePoint, SameEquilibriumAsLevenbergMarquardt)
               << " factorizations), Levenberg-Marquardt " << rb.sweeps << " ("
               << rb.factorizations << ")\n";
   }
+}
+
+TEST(SaddlePoint, PetscBackEndReachesTheSameEquilibria)
+{
+  // Issue 15: the saddle point through PETSc (its Cholesky with MUMPS, the inertia from it)
+  // against the default back-end (our sequential MUMPS): the reference cases and random networks
+  // to 1e-10 in energy, 1e-8 gamma in pressures, 1e-8 in junctions; a raw random network with T1
+  // flips, free and periodic, to the same energy; and the 12-flower's saddle left downhill.
+  if (!LinearBackendAvailable(LinearBackend::Petsc))
+  {
+    GTEST_SKIP() << "built without PETSc";
+  }
+  for (const auto& [name, start] : ReferenceCases())
+  {
+    SCOPED_TRACE(name);
+    Mesh a = start, b = start;
+    NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
+    const EquilibriumReport ra = RelaxNewton(a, o);
+    o.linearSolver = LinearBackend::Petsc;
+    const EquilibriumReport rb = RelaxNewton(b, o);
+    ASSERT_TRUE(ra.converged) << ra.ToString();
+    ASSERT_TRUE(rb.converged) << rb.ToString();
+    EXPECT_FALSE(rb.fallback);
+    ExpectSameEquilibrium(a, b);
+  }
+  for (Boundary boundary : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(boundary));
+    Mesh a = Voronoi(boundary, 150, 4), b = a;
+    NewtonOptions o = foamtest::Newton(300, 0.05);
+    o.fallback = false;
+    const EquilibriumReport ra = RelaxNewton(a, o);
+    o.linearSolver = LinearBackend::Petsc;
+    const EquilibriumReport rb = RelaxNewton(b, o);
+    ASSERT_TRUE(ra.converged) << ra.ToString();
+    ASSERT_TRUE(rb.converged) << rb.ToString();
+    EXPECT_GT(rb.t1Flips, 0);
+    EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-10) << ra.t1Flips << " against " << rb.t1Flips << " flips";
+  }
+  std::string err;
+  Mesh twelve;
+  ASSERT_TRUE(MakeFlower(12, 1.0, twelve, &err)) << err;
+  const EquilibriumReport saddle = RelaxNewton(twelve, Tight(NewtonMethod::LevenbergMarquardt));
+  ASSERT_TRUE(saddle.converged) << saddle.ToString();
+  std::mt19937_64 random64(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& j : twelve.junctions)
+  {
+    j.pos.x += 1e-3 * u(random64);
+    j.pos.y += 1e-3 * u(random64);
+  }
+  NewtonOptions o = foamtest::Newton(300, 0.05);
+  o.fallback = false;
+  o.linearSolver = LinearBackend::Petsc;
+  const EquilibriumReport r = RelaxNewton(twelve, o);
+  ASSERT_TRUE(r.converged) << r.ToString();
+  EXPECT_LT(r.energy, saddle.energy * (1.0 - 1e-6));
+  EXPECT_TRUE(InertiaOf(twelve, Gamma).Stable());
 }
 
 TEST(SaddlePoint, InertiaTellsAStableFoamFromASaddle)
@@ -342,7 +407,8 @@ TEST(LinearSolver, BackEndsSolveAndCountTheInertia)
   t = { { 0, 0, 4.0 }, { 1, 0, 1.0 }, { 1, 1, 3.0 }, { 2, 1, 1.0 }, { 2, 2, 2.0 } };
   spd.setFromTriplets(t.begin(), t.end());
   const Eigen::Vector3d b(1.0, 2.0, 3.0);
-  for (LinearBackend backend : { LinearBackend::Mumps, LinearBackend::Cholmod, LinearBackend::Eigen })
+  for (LinearBackend backend :
+    { LinearBackend::Mumps, LinearBackend::Cholmod, LinearBackend::Eigen, LinearBackend::Petsc })
   {
     if (!LinearBackendAvailable(backend))
     {

@@ -1,0 +1,377 @@
+// The PETSc back-end of FoamLinearSolver.h: Krylov solvers (KSP) with PETSc's preconditioners
+// (built when Debian's petsc-dev is found).
+#include "FoamLinearSolver.h"
+
+#ifdef FOAMVTK_HAVE_PETSC
+#include <petscksp.h>
+#endif
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace foam
+{
+
+#ifdef FOAMVTK_HAVE_PETSC
+namespace
+{
+/** Starts PETSc once per process (it reads PETSC_OPTIONS; MPI as a singleton if no launcher
+ *  started it); errors come back as codes, never printed or fatal. */
+bool StartPetsc(std::string& why)
+{
+  PetscBool started = PETSC_FALSE;
+  PetscInitialized(&started);
+  if (started)
+  {
+    return true;
+  }
+  // Our own handlers: PETSc's would print its error stack and abort on a signal.
+  if (PetscInitializeNoArguments() != 0)
+  {
+    why = "PETSc did not start";
+    return false;
+  }
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  PetscPopSignalHandler();
+  return true;
+}
+
+std::string Reason(KSPConvergedReason r)
+{
+  return KSPConvergedReasons[r];
+}
+
+class PetscSolver final : public LinearSolver
+{
+public:
+  explicit PetscSolver(MatrixKind kind)
+    : Kind(kind)
+  {
+  }
+  ~PetscSolver() override { this->Free(); }
+  PetscSolver(const PetscSolver&) = delete;
+  PetscSolver& operator=(const PetscSolver&) = delete;
+
+  bool Start()
+  {
+    return StartPetsc(this->Why);
+  }
+
+  std::string Name() const override
+  {
+    if (!this->Ksp)
+    {
+      return "PETSc KSP";
+    }
+    KSPType k = nullptr;
+    PCType p = nullptr;
+    PC pc = nullptr;
+    KSPGetType(this->Ksp, &k);
+    KSPGetPC(this->Ksp, &pc);
+    PCGetType(pc, &p);
+    return std::string("PETSc KSP ") + (k ? k : "?") + " with PC " + (p ? p : "?");
+  }
+
+  void SetSaddlePointBlocks(int primal) override { this->Primal = primal; }
+
+  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool) override
+  {
+    this->Free();
+    const int n = static_cast<int>(a.cols());
+    const int* outer = a.outerIndexPtr();
+    const int* inner = a.innerIndexPtr();
+    this->N = n;
+    if (KSPCreate(PETSC_COMM_SELF, &this->Ksp) != 0)
+    {
+      this->Why = "PETSc could not make the solver";
+      return LinearStatus::Failed;
+    }
+    this->Configure();
+    PC pc = nullptr;
+    KSPGetPC(this->Ksp, &pc);
+    PetscBool cholesky = PETSC_FALSE;
+    PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCCHOLESKY, &cholesky);
+    this->Lower.assign(outer[n], 0);
+    this->Upper.assign(outer[n], -1);
+    if (cholesky)
+    {
+      // A Cholesky (LDL^T) factor takes the upper triangle (SBAIJ, which gives the inertia): our
+      // lower triangle's columns are its rows.
+      this->RowStart.assign(outer, outer + n + 1);
+      this->ColumnIndex.assign(inner, inner + outer[n]);
+      this->Values.assign(outer[n], 0.0);
+      for (int p = 0; p < outer[n]; ++p)
+      {
+        this->Lower[p] = p;
+      }
+    }
+    else
+    {
+      // The full symmetric matrix in compressed rows (AIJ), columns ascending in each row: row r
+      // gets (r, c) of column c < r as the loop over columns reaches c, then its own column's
+      // entries (rows r and below, mirrored).
+      std::vector<PetscInt> count(n + 1, 0);
+      for (int c = 0; c < n; ++c)
+      {
+        for (int p = outer[c]; p < outer[c + 1]; ++p)
+        {
+          ++count[c + 1];
+          if (inner[p] != c)
+          {
+            ++count[inner[p] + 1];
+          }
+        }
+      }
+      this->RowStart.assign(n + 1, 0);
+      for (int i = 0; i < n; ++i)
+      {
+        this->RowStart[i + 1] = this->RowStart[i] + count[i + 1];
+      }
+      this->ColumnIndex.assign(this->RowStart[n], 0);
+      this->Values.assign(this->RowStart[n], 0.0);
+      std::vector<PetscInt> fill(this->RowStart.begin(), this->RowStart.end() - 1);
+      for (int c = 0; c < n; ++c)
+      {
+        for (int p = outer[c]; p < outer[c + 1]; ++p)
+        {
+          const int r = inner[p];
+          // (c, r) in row c (its own column's entry, mirrored when r > c).
+          this->ColumnIndex[fill[c]] = r;
+          this->Lower[p] = static_cast<int>(fill[c]++);
+          if (r != c)
+          {
+            this->ColumnIndex[fill[r]] = c;
+            this->Upper[p] = static_cast<int>(fill[r]++);
+          }
+        }
+      }
+    }
+    const PetscInt nnz = this->RowStart[n];
+    const PetscErrorCode made = cholesky
+      ? MatCreateSeqSBAIJWithArrays(PETSC_COMM_SELF, 1, n, n, this->RowStart.data(),
+          this->ColumnIndex.data(), this->Values.data(), &this->A)
+      : MatCreateSeqAIJWithArrays(PETSC_COMM_SELF, n, n, this->RowStart.data(),
+          this->ColumnIndex.data(), this->Values.data(), &this->A);
+    if (made != 0 || VecCreateSeqWithArray(PETSC_COMM_SELF, 1, n, nullptr, &this->B) != 0 ||
+      VecCreateSeq(PETSC_COMM_SELF, n, &this->X) != 0)
+    {
+      this->Why = "PETSc could not make the matrix";
+      return LinearStatus::Failed;
+    }
+    // Known before the preconditioner is built: the matrix (once or twice the lower triangle) and a
+    // Krylov basis of 40 vectors. A factor's memory is not predicted (MUMPS through PETSc
+    // analyses at the first factorization): --max-memory bounds only this.
+    const double bytes = 12.0 * static_cast<double>(nnz) + 8.0 * n * 40.0;
+    if (maxBytes > 0.0 && bytes > maxBytes)
+    {
+      this->Why = "PETSc's matrix and Krylov basis would exceed the memory limit";
+      return LinearStatus::TooLarge;
+    }
+    this->Bytes = bytes;
+    return LinearStatus::Ok;
+  }
+
+  double PredictedBytes() const override { return this->Bytes; }
+
+  LinearStatus Factorize(const SymmetricMatrix& a) override
+  {
+    if (!this->A)
+    {
+      this->Why = "PETSc: factorize before analyse";
+      return LinearStatus::Failed;
+    }
+    const double* v = a.valuePtr();
+    for (std::size_t p = 0; p < this->Lower.size(); ++p)
+    {
+      this->Values[this->Lower[p]] = v[p];
+      if (this->Upper[p] >= 0)
+      {
+        this->Values[this->Upper[p]] = v[p];
+      }
+    }
+    // The values changed in place: an assembly tells PETSc (its state grows, the preconditioner
+    // is rebuilt).
+    if (MatAssemblyBegin(this->A, MAT_FINAL_ASSEMBLY) != 0 ||
+      MatAssemblyEnd(this->A, MAT_FINAL_ASSEMBLY) != 0 || KSPSetOperators(this->Ksp, this->A, this->A) != 0 || KSPSetUp(this->Ksp) != 0)
+    {
+      this->Why = "PETSc's preconditioner failed on this matrix";
+      return LinearStatus::Failed;
+    }
+    PC pc = nullptr;
+    KSPGetPC(this->Ksp, &pc);
+    PCFailedReason failed = PC_NOERROR;
+    PCGetFailedReason(pc, &failed);
+    if (failed != PC_NOERROR)
+    {
+      this->Why = std::string("PETSc's preconditioner failed: ") + PCFailedReasons[failed];
+      return failed == PC_FACTOR_OUTMEMORY ? LinearStatus::TooLarge : LinearStatus::Failed;
+    }
+    // The factor is LDL^T of a symmetric matrix: a positive definite solver checks its inertia.
+    if (this->Kind == MatrixKind::PositiveDefinite && this->NegativeEigenvalues() > 0)
+    {
+      this->Why = "the matrix is not positive definite";
+      return LinearStatus::NotPositiveDefinite;
+    }
+    return LinearStatus::Ok;
+  }
+
+  int NegativeEigenvalues() const override
+  {
+    // Only a factorization knows the inertia: PC cholesky (e.g. with MUMPS) tells it.
+    PC pc = nullptr;
+    PetscBool factor = PETSC_FALSE;
+    if (!this->Ksp || KSPGetPC(this->Ksp, &pc) != 0 ||
+      PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCCHOLESKY, &factor) != 0 || !factor)
+    {
+      return -1;
+    }
+    Mat f = nullptr;
+    PetscInt negative = 0;
+    // Only the negative count: the zero and positive ones need MUMPS's null-pivot detection.
+    if (PCFactorGetMatrix(pc, &f) != 0 || MatGetInertia(f, &negative, nullptr, nullptr) != 0)
+    {
+      return -1;
+    }
+    return static_cast<int>(negative);
+  }
+
+  bool Solve(Eigen::VectorXd& x) override
+  {
+    if (!this->Ksp || x.size() != this->N)
+    {
+      this->Why = "PETSc: solve before factorize";
+      return false;
+    }
+    if (VecPlaceArray(this->B, x.data()) != 0 || KSPSolve(this->Ksp, this->B, this->X) != 0)
+    {
+      VecResetArray(this->B);
+      this->Why = "PETSc's Krylov solve failed";
+      return false;
+    }
+    VecResetArray(this->B);
+    KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
+    KSPGetConvergedReason(this->Ksp, &reason);
+    PetscInt iterations = 0;
+    KSPGetIterationNumber(this->Ksp, &iterations);
+    this->Iterations += iterations;
+    if (reason < 0)
+    {
+      this->Why = "PETSc's Krylov solve did not converge (" + Reason(reason) + " after " +
+        std::to_string(iterations) + " iterations)";
+      return false;
+    }
+    const PetscScalar* y = nullptr;
+    VecGetArrayRead(this->X, &y);
+    for (int i = 0; i < this->N; ++i)
+    {
+      x[i] = y[i];
+    }
+    VecRestoreArrayRead(this->X, &y);
+    return true;
+  }
+
+  long long KrylovIterations() const override { return this->Iterations; }
+
+private:
+  /** The defaults (see FoamLinearSolver.h), then PETSc's options database (prefix foam_: e.g.
+   *  PETSC_OPTIONS="-foam_ksp_type gmres -foam_pc_type ..."), which wins. */
+  void Configure()
+  {
+    PC pc = nullptr;
+    KSPGetPC(this->Ksp, &pc);
+    KSPSetOptionsPrefix(this->Ksp, "foam_");
+    KSPSetTolerances(this->Ksp, 1e-10, 1e-50, PETSC_DEFAULT, 2000);
+    KSPSetType(this->Ksp, KSPPREONLY);
+    PCSetType(pc, PCCHOLESKY);
+    PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
+    KSPSetFromOptions(this->Ksp);
+    // A field split asked for in the options gets the saddle point's two blocks.
+    PetscBool split = PETSC_FALSE;
+    PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split);
+    if (split && this->Primal > 0 && this->Primal < this->N)
+    {
+      IS primal = nullptr, multipliers = nullptr;
+      ISCreateStride(PETSC_COMM_SELF, this->Primal, 0, 1, &primal);
+      ISCreateStride(PETSC_COMM_SELF, this->N - this->Primal, this->Primal, 1, &multipliers);
+      PCFieldSplitSetIS(pc, "y", primal);
+      PCFieldSplitSetIS(pc, "w", multipliers);
+      ISDestroy(&primal);
+      ISDestroy(&multipliers);
+    }
+  }
+
+  void Free()
+  {
+    if (this->Ksp)
+    {
+      KSPDestroy(&this->Ksp);
+    }
+    if (this->A)
+    {
+      MatDestroy(&this->A);
+    }
+    if (this->B)
+    {
+      VecDestroy(&this->B);
+    }
+    if (this->X)
+    {
+      VecDestroy(&this->X);
+    }
+  }
+
+  MatrixKind Kind;
+  int Primal = -1;
+  int N = 0;
+  double Bytes = 0.0;
+  long long Iterations = 0;
+  Mat A = nullptr;
+  Vec B = nullptr, X = nullptr;
+  KSP Ksp = nullptr;
+  std::vector<PetscInt> RowStart, ColumnIndex;
+  std::vector<PetscScalar> Values;
+  std::vector<int> Lower, Upper; ///< the AIJ slots of each lower-triangle entry (-1: on the diagonal)
+};
+} // namespace
+
+std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind)
+{
+  auto s = std::make_unique<PetscSolver>(kind);
+  if (!s->Start())
+  {
+    return nullptr;
+  }
+  return s;
+}
+
+bool PetscBuilt()
+{
+  return true;
+}
+
+void StopPetsc()
+{
+  PetscBool started = PETSC_FALSE, stopped = PETSC_FALSE;
+  PetscInitialized(&started);
+  PetscFinalized(&stopped);
+  if (started && !stopped)
+  {
+    PetscFinalize();
+  }
+}
+#else
+std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind)
+{
+  return nullptr;
+}
+
+bool PetscBuilt()
+{
+  return false;
+}
+
+void StopPetsc() {}
+#endif
+
+} // namespace foam
