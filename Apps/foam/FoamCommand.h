@@ -71,6 +71,13 @@ struct SolverChoice
 void AddSolverOptions(po::options_description& opts, SolverUse use);
 /** Reads and checks them (UsageError if impossible) and applies --threads. */
 SolverChoice SolverOptionsFrom(const po::variables_map& vm, SolverUse use);
+/**
+ * Under an MPI launcher with more than one rank: the saddle point's systems divided between the
+ * ranks by PETSc (auto becomes petsc; the Levenberg-Marquardt fallback too), every rank running
+ * the same iteration; UsageError for what cannot run so (Gauss-Seidel, Levenberg-Marquardt as the
+ * solver, other back-ends, --max-seconds). Nothing on one rank.
+ */
+void DistributeSolver(SolverChoice& solver, const std::string& command);
 /** --threads N (in AddSolverOptions too) and its effect: omp_set_num_threads(N) when N > 0. */
 void AddThreadsOption(po::options_description& opts);
 void ApplyThreadsOption(const po::variables_map& vm);

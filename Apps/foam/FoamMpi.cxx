@@ -111,6 +111,19 @@ void Barrier()
 #endif
 }
 
+bool AllTrue(bool ok)
+{
+#ifdef FOAMVTK_HAVE_MPI
+  if (started && size > 1)
+  {
+    int mine = ok ? 1 : 0, all = 0;
+    MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_LAND, MPI_COMM_WORLD);
+    return all != 0;
+  }
+#endif
+  return ok;
+}
+
 std::vector<long long> AllGather(const std::vector<long long>& mine)
 {
 #ifdef FOAMVTK_HAVE_MPI

@@ -34,6 +34,8 @@ int Size();
 int LocalSize();
 /** Waits for every rank. */
 void Barrier();
+/** Whether `ok` is true on every rank (a collective step: every rank must call it). */
+bool AllTrue(bool ok);
 /** Every rank's values (each rank gives `mine`, of any length), concatenated in rank order, on
  *  every rank. */
 std::vector<long long> AllGather(const std::vector<long long>& mine);

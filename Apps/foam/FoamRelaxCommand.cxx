@@ -1,5 +1,6 @@
 // foam relax: bring a network to the quasi-static equilibrium and write it with its report.
 #include "FoamCommand.h"
+#include "FoamMpi.h"
 
 #include "FoamEquilibrium.h"
 #include "FoamFrame.h"
@@ -54,7 +55,9 @@ int RelaxCommand(int argc, char** argv)
   {
     throw UsageError{ "the output file must end in .vtp (got '" + output + "')" };
   }
-  const SolverChoice solver = SolverOptionsFrom(vm, SolverUse::Relax);
+  SolverChoice solver = SolverOptionsFrom(vm, SolverUse::Relax);
+  DistributeSolver(solver, "relax"); // under mpirun: one system over all ranks
+  const bool writer = mpi::Rank() == 0;
   Mesh mesh;
   std::string error;
   if (!ReadNetworkFile(vm["input"].as<std::string>(), mesh, &error))
@@ -68,16 +71,17 @@ int RelaxCommand(int argc, char** argv)
   {
     throw UsageError{ "the relaxation left an invalid network (not written): " + v.Summary() };
   }
-  if (!WriteRelaxed(mesh, r, solver.newton.gamma, output, &error))
+  if (writer && !WriteRelaxed(mesh, r, solver.newton.gamma, output, &error))
   {
     throw UsageError{ error };
   }
-  if (!vm.count("quiet"))
+  if (writer && !vm.count("quiet"))
   {
     std::cout << "wrote " << output << ": " << r.ToString() << "\n";
   }
   if (!r.converged)
   {
+    if (writer)
     std::cerr << "foam relax: not converged (the state reached is written): "
               << (r.failure.empty() ? "iteration limit" : r.failure) << "\n";
     return 3;

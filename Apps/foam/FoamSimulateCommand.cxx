@@ -71,6 +71,9 @@ struct RunSpec
   int maxSteps = 0, every = 1, untilCells = 0;
   double maxSeconds = 0.0;
   bool films = true, resume = false, quiet = false;
+  /** Several ranks solve this one run together (DistributeSolver): rank 0 writes and prints,
+   *  and every rank learns whether its writes worked. */
+  bool distributed = false;
   std::string dir, name;
   long long seed = 1;
 };
@@ -91,7 +94,9 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
   const std::vector<std::int64_t>& collapse = spec.collapse;
   const int maxSteps = spec.maxSteps, every = spec.every, untilCells = spec.untilCells;
   const double maxSeconds = spec.maxSeconds;
-  const bool films = spec.films, resume = spec.resume, quiet = spec.quiet;
+  const bool writer = !spec.distributed || mpi::Rank() == 0;
+  const bool films = spec.films, resume = spec.resume, quiet = spec.quiet || !writer;
+  auto agree = [&](bool ok) { return spec.distributed ? mpi::AllTrue(ok) : ok; };
   // The start: the last frame (resume), a file, or a random foam.
   Mesh mesh;
   std::string error;
@@ -179,19 +184,19 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
   }
   run.CollapseNext(collapse);
   // Only now, with a start that is an equilibrium, does anything go to disk.
-  if (!series.Open(dir, name, resume, &error))
+  const bool opened =
+    !writer || (series.Open(dir, name, resume, &error) && (!resume || series.TruncateAfter(step, &error)));
+  if (!agree(opened))
   {
-    throw UsageError{ error };
-  }
-  if (resume && !series.TruncateAfter(step, &error))
-  {
-    throw UsageError{ error };
+    throw UsageError{ writer ? error : std::string("rank 0 could not open the series") };
   }
   auto write = [&]() {
-    if (!series.WriteFrame(FramePolyData(run.State(), o, InfoOf(run)), run.Step(), run.Time(), &error,
-          films ? FilmsPolyData(run.State()) : nullptr))
+    const bool ok = !writer ||
+      series.WriteFrame(FramePolyData(run.State(), o, InfoOf(run)), run.Step(), run.Time(), &error,
+        films ? FilmsPolyData(run.State()) : nullptr);
+    if (!agree(ok))
     {
-      throw UsageError{ error };
+      throw UsageError{ writer ? error : std::string("rank 0 could not write a frame") };
     }
   };
   if (!resume)
@@ -224,8 +229,11 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
         write();
         written = run.Step();
       }
-      std::cerr << (quiet ? "" : "\n") << "foam simulate: " << run.Why()
-                << " (not written; the last valid state is the last frame)\n";
+      if (writer)
+      {
+        std::cerr << (quiet ? "" : "\n") << "foam simulate: " << run.Why()
+                  << " (not written; the last valid state is the last frame)\n";
+      }
       status = 3;
       break;
     }
@@ -263,8 +271,11 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
     }
     if (failed)
     {
-      std::cerr << (quiet ? "" : "\n") << "foam simulate: " << run.Why()
-                << " (its state is the last frame)\n";
+      if (writer)
+      {
+        std::cerr << (quiet ? "" : "\n") << "foam simulate: " << run.Why()
+                  << " (its state is the last frame)\n";
+      }
       status = 3;
       break;
     }
@@ -602,7 +613,18 @@ int SimulateCommand(int argc, char** argv)
     return 0;
   }
   CoarseningOptions o;
-  o.newton = SolverOptionsFrom(vm, SolverUse::Simulate).newton;
+  SolverChoice choice = SolverOptionsFrom(vm, SolverUse::Simulate);
+  const bool distributed = mpi::Size() > 1 && !vm.count("seeds");
+  if (distributed)
+  {
+    DistributeSolver(choice, "simulate"); // one run, its systems over all ranks
+    if (vm["max-seconds"].as<double>() > 0.0)
+    {
+      throw UsageError{ "foam simulate on several ranks: no --max-seconds (the ranks' clocks "
+                        "would decide differently)" };
+    }
+  }
+  o.newton = choice.newton;
   if (!ParseGasModel(vm["gas"].as<std::string>(), o.gas.model))
   {
     throw UsageError{ "unknown --gas '" + vm["gas"].as<std::string>() + "' (imposed, diffusion or none)" };
@@ -680,11 +702,7 @@ int SimulateCommand(int argc, char** argv)
   spec.seed = vm["seed"].as<long long>();
   if (!vm.count("seeds"))
   {
-    if (mpi::Size() > 1)
-    {
-      throw UsageError{ "under an MPI launcher give --seeds A-B: one run per seed, the ranks "
-                        "taking the seeds in turn (a single run is not divided between ranks)" };
-    }
+    spec.distributed = distributed;
     return SimulateOne(vm, spec).status;
   }
   if (Given(vm, "seed"))

@@ -1,5 +1,8 @@
 // The equilibrium solver options shared by foam relax, foam generate --relax and foam simulate.
 #include "FoamCommand.h"
+#include "FoamMpi.h"
+#include "FoamLinearSolver.h"
+#include "FoamText.h"
 
 #include "FoamFrame.h"
 #include "FoamNetworkFile.h"
@@ -249,5 +252,41 @@ bool WriteRelaxed(const Mesh& mesh, const EquilibriumReport& r, double gamma,
   return WritePolyDataFile(pd, path, error);
 }
 
+} // namespace app
+} // namespace foam
+
+namespace foam
+{
+namespace app
+{
+void DistributeSolver(SolverChoice& solver, const std::string& command)
+{
+  if (mpi::Size() <= 1)
+  {
+    return;
+  }
+  const std::string ranks = Cat(mpi::Size(), " ranks");
+  if (solver.gaussSeidel || solver.newton.method != NewtonMethod::SaddlePoint)
+  {
+    throw UsageError{ "foam " + command + " on " + ranks +
+      ": only the Newton solver's saddle point (--solver newton) divides its work" };
+  }
+  if (solver.newton.linearSolver == LinearBackend::Auto)
+  {
+    solver.newton.linearSolver = LinearBackend::Petsc;
+  }
+  if (solver.newton.linearSolver != LinearBackend::Petsc || !PetscBuilt())
+  {
+    throw UsageError{ "foam " + command + " on " + ranks +
+      ": the system is divided between the ranks by PETSc (--linear-solver petsc" +
+      (PetscBuilt() ? ")" : ", not built into this foam)") };
+  }
+  if (solver.newton.maxSeconds > 0.0)
+  {
+    throw UsageError{ "foam " + command + " on " + ranks +
+      ": no --max-seconds (the ranks' clocks would decide differently)" };
+  }
+  SetPetscDistributed(true);
+}
 } // namespace app
 } // namespace foam

@@ -103,13 +103,14 @@ static int Run(int argc, char** argv)
     Usage(std::cout);
     return 0;
   }
-  if (foam::app::mpi::Size() > 1 && cmd != "simulate")
+  if (foam::app::mpi::Size() > 1 && cmd != "simulate" && cmd != "relax")
   {
     // Every rank would do the same work and write the same files.
     if (foam::app::mpi::Rank() == 0)
     {
       std::cerr << "foam " << cmd << ": error: under an MPI launcher with " << foam::app::mpi::Size()
-                << " ranks only 'foam simulate --seeds A-B' divides its work (one run per seed); "
+                << " ranks only 'foam relax' and 'foam simulate' (one system over all ranks) and 'foam "
+                   "simulate --seeds A-B' (one run per seed) divide their work; "
                    "run 'foam "
                 << cmd << "' on one rank\n";
     }

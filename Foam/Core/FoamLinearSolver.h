@@ -125,6 +125,13 @@ std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind);
 /** Whether the PETSc back-end was built in (without starting PETSc). */
 bool PetscBuilt();
 
+/**
+ * Whether PETSc solvers made from now on divide each system between all ranks of MPI_COMM_WORLD
+ * (every rank then runs the same iteration and makes the same calls) or solve alone on their
+ * rank (the default: e.g. one run per rank in an ensemble).
+ */
+void SetPetscDistributed(bool distributed);
+
 /** Finalizes PETSc if a PETSc solver started it (programs: at the end, after every solver is
  *  gone, before MPI is finalized). */
 void StopPetsc();

@@ -16,6 +16,8 @@ namespace foam
 #ifdef FOAMVTK_HAVE_PETSC
 namespace
 {
+bool distributedSolves = false;
+
 /** Starts PETSc once per process (it reads PETSC_OPTIONS; MPI as a singleton if no launcher
  *  started it); errors come back as codes, never printed or fatal. */
 bool StartPetsc(std::string& why)
@@ -55,7 +57,12 @@ public:
 
   bool Start()
   {
-    return StartPetsc(this->Why);
+    if (!StartPetsc(this->Why))
+    {
+      return false;
+    }
+    this->Comm = distributedSolves ? PETSC_COMM_WORLD : PETSC_COMM_SELF;
+    return true;
   }
 
   std::string Name() const override
@@ -82,7 +89,9 @@ public:
     const int* outer = a.outerIndexPtr();
     const int* inner = a.innerIndexPtr();
     this->N = n;
-    if (KSPCreate(PETSC_COMM_SELF, &this->Ksp) != 0)
+    MPI_Comm_size(this->Comm, &this->Ranks);
+    MPI_Comm_rank(this->Comm, &this->Rank);
+    if (KSPCreate(this->Comm, &this->Ksp) != 0)
     {
       this->Why = "PETSc could not make the solver";
       return LinearStatus::Failed;
@@ -148,17 +157,37 @@ public:
       }
     }
     const PetscInt nnz = this->RowStart[n];
-    const PetscErrorCode made = cholesky
-      ? MatCreateSeqSBAIJWithArrays(PETSC_COMM_SELF, 1, n, n, this->RowStart.data(),
-          this->ColumnIndex.data(), this->Values.data(), &this->A)
-      : MatCreateSeqAIJWithArrays(PETSC_COMM_SELF, n, n, this->RowStart.data(),
-          this->ColumnIndex.data(), this->Values.data(), &this->A);
-    if (made != 0 || VecCreateSeqWithArray(PETSC_COMM_SELF, 1, n, nullptr, &this->B) != 0 ||
-      VecCreateSeq(PETSC_COMM_SELF, n, &this->X) != 0)
+    // Every rank holds the whole system (the Newton iteration runs on each, the same); each gives
+    // PETSc its block of rows, [First, Last).
+    this->First = static_cast<PetscInt>(static_cast<long long>(n) * this->Rank / this->Ranks);
+    this->Last = static_cast<PetscInt>(static_cast<long long>(n) * (this->Rank + 1) / this->Ranks);
+    const PetscInt local = this->Last - this->First;
+    std::vector<PetscInt> diagonal(local, 0), offDiagonal(local, 0);
+    for (PetscInt r = this->First; r < this->Last; ++r)
+    {
+      for (PetscInt p = this->RowStart[r]; p < this->RowStart[r + 1]; ++p)
+      {
+        const PetscInt c = this->ColumnIndex[p];
+        ++(c >= this->First && c < this->Last ? diagonal : offDiagonal)[r - this->First];
+      }
+    }
+    if (MatCreate(this->Comm, &this->A) != 0 ||
+      MatSetSizes(this->A, local, local, n, n) != 0 ||
+      MatSetType(this->A, cholesky ? MATSBAIJ : MATAIJ) != 0 ||
+      MatXAIJSetPreallocation(this->A, 1, diagonal.data(), offDiagonal.data(), diagonal.data(),
+        offDiagonal.data()) != 0 ||
+      MatCreateVecs(this->A, &this->X, &this->B) != 0 ||
+      VecScatterCreateToAll(this->X, &this->Gather, &this->Whole) != 0)
     {
       this->Why = "PETSc could not make the matrix";
       return LinearStatus::Failed;
     }
+    MatSetOption(this->A, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE);
+    if (cholesky)
+    {
+      MatSetOption(this->A, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE);
+    }
+    this->Cholesky = cholesky;
     // Known before the preconditioner is built: the matrix (once or twice the lower triangle) and a
     // Krylov basis of 40 vectors. A factor's memory is not predicted (MUMPS through PETSc
     // analyses at the first factorization): --max-memory bounds only this.
@@ -190,10 +219,38 @@ public:
         this->Values[this->Upper[p]] = v[p];
       }
     }
-    // The values changed in place: an assembly tells PETSc (its state grows, the preconditioner
-    // is rebuilt).
+    for (PetscInt r = this->First; r < this->Last; ++r)
+    {
+      const PetscInt p = this->RowStart[r];
+      if (MatSetValues(this->A, 1, &r, this->RowStart[r + 1] - p, this->ColumnIndex.data() + p,
+            this->Values.data() + p, INSERT_VALUES) != 0)
+      {
+        this->Why = "PETSc did not take the matrix";
+        return LinearStatus::Failed;
+      }
+    }
     if (MatAssemblyBegin(this->A, MAT_FINAL_ASSEMBLY) != 0 ||
-      MatAssemblyEnd(this->A, MAT_FINAL_ASSEMBLY) != 0 || KSPSetOperators(this->Ksp, this->A, this->A) != 0 || KSPSetUp(this->Ksp) != 0)
+      MatAssemblyEnd(this->A, MAT_FINAL_ASSEMBLY) != 0 ||
+      KSPSetOperators(this->Ksp, this->A, this->A) != 0)
+    {
+      this->Why = "PETSc did not take the matrix";
+      return LinearStatus::Failed;
+    }
+    if (this->Cholesky && this->Ranks > 1 && !this->Tuned)
+    {
+      // Over several ranks MUMPS tells the inertia only without ScaLAPACK at the root.
+      PC pc = nullptr;
+      Mat f = nullptr;
+      KSPGetPC(this->Ksp, &pc);
+      MatSolverType type = nullptr;
+      if (PCFactorSetUpMatSolverType(pc) == 0 && PCFactorGetMatSolverType(pc, &type) == 0 && type &&
+        std::string(type) == MATSOLVERMUMPS && PCFactorGetMatrix(pc, &f) == 0)
+      {
+        MatMumpsSetIcntl(f, 13, 1);
+      }
+      this->Tuned = true;
+    }
+    if (KSPSetUp(this->Ksp) != 0)
     {
       this->Why = "PETSc's preconditioner failed on this matrix";
       return LinearStatus::Failed;
@@ -243,13 +300,18 @@ public:
       this->Why = "PETSc: solve before factorize";
       return false;
     }
-    if (VecPlaceArray(this->B, x.data()) != 0 || KSPSolve(this->Ksp, this->B, this->X) != 0)
+    PetscScalar* rhs = nullptr;
+    VecGetArray(this->B, &rhs);
+    for (PetscInt i = this->First; i < this->Last; ++i)
     {
-      VecResetArray(this->B);
+      rhs[i - this->First] = x[i];
+    }
+    VecRestoreArray(this->B, &rhs);
+    if (KSPSolve(this->Ksp, this->B, this->X) != 0)
+    {
       this->Why = "PETSc's Krylov solve failed";
       return false;
     }
-    VecResetArray(this->B);
     KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
     KSPGetConvergedReason(this->Ksp, &reason);
     PetscInt iterations = 0;
@@ -261,13 +323,20 @@ public:
         std::to_string(iterations) + " iterations)";
       return false;
     }
+    // Every rank gets the whole step (the same bits on each).
+    if (VecScatterBegin(this->Gather, this->X, this->Whole, INSERT_VALUES, SCATTER_FORWARD) != 0 ||
+      VecScatterEnd(this->Gather, this->X, this->Whole, INSERT_VALUES, SCATTER_FORWARD) != 0)
+    {
+      this->Why = "PETSc could not gather the solution";
+      return false;
+    }
     const PetscScalar* y = nullptr;
-    VecGetArrayRead(this->X, &y);
+    VecGetArrayRead(this->Whole, &y);
     for (int i = 0; i < this->N; ++i)
     {
       x[i] = y[i];
     }
-    VecRestoreArrayRead(this->X, &y);
+    VecRestoreArrayRead(this->Whole, &y);
     return true;
   }
 
@@ -286,10 +355,10 @@ private:
     PCSetType(pc, PCCHOLESKY);
     PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
     KSPSetFromOptions(this->Ksp);
-    // A field split asked for in the options gets the saddle point's two blocks.
+    // A field split asked for in the options gets the saddle point's two blocks (on one rank).
     PetscBool split = PETSC_FALSE;
     PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCFIELDSPLIT, &split);
-    if (split && this->Primal > 0 && this->Primal < this->N)
+    if (split && this->Ranks == 1 && this->Primal > 0 && this->Primal < this->N)
     {
       IS primal = nullptr, multipliers = nullptr;
       ISCreateStride(PETSC_COMM_SELF, this->Primal, 0, 1, &primal);
@@ -319,6 +388,15 @@ private:
     {
       VecDestroy(&this->X);
     }
+    if (this->Whole)
+    {
+      VecDestroy(&this->Whole);
+    }
+    if (this->Gather)
+    {
+      VecScatterDestroy(&this->Gather);
+    }
+    this->Tuned = false;
   }
 
   MatrixKind Kind;
@@ -327,7 +405,12 @@ private:
   double Bytes = 0.0;
   long long Iterations = 0;
   Mat A = nullptr;
-  Vec B = nullptr, X = nullptr;
+  Vec B = nullptr, X = nullptr, Whole = nullptr;
+  VecScatter Gather = nullptr;
+  MPI_Comm Comm = MPI_COMM_SELF;
+  int Rank = 0, Ranks = 1;
+  PetscInt First = 0, Last = 0;
+  bool Cholesky = false, Tuned = false;
   KSP Ksp = nullptr;
   std::vector<PetscInt> RowStart, ColumnIndex;
   std::vector<PetscScalar> Values;
@@ -350,6 +433,11 @@ bool PetscBuilt()
   return true;
 }
 
+void SetPetscDistributed(bool distributed)
+{
+  distributedSolves = distributed;
+}
+
 void StopPetsc()
 {
   PetscBool started = PETSC_FALSE, stopped = PETSC_FALSE;
@@ -370,6 +458,8 @@ bool PetscBuilt()
 {
   return false;
 }
+
+void SetPetscDistributed(bool) {}
 
 void StopPetsc() {}
 #endif

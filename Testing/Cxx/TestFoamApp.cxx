@@ -641,6 +641,81 @@ TEST(FoamApp, EnsembleOverTwoRanksEqualsTheSeedsRunOneByOne)
 #endif
 }
 
+TEST(FoamApp, RelaxAndSimulateOverTwoRanksMatchOneRank)
+{
+#ifndef FOAM_MPIEXEC
+  GTEST_SKIP() << "built without MPI";
+#else
+  // Issue 15: one foam's systems divided between 2 MPI ranks by PETSc (its parallel MUMPS): a raw
+  // network with its T1 flips and a coarsening run reach the equilibria of one rank (the default
+  // back-end) within the tolerance; rank 0 alone writes.
+  const std::string dir = Temp("mpi-one-foam");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str()), 0);
+  const std::string mpirun = std::string(FOAM_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 2 '" +
+    FOAM_EXECUTABLE + "' ";
+  for (const char* boundary : { "free", "periodic" })
+  {
+    SCOPED_TRACE(boundary);
+    const std::string raw = dir + "/raw-" + boundary + ".vtp";
+    ASSERT_EQ(Foam(foam::Cat("generate -q --cells ", foamtest::Scaled(400, 150), " --seed 3 --boundary ",
+      boundary, " -o '", raw, "'")).code, 0);
+    ASSERT_EQ(Foam("relax -q '" + raw + "' -o '" + dir + "/one.vtp'").code, 0);
+    const std::string log = dir + "/two.txt";
+    ASSERT_EQ(std::system((mpirun + "relax '" + raw + "' -o '" + dir + "/two.vtp' > '" + log + "' 2>&1").c_str()), 0)
+      << Slurp(log);
+    EXPECT_EQ(Lines(Slurp(log)), 1) << Slurp(log); // rank 0's report only
+    const foam::Mesh one = FrameMesh(dir + "/one.vtp"), two = FrameMesh(dir + "/two.vtp");
+    ASSERT_EQ(one.NumberOfCells(), two.NumberOfCells());
+    const foam::SolveOptions o;
+    const double e1 = foam::Measure(one, o).energy, e2 = foam::Measure(two, o).energy;
+    EXPECT_NEAR(e1 / e2, 1.0, 1e-10);
+    ASSERT_EQ(one.NumberOfJunctions(), two.NumberOfJunctions()); // the same flips
+    EXPECT_LT(foamtest::JunctionDistanceModuloRigidMotion(one, two), 1e-8);
+    vtkSmartPointer<vtkPolyData> pd = foam::ReadPolyDataFile(dir + "/two.vtp", nullptr);
+    ASSERT_TRUE(pd);
+    EXPECT_GT(pd->GetFieldData()->GetArray("FoamRelaxT1Flips")->GetComponent(0, 0), 0.0);
+  }
+  // A short coarsening run, free (imposed gas): the same frames within the tolerance.
+  const std::string common = " --cells 200 --seed 4 --steps 4 ";
+  ASSERT_EQ(Foam("simulate -q" + common + "-o '" + dir + "/run1'").code, 0);
+  ASSERT_EQ(std::system((mpirun + "simulate -q" + common + "-o '" + dir + "/run2' > '" + dir +
+    "/run2.txt' 2>&1").c_str()), 0) << Slurp(dir + "/run2.txt");
+  const auto a = CheckSeries(dir + "/run1"), b = CheckSeries(dir + "/run2");
+  ASSERT_EQ(a.size(), 5u);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t f = 0; f < a.size(); ++f)
+  {
+    SCOPED_TRACE(a[f].file);
+    const foam::Mesh x = FrameMesh(dir + "/run1/" + a[f].file), y = FrameMesh(dir + "/run2/" + b[f].file);
+    ASSERT_EQ(x.NumberOfCells(), y.NumberOfCells());
+    const foam::SolveOptions o;
+    EXPECT_NEAR(foam::Measure(x, o).energy / foam::Measure(y, o).energy, 1.0, 1e-10);
+  }
+  // What cannot be divided is refused, one line from rank 0.
+  for (const char* bad : { "relax RAW -o X.vtp --solver gauss-seidel", "relax RAW -o X.vtp --linear-solver mumps",
+         "simulate --cells 50 --steps 1 --max-seconds 5 -o RUN", "check RAW" })
+  {
+    std::string cmd = bad;
+    cmd.replace(cmd.find(cmd.find("RAW") != std::string::npos ? "RAW" : "RUN"), 3,
+      cmd.find("RAW") != std::string::npos ? "'" + dir + "/raw-free.vtp'" : "'" + dir + "/bad-run'");
+    const std::size_t x = cmd.find("X.vtp");
+    if (x != std::string::npos)
+    {
+      cmd.replace(x, 5, "'" + dir + "/bad.vtp'");
+    }
+    const std::string log = dir + "/bad.txt";
+    const int code = std::system((mpirun + cmd + " > /dev/null 2> '" + log + "'").c_str());
+    EXPECT_NE(code, 0) << bad;
+    const std::string err = Slurp(log);
+    EXPECT_EQ(err.find("error:"), err.rfind("error:")) << bad << ": " << err; // one rank says it
+    EXPECT_NE(err.find("error:"), std::string::npos) << bad << ": " << err;
+  }
+  EXPECT_FALSE(Exists(dir + "/bad.vtp"));
+  EXPECT_FALSE(Exists(dir + "/bad-run"));
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+#endif
+}
+
 TEST(FoamApp, EnsembleFromSeparateProcessesAndItsRefusals)
 {
   // The same folders and one manifest when each seed is its own process, as from a job array
