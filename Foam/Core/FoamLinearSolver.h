@@ -132,10 +132,42 @@ bool PetscBuilt();
  */
 void SetPetscDistributed(bool distributed);
 
+/**
+ * Runs f with LeakSanitizer's checks off for what this thread allocates in it (built with
+ * AddressSanitizer; otherwise just runs f): for PETSc's start and end, where Open MPI (started as
+ * a singleton) keeps allocations for the life of the process in code it unloads at the end.
+ */
+template <typename F>
+void WithoutLeakChecks(F&& f);
+
 /** Finalizes PETSc if a PETSc solver started it (programs: at the end, after every solver is
  *  gone, before MPI is finalized). */
 void StopPetsc();
 
 } // namespace foam
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FOAMVTK_LSAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define FOAMVTK_LSAN 1
+#endif
+#ifdef FOAMVTK_LSAN
+#include <sanitizer/lsan_interface.h>
+#endif
+
+template <typename F>
+void foam::WithoutLeakChecks(F&& f)
+{
+#ifdef FOAMVTK_LSAN
+  __lsan_disable();
+  f();
+  __lsan_enable();
+#else
+  f();
+#endif
+}
 
 #endif

@@ -29,7 +29,9 @@ bool StartPetsc(std::string& why)
     return true;
   }
   // Our own handlers: PETSc's would print its error stack and abort on a signal.
-  if (PetscInitializeNoArguments() != 0)
+  PetscErrorCode code = 0;
+  WithoutLeakChecks([&]() { code = PetscInitializeNoArguments(); });
+  if (code != 0)
   {
     why = "PETSc did not start";
     return false;
@@ -445,7 +447,7 @@ void StopPetsc()
   PetscFinalized(&stopped);
   if (started && !stopped)
   {
-    PetscFinalize();
+    WithoutLeakChecks([]() { PetscFinalize(); });
   }
 }
 #else

@@ -586,6 +586,23 @@ TEST(FoamApp, SimulateResumedOrInterruptedRunsMatchAStraightRun)
                           killed + "'").c_str()), 0);
 }
 
+#ifdef FOAM_MPIEXEC
+/**
+ * mpirun as the tests start it. Under the sanitizers the ranks run without LeakSanitizer: Open
+ * MPI's progress threads keep allocations in components it unloads at the end (unsuppressible,
+ * and not ours); AddressSanitizer's other checks stay on.
+ */
+static std::string MpiRun()
+{
+  std::string run = std::string(FOAM_MPIEXEC) + " --allow-run-as-root --oversubscribe";
+#ifdef FOAMVTK_SANITIZED
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  run = "ASAN_OPTIONS='" + std::string(asan ? asan : "") + ":detect_leaks=0' " + run;
+#endif
+  return run;
+}
+#endif
+
 TEST(FoamApp, EnsembleOverTwoRanksEqualsTheSeedsRunOneByOne)
 {
 #ifndef FOAM_MPIEXEC
@@ -599,7 +616,7 @@ TEST(FoamApp, EnsembleOverTwoRanksEqualsTheSeedsRunOneByOne)
   const std::string mpi = Temp("ens-mpi"), single = Temp("ens-single");
   ASSERT_EQ(std::system(("rm -rf '" + mpi + "' '" + single + "'").c_str()), 0);
   const std::string common = foam::Cat(" --cells ", cells, " --boundary periodic --gas diffusion --steps 3 ");
-  const std::string cmd = std::string(FOAM_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 2 '" +
+  const std::string cmd = MpiRun() + " -n 2 '" +
     FOAM_EXECUTABLE + "' simulate --seeds 1-" + std::to_string(seeds) + common + "-o '" + mpi +
     "' > '" + Temp("ens-mpi.txt") + "' 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << Slurp(Temp("ens-mpi.txt"));
@@ -651,7 +668,7 @@ TEST(FoamApp, RelaxAndSimulateOverTwoRanksMatchOneRank)
   // back-end) within the tolerance; rank 0 alone writes.
   const std::string dir = Temp("mpi-one-foam");
   ASSERT_EQ(std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str()), 0);
-  const std::string mpirun = std::string(FOAM_MPIEXEC) + " --allow-run-as-root --oversubscribe -n 2 '" +
+  const std::string mpirun = MpiRun() + " -n 2 '" +
     FOAM_EXECUTABLE + "' ";
   for (const char* boundary : { "free", "periodic" })
   {
