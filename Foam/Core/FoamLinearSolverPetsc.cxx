@@ -238,9 +238,11 @@ public:
       this->Why = "PETSc did not take the matrix";
       return LinearStatus::Failed;
     }
-    if (this->Cholesky && this->Ranks > 1 && !this->Tuned)
+    if (this->Cholesky && !this->Tuned)
     {
-      // Over several ranks MUMPS tells the inertia only without ScaLAPACK at the root.
+      // MUMPS as the default back-end uses it: AMF ordering (PETSc leaves MUMPS its automatic
+      // choice, whose analysis took three times as long on raw 10,000-cell networks), unless the
+      // options say otherwise; over several ranks the inertia only without ScaLAPACK at the root.
       PC pc = nullptr;
       Mat f = nullptr;
       KSPGetPC(this->Ksp, &pc);
@@ -248,7 +250,16 @@ public:
       if (PCFactorSetUpMatSolverType(pc) == 0 && PCFactorGetMatSolverType(pc, &type) == 0 && type &&
         std::string(type) == MATSOLVERMUMPS && PCFactorGetMatrix(pc, &f) == 0)
       {
-        MatMumpsSetIcntl(f, 13, 1);
+        PetscBool ordering = PETSC_FALSE;
+        PetscOptionsHasName(nullptr, "foam_", "-mat_mumps_icntl_7", &ordering);
+        if (!ordering)
+        {
+          MatMumpsSetIcntl(f, 7, 2);
+        }
+        if (this->Ranks > 1)
+        {
+          MatMumpsSetIcntl(f, 13, 1);
+        }
       }
       this->Tuned = true;
     }
