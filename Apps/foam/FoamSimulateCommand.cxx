@@ -19,6 +19,7 @@
 #include <vtkStringArray.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -319,23 +320,29 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
   return outcome;
 }
 
+/** A whole non-negative integer in std::stoll's syntax; false otherwise. */
+bool ParseNonNegative(const std::string& item, long long& v)
+{
+  std::size_t used = 0;
+  try
+  {
+    v = std::stoll(item, &used);
+  }
+  catch (const std::exception&)
+  {
+    return false;
+  }
+  return used == item.size() && v >= 0;
+}
+
 /** Parses --seeds: A-B ranges and single seeds separated by commas (non-negative, distinct). */
 std::vector<long long> ParseSeeds(const std::string& text)
 {
   std::vector<long long> seeds;
   std::stringstream list(text);
   auto number = [&](const std::string& item) {
-    std::size_t used = 0;
     long long v = -1;
-    try
-    {
-      v = std::stoll(item, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (item.empty() || used != item.size() || v < 0 || item[0] == '+' || item[0] == '-')
+    if (item.empty() || !std::isdigit(static_cast<unsigned char>(item[0])) || !ParseNonNegative(item, v))
     {
       throw UsageError{ "--seeds takes non-negative seeds and ranges A-B separated by commas "
                         "(got '" + text + "')" };
@@ -638,17 +645,8 @@ int SimulateCommand(int argc, char** argv)
     std::stringstream list(vm["collapse"].as<std::string>());
     for (std::string item; std::getline(list, item, ',');)
     {
-      std::size_t used = 0;
       long long id = -1;
-      try
-      {
-        id = std::stoll(item, &used);
-      }
-      catch (const std::exception&)
-      {
-        used = 0;
-      }
-      if (used != item.size() || id < 0)
+      if (!ParseNonNegative(item, id))
       {
         throw UsageError{ "--collapse takes BubbleIds separated by commas (got '" + item + "')" };
       }
