@@ -78,6 +78,8 @@ void Usage(std::ostream& out)
          "  render     pictures of a frame or a series (PNG and SVG; periodic foams as tiles)\n"
          "  export     a network as a Surface Evolver datafile (string model, arc mode)\n"
          "  check      whether networks and series (every frame) are valid\n\n"
+         "Under mpirun: 'foam relax' and 'foam simulate' divide each system between the ranks\n"
+         "(PETSc); 'foam simulate --seeds A-B' gives each rank its own seeds.\n\n"
          "Run 'foam COMMAND --help' for the options of a command.\n";
 }
 }
