@@ -100,8 +100,6 @@ public:
   virtual int NegativeEigenvalues() const = 0;
   /** Solves with the last factorization: b in, x out. False on failure. */
   virtual bool Solve(Eigen::VectorXd& x) = 0;
-  /** Krylov iterations of every solve so far (0 for a direct back-end). */
-  virtual long long KrylovIterations() const { return 0; }
   /** Why the last call failed, in one line. */
   const std::string& Message() const { return this->Why; }
 

@@ -103,22 +103,20 @@ public:
     KSPGetPC(this->Ksp, &pc);
     PetscBool cholesky = PETSC_FALSE;
     PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCCHOLESKY, &cholesky);
-    this->Lower.assign(outer[n], 0);
-    this->Upper.assign(outer[n], -1);
     if (cholesky)
     {
       // A Cholesky (LDL^T) factor takes the upper triangle (SBAIJ, which gives the inertia): our
-      // lower triangle's columns are its rows.
+      // lower triangle's columns are its rows, and its values are given as they are.
       this->RowStart.assign(outer, outer + n + 1);
       this->ColumnIndex.assign(inner, inner + outer[n]);
-      this->Values.assign(outer[n], 0.0);
-      for (int p = 0; p < outer[n]; ++p)
-      {
-        this->Lower[p] = p;
-      }
+      this->Values.clear();
+      this->Lower.clear();
+      this->Upper.clear();
     }
     else
     {
+      this->Lower.assign(outer[n], 0);
+      this->Upper.assign(outer[n], -1);
       // The full symmetric matrix in compressed rows (AIJ), columns ascending in each row: row r
       // gets (r, c) of column c < r as the loop over columns reaches c, then its own column's
       // entries (rows r and below, mirrored).
@@ -213,6 +211,7 @@ public:
       return LinearStatus::Failed;
     }
     const double* v = a.valuePtr();
+    // The upper triangle (Cholesky) is a's own values; the full matrix (AIJ) is filled from them.
     for (std::size_t p = 0; p < this->Lower.size(); ++p)
     {
       this->Values[this->Lower[p]] = v[p];
@@ -221,11 +220,12 @@ public:
         this->Values[this->Upper[p]] = v[p];
       }
     }
+    const double* values = this->Cholesky ? v : this->Values.data();
     for (PetscInt r = this->First; r < this->Last; ++r)
     {
       const PetscInt p = this->RowStart[r];
       if (MatSetValues(this->A, 1, &r, this->RowStart[r + 1] - p, this->ColumnIndex.data() + p,
-            this->Values.data() + p, INSERT_VALUES) != 0)
+            values + p, INSERT_VALUES) != 0)
       {
         this->Why = "PETSc did not take the matrix";
         return LinearStatus::Failed;
@@ -329,7 +329,6 @@ public:
     KSPGetConvergedReason(this->Ksp, &reason);
     PetscInt iterations = 0;
     KSPGetIterationNumber(this->Ksp, &iterations);
-    this->Iterations += iterations;
     if (reason < 0)
     {
       this->Why = "PETSc's Krylov solve did not converge (" + Reason(reason) + " after " +
@@ -352,8 +351,6 @@ public:
     VecRestoreArrayRead(this->Whole, &y);
     return true;
   }
-
-  long long KrylovIterations() const override { return this->Iterations; }
 
 private:
   /** The defaults (see FoamLinearSolver.h), then PETSc's options database (prefix foam_: e.g.
@@ -416,7 +413,6 @@ private:
   int Primal = -1;
   int N = 0;
   double Bytes = 0.0;
-  long long Iterations = 0;
   Mat A = nullptr;
   Vec B = nullptr, X = nullptr, Whole = nullptr;
   VecScatter Gather = nullptr;
@@ -427,7 +423,7 @@ private:
   KSP Ksp = nullptr;
   std::vector<PetscInt> RowStart, ColumnIndex;
   std::vector<PetscScalar> Values;
-  std::vector<int> Lower, Upper; ///< the AIJ slots of each lower-triangle entry (-1: on the diagonal)
+  std::vector<int> Lower, Upper; ///< AIJ: the slots of each lower-triangle entry (-1: none above)
 };
 } // namespace
 
