@@ -131,6 +131,7 @@ for n in "${sizes[@]}"; do
       [ -f "$dir/relaxed.vtp" ] || { echo "bench: Newton wrote no relaxed $n-cell $b network" >&2; exit 1; }
       "$foam" generate -q --from "$dir/relaxed.vtp" --polydispersity 0.01 -o "$dir/warm.vtp"
       relax "$n" "$b" warm newton "$dir/warm.vtp" "$dir/w1.vtp" --no-fallback
+      relax "$n" "$b" warm "newton --flip-patch 0" "$dir/warm.vtp" "$dir/w0.vtp" --no-fallback --flip-patch 0
       relax "$n" "$b" warm levenberg-marquardt "$dir/warm.vtp" "$dir/w2.vtp" --solver levenberg-marquardt
       relax "$n" "$b" warm gauss-seidel "$dir/warm.vtp" "$dir/w3.vtp" --solver gauss-seidel --t-dist 0 --max-seconds "$gsLimit" --max-iterations 1000000
       "$foam" generate -q --from "$dir/relaxed.vtp" --straighten -o "$dir/straight.vtp"
@@ -158,18 +159,19 @@ done
 
 # Time per coarsening step: the first STEPS steps of the paper's Figure-6 setting (free, imposed
 # gas, kappa 100, dt 1) from a relaxed network.
-printf '\n| cells | steps | seconds per step | Newton iterations per step | T1 per step | T2 per step | fallbacks | load |\n'
-printf '|---|---|---|---|---|---|---|---|\n'
+printf '\n| cells | flip patch | steps | seconds per step | Newton iterations per step | T1 per step | T2 per step | fallbacks | load |\n'
+printf '|---|---|---|---|---|---|---|---|---|\n'
 for n in $stepSizes; do
   start="$dir/relaxed-free-$n.vtp"
   if [ ! -f "$start" ]; then
     "$foam" generate -q --cells "$n" --seed 1 -o "$dir/s.vtp"
     "$foam" relax -q "$dir/s.vtp" -o "$start" --max-iterations 1000 --max-memory 2048 || true
   fi
+  for patch in 4 0; do # the default (FoamT1Policy.h's patches around flips), and without
   l=$(load)
   rm -rf "$dir/run"
-  "$foam" simulate -q -i "$start" --steps "$steps" --every 1 -o "$dir/run" --threads 1 --max-memory 2048 || true
-  python3 - "$dir/run" "$n" "$l" <<'EOF'
+  "$foam" simulate -q -i "$start" --steps "$steps" --every 1 -o "$dir/run" --threads 1 --max-memory 2048 --flip-patch "$patch" || true
+  python3 - "$dir/run" "$n" "$l" "$patch" <<'EOF'
 import glob, re, struct, sys, zlib
 # The per-step numbers are in each frame's field data (FoamRelaxSeconds, FoamRelaxIterations,
 # FoamStepT1, FoamStepT2, FoamRelaxFallback), read from the .vtp's appended raw block.
@@ -194,10 +196,11 @@ def fields(path):
 frames = sorted(glob.glob(sys.argv[1] + '/foam_*.vtp'))[1:]
 rows = [fields(f) for f in frames]
 if not rows:
-    print('| %s | 0 | - | - | - | - | - | %s |' % (sys.argv[2], sys.argv[3])); sys.exit()
+    print('| %s | %s | 0 | - | - | - | - | - | %s |' % (sys.argv[2], sys.argv[4], sys.argv[3])); sys.exit()
 mean = lambda k: sum(r.get(k, 0) for r in rows) / len(rows)
-print('| %s | %d | %.2f | %.1f | %.0f | %.0f | %d | %s |' % (sys.argv[2], len(rows), mean('FoamRelaxSeconds'),
+print('| %s | %s | %d | %.2f | %.1f | %.0f | %.0f | %d | %s |' % (sys.argv[2], sys.argv[4], len(rows), mean('FoamRelaxSeconds'),
       mean('FoamRelaxIterations'), mean('FoamStepT1'), mean('FoamStepT2'),
       sum(1 for r in rows if r.get('FoamRelaxFallback', 0) > 0), sys.argv[3]))
 EOF
+  done
 done

@@ -78,6 +78,9 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
     ("t1-schedule", po::value<std::string>()->value_name("S"),
      "when due films flip: batch (converge, flip all, converge again; newton's default) | "
      "each-iteration (after every iteration; levenberg-marquardt's default)")
+    ("flip-patch", po::value<int>()->default_value(4)->value_name("R"),
+     "newton: after a batch of flips in a converged network, relax the cells within R rings of "
+     "the flips first, the rest held (0: not)")
     ("linear-solver", po::value<std::string>()->default_value("auto")->value_name("L"),
      "Newton's factorization: auto (MUMPS for newton, CHOLMOD for levenberg-marquardt) | mumps | "
      "cholmod | eigen | petsc (PETSc's solvers: by default its Cholesky with MUMPS; any KSP and "
@@ -127,6 +130,11 @@ SolverChoice SolverOptionsFrom(const po::variables_map& vm, SolverUse use)
   o.angleTolerance = vm["angle-tolerance"].as<double>();
   o.t1.distance = vm["t-dist"].as<double>();
   o.maxSeconds = relax ? vm["max-seconds"].as<double>() : 0.0;
+  o.t1.patchRings = vm["flip-patch"].as<int>();
+  if (o.t1.patchRings < 0 || o.t1.patchRings > 1000)
+  {
+    throw UsageError{ "--flip-patch must be between 0 and 1000 rings" };
+  }
   if (vm.count("t1-schedule") && !ParseT1Schedule(vm["t1-schedule"].as<std::string>(), o.t1.schedule))
   {
     throw UsageError{ "unknown --t1-schedule '" + vm["t1-schedule"].as<std::string>() +

@@ -21,6 +21,7 @@ std::string EquilibriumReport::ToString() const
     this->maxTurningError, "; energy ", this->energy,
     "; T1 flips ", this->t1Flips, " (", this->t1Refused, " refused, ", this->t1FlipBacks,
     " flipped back, ", this->t1Batches, " batches); ", this->factorizations, " factorizations",
+    this->patches > 0 ? Cat(" (and ", this->patchFactorizations, " of ", this->patches, " patches around flips)") : std::string(),
     this->fallback ? " (Levenberg-Marquardt after the saddle point failed)" : "",
     this->failure.empty() ? "" : "; " + this->failure);
 }

@@ -67,6 +67,8 @@ struct EquilibriumReport
   int t1Batches = 0; ///< batches of flips (FoamT1Policy.h)
   int factorizations = 0; ///< Newton: numerical factorizations
   int analyses = 0;       ///< Newton: symbolic analyses (one per topology)
+  int patches = 0;        ///< Newton: flip batches whose cells were relaxed first (FoamT1Policy.h)
+  int patchFactorizations = 0; ///< ... the factorizations of their (small) systems
   /** The saddle-point solve failed and Levenberg-Marquardt solved from its start (FoamNewton.h). */
   bool fallback = false;
   std::string failure; ///< empty, or why and where the solve failed

@@ -106,6 +106,11 @@ namespace
 /** Systems smaller than this (about 2,000 cells) are assembled on one thread: below it, waking
  *  threads costs more than they gain. */
 constexpr int ParallelUnknowns = 20000;
+/** Flip batches of at most this many films get a patch relaxation (FoamT1Policy.h), of at most
+ *  PatchIterations iterations (a larger batch, e.g. of a raw start, disturbs the network
+ *  everywhere; measured: a 49-film patch of 28,000 unknowns did not converge in 20). */
+constexpr std::size_t PatchFlips = 16;
+constexpr int PatchIterations = 12;
 /** Repairs of stuck junctions per solve. */
 constexpr int MaxRepairs = 20;
 
@@ -218,6 +223,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     ? MakeSaddlePointSystem(m, o, *solver)
     : MakeLevenbergMarquardtSystem(m, o, *solver);
   T1Policy t1(o.t1, m, o.gamma);
+  int patches = 0, patchFactorizations = 0;
 
   auto count = [&]() {
     r.t1Flips = t1.Flips();
@@ -226,6 +232,8 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.t1Batches = t1.Batches();
     r.factorizations = system->Factorizations;
     r.analyses = system->Analyses;
+    r.patches = patches;
+    r.patchFactorizations = patchFactorizations;
   };
   bool rebuild = true;
   int repairs = 0;
@@ -258,6 +266,22 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r = Measure(m, o);
     if (t1.Update(m, IterationState{ it, r.converged, step.stalled }) > 0)
     {
+      if (o.method == NewtonMethod::SaddlePoint && o.t1.patchRings > 0 && r.converged &&
+        t1.LastFlipped().size() <= PatchFlips)
+      {
+        // The flips of a converged network disturb it around them most: the cells there are
+        // relaxed first with the rest held (a small system), and the whole network then starts
+        // from that (measured, 10,000-cell warm frame: 3 flips, 14 -> 10 iterations, 2.85 ->
+        // 2.32 s; the first 5 coarsening steps of Figure 6: 60 -> 50 s).
+        const PatchResult p =
+          RelaxPatch(m, o, PatchAround(m, t1.LastFlipped(), o.t1.patchRings), PatchIterations);
+        patches += 1;
+        patchFactorizations += p.factorizations;
+        for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+        {
+          m.WrapJunction(v);
+        }
+      }
       rebuild = true;
       r = Measure(m, o);
       count();

@@ -15,14 +15,17 @@
  *    delta times its diagonal (delta grown until the inertia is right, inertia correction as in
  *    IPOPT), so that every step is a descent direction of the merit function
  *    E / gamma + nu * sum |c|. A step is cut back until it lowers the merit (Armijo) or halves the
- *    residual of the equations, keeps every bulge inside (-pi, pi) and every simple cell simple.
+ *    residual of the equations, keeps every bulge inside (-pi, pi) and every simple cell simple;
+ *    from a state that meets the areas, a full step refused for the area errors it raised gets a
+ *    second-order correction first (one more solve restoring the areas, Nocedal & Wright 18.3).
  *    The rigid motions (and, on a torus, the pressure gauge: one cell's area constraint is left
  *    out, it follows from the others) are taken care of by delta and the reference cell.
  *  - LevenbergMarquardt (the reference): the residual rows (areas, angles, Laplace) with the
  *    damped normal equations (J^T J + lambda D) dz = -J^T r, Cholesky (CHOLMOD), lambda adapting
  *    to whether the residual fell.
  * T1 flips follow FoamT1Policy.h (batch by default for the saddle point, each iteration for
- * Levenberg-Marquardt). A junction on which no step can be made is repaired by flipping its
+ * Levenberg-Marquardt); a batch of the saddle point's in a converged network is followed by a
+ * relaxation of the cells around it with the rest held (FoamT1Policy.h, RelaxPatch). A junction on which no step can be made is repaired by flipping its
  * shortest film that may flip, or by straightening its films, up to 20 times. A saddle-point
  * solve that fails (not at a time or memory limit) is repeated from its start with
  * Levenberg-Marquardt, whose globalization (the residual norm) is the more forgiving one far from

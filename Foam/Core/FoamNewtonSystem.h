@@ -59,6 +59,29 @@ void SimpleCells(const Mesh& mesh, std::vector<char>& simple);
 /** True if a cell that was simple loops now (a step may not do that), or a bulge left (-pi, pi). */
 bool StepBreaksCells(const Mesh& mesh, const std::vector<char>& simple);
 
+/** The cells within `rings` rings of neighbours of the flipped films' four cells (per face, 1
+ *  inside; the ghost is never inside and not crossed). */
+std::vector<char> PatchAround(const Mesh& mesh, const std::vector<Index>& films, int rings);
+
+/** What a patch relaxation did. */
+struct PatchResult
+{
+  bool converged = false; ///< the patch reached a tenth of the tolerances (else: state restored)
+  int iterations = 0;
+  int factorizations = 0;
+  int unknowns = 0;
+};
+
+/**
+ * Relaxes the patch (per face, 1 inside) with everything else held: the saddle-point Newton
+ * iteration on its junctions (those whose three faces are inside, the ghost counting as inside),
+ * its films (between two faces inside) and its cells' multipliers, on a system of its own (the
+ * sequential direct solver). No flips. If it does not converge within maxIterations, the state
+ * is restored.
+ */
+PatchResult RelaxPatch(Mesh& mesh, const NewtonOptions& options, const std::vector<char>& patch,
+  int maxIterations);
+
 std::unique_ptr<NewtonSystem> MakeSaddlePointSystem(
   Mesh& mesh, const NewtonOptions& options, LinearSolver& solver);
 std::unique_ptr<NewtonSystem> MakeLevenbergMarquardtSystem(

@@ -53,14 +53,23 @@ constexpr int LineSearchSteps = 3;
 class SaddlePointSystem final : public NewtonSystem
 {
 public:
-  SaddlePointSystem(Mesh& m, const NewtonOptions& o, LinearSolver& s)
+  /** With `patch` (per face, 1 inside), only the junctions whose three faces are inside and the
+   *  films between two faces inside move (the ghost counts as inside); the rest is held. */
+  SaddlePointSystem(Mesh& m, const NewtonOptions& o, LinearSolver& s,
+    const std::vector<char>* patch = nullptr)
     : M(m)
     , O(o)
     , Solver(s)
+    , IsPatch(patch != nullptr)
   {
     for (const Cell& c : m.cells)
     {
       this->StartMeanPressure += c.pressure / m.NumberOfFaces();
+    }
+    if (patch)
+    {
+      this->InPatch = *patch;
+      this->FixedReference = this->ReferencePressure();
     }
   }
 
@@ -79,20 +88,51 @@ public:
   int PrimalUnknowns() const { return this->Ny; }
   double Lambda(Index f) const
   {
+    if (this->IsPatch)
+    {
+      // Every face's multiplier enters (those held too), relative to the pressure of the start.
+      return (this->M.cells[f].pressure - this->FixedReference) / this->O.gamma;
+    }
     return this->Row[f] < 0 ? 0.0 : (this->M.cells[f].pressure - this->ReferencePressure()) / this->O.gamma;
   }
   double ReferencePressure() const
   {
-    return this->M.IsPeriodic() ? this->M.cells[this->Reference].pressure
+    return this->M.IsPeriodic() ? this->M.cells[this->M.NumberOfFaces() - 1].pressure
                                 : this->M.cells[this->M.ghost].pressure;
   }
+  /** Patch: whether the moving junctions meet the angles, and the constrained cells their areas,
+   *  to a tenth of the tolerances. */
+  bool Converged() const;
   const SymmetricMatrix& Matrix() const { return this->K; }
   const Eigen::VectorXd& Gradient() const { return this->G; }
   const Eigen::VectorXd& ConstraintResiduals() const { return this->C; }
   double LagrangianValue() const;
 
 private:
-  int Column(int kind, Index i) const { return kind == 2 ? 2 * this->Nv + i : 2 * i + kind; }
+  /** The column of junction i's x (kind 0) or y (1), or film i's bulge (2); -1 if held. */
+  int Column(int kind, Index i) const
+  {
+    if (kind == 2)
+    {
+      return this->FilmColumn[i];
+    }
+    return this->JunctionColumn[i] < 0 ? -1 : this->JunctionColumn[i] + kind;
+  }
+  /** The columns of film e's five unknowns (its junctions' x and y, its bulge), -1 if held. */
+  void FilmColumns(Index e, int idx[5]) const
+  {
+    const Index a = this->M.Origin(2 * e), b = this->M.Dest(2 * e);
+    idx[0] = this->Column(0, a);
+    idx[1] = this->Column(1, a);
+    idx[2] = this->Column(0, b);
+    idx[3] = this->Column(1, b);
+    idx[4] = this->FilmColumn[e];
+  }
+  /** SimpleCells and StepBreaksCells over the system's faces and films. */
+  void MarkSimple();
+  bool Breaks() const;
+  /** The numbering of the unknowns: all of them, or a patch's. */
+  void Number();
   double Energy() const; ///< 2 * total film length (E / gamma)
   double AbsoluteConstraints() const;
   double ResidualNorm() const { return std::sqrt(this->G.squaredNorm() + this->C.squaredNorm()); }
@@ -116,7 +156,13 @@ private:
   LinearSolver& Solver;
   int Nv = 0, Ne = 0, Ny = 0, N = 0;
   Index Reference = None;
+  bool IsPatch = false;
+  std::vector<char> InPatch;  ///< patch: per face
+  double FixedReference = 0.0; ///< patch: the reference pressure at its start
   std::vector<int> Row; ///< per face: its multiplier's row, or -1
+  std::vector<int> JunctionColumn, FilmColumn; ///< per junction (x; y next) and film, or -1
+  std::vector<Index> Junctions, Films; ///< the moving ones, in column order
+  std::vector<Index> Faces; ///< the real faces whose areas the system sees (held or constrained)
   SymmetricMatrix K;
   std::vector<int> FilmSlot;      ///< 15 per film
   std::vector<int> CellSlot;      ///< the entries of CellAreaGradient, cell after cell
@@ -129,6 +175,9 @@ private:
   double PenaltyFloor = 0.0; ///< 2 x the mean perimeter of the cells at the start of the solve
   double LastDelta = 0.0; ///< the last shift that gave the right inertia (0: DeltaMin was enough)
   bool ChordReady = false; ///< the last factorization may serve the next step (see Iterate)
+public:
+  int Corrections = 0; ///< second-order corrections taken
+private:
   double StartMeanPressure = 0.0;
   int LastN = 0; ///< the size of the last analysed system
   StateCopy Saved;
@@ -136,50 +185,149 @@ private:
   std::vector<double> Local; ///< per junction: the share of the step it takes (empty: all of it)
 };
 
-bool SaddlePointSystem::Rebuild(IterationResult& out)
+void SaddlePointSystem::Number()
 {
-  Mesh& m = this->M;
+  const Mesh& m = this->M;
   this->Nv = m.NumberOfJunctions();
   this->Ne = m.NumberOfFilms();
-  this->Ny = 2 * this->Nv + this->Ne;
-  this->Reference = m.IsPeriodic() ? m.NumberOfFaces() - 1 : None;
-  this->Row.assign(m.NumberOfFaces(), -1);
-  int k = this->Ny;
-  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  const Index nf = m.NumberOfFaces();
+  auto inside = [&](Index f) { return !this->IsPatch || m.IsGhost(f) || this->InPatch[f]; };
+  this->JunctionColumn.assign(this->Nv, -1);
+  this->FilmColumn.assign(this->Ne, -1);
+  this->Junctions.clear();
+  this->Films.clear();
+  this->Faces.clear();
+  for (Index v = 0; v < this->Nv; ++v)
   {
-    if (!m.IsGhost(f) && f != this->Reference)
+    Index h = m.junctions[v].halfEdge;
+    bool moves = true;
+    for (int k = 0; k < 3; ++k, h = m.NextAround(h))
+    {
+      moves = moves && inside(m.Face(h));
+    }
+    if (moves)
+    {
+      this->JunctionColumn[v] = static_cast<int>(2 * this->Junctions.size());
+      this->Junctions.push_back(v);
+    }
+  }
+  int column = static_cast<int>(2 * this->Junctions.size());
+  for (Index e = 0; e < this->Ne; ++e)
+  {
+    if (inside(m.Face(2 * e)) && inside(m.Face(2 * e + 1)))
+    {
+      this->FilmColumn[e] = column++;
+      this->Films.push_back(e);
+    }
+  }
+  this->Ny = column;
+  for (Index f = 0; f < nf; ++f)
+  {
+    if (!m.IsGhost(f) && inside(f))
+    {
+      this->Faces.push_back(f);
+    }
+  }
+  this->Row.assign(nf, -1);
+  // Left out: on a torus the reference cell (its constraint follows from the others); in a
+  // patch, one cell of each connected piece whose moving films do not reach the atmosphere (the
+  // piece's total area is fixed by its held boundary): the piece's last cell found, its pressure
+  // held.
+  std::vector<char> dropped(nf, 0);
+  if (!this->IsPatch)
+  {
+    this->Reference = m.IsPeriodic() ? nf - 1 : None;
+    if (this->Reference != None)
+    {
+      dropped[this->Reference] = 1;
+    }
+  }
+  else
+  {
+    std::vector<char> seen(nf, 0);
+    std::vector<Index> queue;
+    for (Index f0 : this->Faces)
+    {
+      if (seen[f0])
+      {
+        continue;
+      }
+      seen[f0] = 1;
+      queue.assign(1, f0);
+      bool open = false;
+      for (std::size_t q = 0; q < queue.size(); ++q)
+      {
+        const Index start = m.cells[queue[q]].halfEdge;
+        Index h = start;
+        do
+        {
+          const Index g = m.Face(Mesh::Twin(h));
+          if (this->FilmColumn[Mesh::FilmOf(h)] >= 0)
+          {
+            open = open || m.IsGhost(g);
+            if (!m.IsGhost(g) && !seen[g])
+            {
+              seen[g] = 1;
+              queue.push_back(g);
+            }
+          }
+          h = m.Next(h);
+        } while (h != start);
+      }
+      if (!open)
+      {
+        dropped[queue.back()] = 1;
+      }
+    }
+  }
+  int k = this->Ny;
+  for (Index f : this->Faces)
+  {
+    if (!dropped[f])
     {
       this->Row[f] = k++;
     }
   }
   this->N = k;
+}
+
+bool SaddlePointSystem::Rebuild(IterationResult& out)
+{
+  Mesh& m = this->M;
+  this->Number();
   this->ChordReady = false;
   if (this->PenaltyFloor == 0.0)
   {
     double perimeter = 0.0;
-    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    for (Index f : this->Faces)
     {
-      perimeter += m.IsGhost(f) ? 0.0 : CellPerimeter(m, f);
+      perimeter += CellPerimeter(m, f);
     }
-    this->PenaltyFloor = m.NumberOfCells() > 0 ? 2.0 * perimeter / m.NumberOfCells() : 0.0;
+    this->PenaltyFloor = this->Faces.empty() ? 0.0 : 2.0 * perimeter / this->Faces.size();
   }
   // The pattern: every entry the assembly will add, in its order, then the diagonal.
   std::vector<int> entryRow, entryColumn;
-  entryRow.reserve(15 * this->Ne + 24 * m.NumberOfFaces() + this->N);
+  entryRow.reserve(15 * this->Films.size() + 24 * this->Faces.size() + this->N);
   entryColumn.reserve(entryRow.capacity());
   auto add = [&](int r, int c) {
     entryRow.push_back(std::max(r, c));
     entryColumn.push_back(std::min(r, c));
   };
-  for (Index e = 0; e < this->Ne; ++e)
+  // Per film, its 15 entries' places in the entry list (-1: a held unknown's).
+  std::vector<int> filmEntry(15 * this->Films.size(), -1);
+  for (std::size_t k = 0; k < this->Films.size(); ++k)
   {
-    const int idx[5] = { 2 * m.Origin(2 * e), 2 * m.Origin(2 * e) + 1, 2 * m.Dest(2 * e),
-      2 * m.Dest(2 * e) + 1, 2 * this->Nv + e };
+    int idx[5];
+    this->FilmColumns(this->Films[k], idx);
     for (int i = 0; i < 5; ++i)
     {
       for (int j = 0; j <= i; ++j)
       {
-        add(idx[i], idx[j]);
+        if (idx[i] >= 0 && idx[j] >= 0)
+        {
+          filmEntry[15 * k + LowerIndex(i, j)] = static_cast<int>(entryRow.size());
+          add(idx[i], idx[j]);
+        }
       }
     }
   }
@@ -190,7 +338,13 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
     this->CellSlotStart[f] = static_cast<int>(entryRow.size() - cellEntries);
     if (this->Row[f] >= 0)
     {
-      CellAreaGradient(m, f, [&](int kind, Index i, double) { add(this->Row[f], this->Column(kind, i)); });
+      CellAreaGradient(m, f, [&](int kind, Index i, double) {
+        const int c = this->Column(kind, i);
+        if (c >= 0)
+        {
+          add(this->Row[f], c);
+        }
+      });
     }
   }
   this->CellSlotStart[m.NumberOfFaces()] = static_cast<int>(entryRow.size() - cellEntries);
@@ -235,10 +389,11 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
     const int* e = this->K.innerIndexPtr() + outer[c + 1];
     return static_cast<int>(std::lower_bound(b, e, r) - this->K.innerIndexPtr());
   };
-  this->FilmSlot.resize(cellEntries);
-  for (std::size_t p = 0; p < cellEntries; ++p)
+  this->FilmSlot.resize(filmEntry.size());
+  for (std::size_t p = 0; p < filmEntry.size(); ++p)
   {
-    this->FilmSlot[p] = find(entryRow[p], entryColumn[p]);
+    const int q = filmEntry[p];
+    this->FilmSlot[p] = q < 0 ? -1 : find(entryRow[q], entryColumn[q]);
   }
   this->CellSlot.resize(entryRow.size() - cellEntries - this->N);
   for (std::size_t p = 0; p < this->CellSlot.size(); ++p)
@@ -285,44 +440,60 @@ void SaddlePointSystem::Assemble(bool matrix)
     std::fill(value, value + this->K.nonZeros(), 0.0);
   }
   FilmTerms t;
-  for (Index e = 0; e < this->Ne; ++e)
+  for (std::size_t k = 0; k < this->Films.size(); ++k)
   {
+    const Index e = this->Films[k];
     const double w = this->Lambda(m.Face(2 * e)) - this->Lambda(m.Face(2 * e + 1));
     FilmLagrangianTerms(m, e, w, t);
-    const int idx[5] = { 2 * m.Origin(2 * e), 2 * m.Origin(2 * e) + 1, 2 * m.Dest(2 * e),
-      2 * m.Dest(2 * e) + 1, 2 * this->Nv + e };
+    int idx[5];
+    this->FilmColumns(e, idx);
     for (int i = 0; i < 5; ++i)
     {
-      this->EnergyGradient[idx[i]] += t.lengthGradient[i];
+      if (idx[i] >= 0)
+      {
+        this->EnergyGradient[idx[i]] += t.lengthGradient[i];
+      }
     }
     if (matrix)
     {
-      const int* slot = this->FilmSlot.data() + 15 * e;
+      const int* slot = this->FilmSlot.data() + 15 * k;
       for (int q = 0; q < 15; ++q)
       {
-        value[slot[q]] += t.hessian[q];
+        if (slot[q] >= 0)
+        {
+          value[slot[q]] += t.hessian[q];
+        }
       }
     }
   }
   this->G = this->EnergyGradient;
-  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  for (Index f : this->Faces)
   {
-    if (this->Row[f] < 0)
+    const bool constrained = this->Row[f] >= 0;
+    if (!constrained && !this->IsPatch)
     {
-      continue;
+      continue; // the reference cell: no multiplier
     }
     const double lambda = this->Lambda(f);
     const double scale = 1.0 / m.cells[f].targetArea;
     const int* slot = this->CellSlot.data() + this->CellSlotStart[f];
     int q = 0;
     CellAreaGradient(m, f, [&](int kind, Index i, double v) {
-      this->G[this->Column(kind, i)] -= lambda * v;
-      if (matrix)
+      const int c = this->Column(kind, i);
+      if (c < 0)
+      {
+        return;
+      }
+      this->G[c] -= lambda * v;
+      if (matrix && constrained)
       {
         value[slot[q++]] += scale * v;
       }
     });
-    this->C[this->Row[f] - this->Ny] = AreaResidual(m, f);
+    if (constrained)
+    {
+      this->C[this->Row[f] - this->Ny] = AreaResidual(m, f);
+    }
   }
   if (matrix)
   {
@@ -376,8 +547,8 @@ void SaddlePointSystem::ConstraintProduct(const Eigen::VectorXd& dy, Eigen::Vect
 
 double SaddlePointSystem::Energy() const
 {
-  double length = 0.0;
-  for (Index e = 0; e < this->Ne; ++e)
+  double length = 0.0; // of the films that move (the others are constant)
+  for (Index e : this->Films)
   {
     const Vec2 c = this->M.Chord(2 * e);
     length += ArcLength(this->M.bulges[e], std::hypot(c.x, c.y));
@@ -389,17 +560,14 @@ double SaddlePointSystem::AbsoluteConstraints() const
 {
   // A cell that a step empties (or turns inside out) is no foam: the merit is infinite there.
   double sum = 0.0;
-  for (Index f = 0; f < this->M.NumberOfFaces(); ++f)
+  for (Index f : this->Faces)
   {
-    if (!this->M.IsGhost(f))
+    const double c = AreaResidual(this->M, f);
+    if (!(c > -1.0 + MinimumAreaFraction))
     {
-      const double c = AreaResidual(this->M, f);
-      if (!(c > -1.0 + MinimumAreaFraction))
-      {
-        return std::numeric_limits<double>::infinity();
-      }
-      sum += this->Row[f] >= 0 ? std::abs(c) : 0.0;
+      return std::numeric_limits<double>::infinity();
     }
+    sum += this->Row[f] >= 0 ? std::abs(c) : 0.0;
   }
   return sum;
 }
@@ -407,7 +575,7 @@ double SaddlePointSystem::AbsoluteConstraints() const
 double SaddlePointSystem::LagrangianValue() const
 {
   double value = this->Energy();
-  for (Index f = 0; f < this->M.NumberOfFaces(); ++f)
+  for (Index f : this->Faces)
   {
     if (this->Row[f] >= 0)
     {
@@ -422,19 +590,19 @@ void SaddlePointSystem::SetTrial(double alpha)
   Mesh& m = this->M;
   this->Saved.Restore(m);
   const bool local = !this->Local.empty();
-  for (Index v = 0; v < this->Nv; ++v)
+  for (Index v : this->Junctions)
   {
     const double a = local ? alpha * this->Local[v] : alpha;
-    m.junctions[v].pos.x += a * this->Step[2 * v];
-    m.junctions[v].pos.y += a * this->Step[2 * v + 1];
+    m.junctions[v].pos.x += a * this->Step[this->JunctionColumn[v]];
+    m.junctions[v].pos.y += a * this->Step[this->JunctionColumn[v] + 1];
   }
-  for (Index e = 0; e < this->Ne; ++e)
+  for (Index e : this->Films)
   {
     const double a = local ? alpha * std::min(this->Local[m.Origin(2 * e)], this->Local[m.Dest(2 * e)]) : alpha;
-    m.bulges[e] += a * this->Step[2 * this->Nv + e];
+    m.bulges[e] += a * this->Step[this->FilmColumn[e]];
   }
   // dmu_f = -w_f, lambda = mu / A*: the pressures move by gamma * dlambda.
-  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  for (Index f : this->Faces)
   {
     if (this->Row[f] >= 0)
     {
@@ -460,7 +628,7 @@ IterationResult SaddlePointSystem::Iterate()
   }
   const int constraints = this->Constraints();
   this->Saved.Save(m);
-  SimpleCells(m, this->Simple);
+  this->MarkSimple();
   const Eigen::VectorXd energyGradient = this->EnergyGradient;
   const Eigen::VectorXd gradient0 = this->G;
   const Eigen::VectorXd constraint0 = this->C;
@@ -499,7 +667,7 @@ IterationResult SaddlePointSystem::Iterate()
       slopeC += constraint0[i] != 0.0 ? (constraint0[i] > 0.0 ? this->Bdy[i] : -this->Bdy[i])
                                       : std::abs(this->Bdy[i]);
     }
-    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    for (Index f : this->Faces)
     {
       if (this->Row[f] >= 0)
       {
@@ -530,7 +698,7 @@ IterationResult SaddlePointSystem::Iterate()
       // A step that would tangle a few cells is cut back there only (halving the step of their
       // junctions and films, up to LocalHalvings times): on a large network some cell somewhere
       // almost always tangles at the full step, and a global cut slowed everything down.
-      bool broken = StepBreaksCells(m, this->Simple) || this->ReversedFilms(false);
+      bool broken = this->Breaks() || this->ReversedFilms(false);
       for (int local = 0; broken && local < LocalHalvings; ++local)
       {
         if (this->Local.empty())
@@ -540,13 +708,13 @@ IterationResult SaddlePointSystem::Iterate()
         // The cells that tangle, or that border a film the step turns round: their junctions and
         // those of their neighbours take a smaller share.
         std::vector<char> cut(m.NumberOfFaces(), 0);
-        for (Index f = 0; f < m.NumberOfFaces(); ++f)
+        for (Index f : this->Faces)
         {
           cut[f] = this->Simple[f] && !(std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi);
         }
         this->ReversedFilms(true, &cut);
         bool found = false;
-        for (Index f = 0; f < m.NumberOfFaces(); ++f)
+        for (Index f : this->Faces)
         {
           if (!cut[f])
           {
@@ -575,26 +743,64 @@ IterationResult SaddlePointSystem::Iterate()
           x = x < 1.0 ? std::pow(0.5, local + 1) : 1.0;
         }
         this->SetTrial(alpha);
-        broken = StepBreaksCells(m, this->Simple) || this->ReversedFilms(false);
+        broken = this->Breaks() || this->ReversedFilms(false);
       }
       if (broken)
       {
         continue;
       }
-      const double violation = this->AbsoluteConstraints();
-      const double merit = this->Energy() + this->Nu * violation;
-      const bool armijo = std::isfinite(merit) && slope < 0.0 &&
+      double violation = this->AbsoluteConstraints();
+      double merit = this->Energy() + this->Nu * violation;
+      bool armijo = std::isfinite(merit) && slope < 0.0 &&
         merit <= merit0 + (this->Local.empty() ? Armijo * alpha * slope : 0.0);
       this->Assemble(false);
-      const double ratio = this->ResidualNorm() / residual0;
+      double ratio = this->ResidualNorm() / residual0;
       // A step that lowers the residual of the equations and at most doubles the area errors is
       // taken too: near the solution the merit can refuse full Newton steps (the Maratos effect),
       // and on raw starts the residual finds stable equilibria in far fewer steps (measured: an
       // 80-cell raw cluster in 20 iterations instead of more than 200); trading a cell's area for
       // angles is no progress. Either way the step has the inertia of a stable foam, which drives
       // it away from saddles.
-      const bool lowers = std::isfinite(ratio) && ratio < 1.0 &&
-        violation <= 2.0 * c1 + 1e-12 * constraint0.size();
+      auto lowering = [&]() {
+        return std::isfinite(ratio) && ratio < 1.0 && violation <= 2.0 * c1 + 1e-12 * constraint0.size();
+      };
+      bool lowers = lowering();
+      bool corrected = false;
+      if (!armijo && !lowers && alpha == 1.0 && this->Local.empty() &&
+        c1 <= this->O.areaTolerance * static_cast<double>(constraint0.size()))
+      {
+        // Second-order correction (Nocedal & Wright, section 18.3), from a state that meets the
+        // areas but not the angles (e.g. after the cells around a flip were relaxed): the full
+        // step left the constraints' curvature behind and raised the area errors (the Maratos
+        // effect); the same factorization gives the least change that restores
+        // the areas, (K) [d2; w2] = [0; -c(y + dy)], one solve, and y + dy + d2 is tried.
+        Eigen::VectorXd correction(this->N);
+        correction.head(this->Ny).setZero();
+        correction.tail(this->N - this->Ny) = -this->C;
+        if (this->Solver.Solve(correction))
+        {
+          this->Step += correction;
+          this->SetTrial(1.0);
+          if (!this->Breaks() && !this->ReversedFilms(false))
+          {
+            violation = this->AbsoluteConstraints();
+            merit = this->Energy() + this->Nu * violation;
+            armijo = std::isfinite(merit) && slope < 0.0 && merit <= merit0 + Armijo * slope;
+            this->Assemble(false);
+            ratio = this->ResidualNorm() / residual0;
+            lowers = lowering();
+            corrected = armijo || lowers;
+          }
+          if (!corrected)
+          {
+            this->Step -= correction;
+          }
+          else
+          {
+            ++this->Corrections;
+          }
+        }
+      }
       if (armijo || lowers)
       {
         out.accepted = true;
@@ -603,7 +809,7 @@ IterationResult SaddlePointSystem::Iterate()
         // point is a saddle (the shift keeps the inertia right and the steps short).
         out.stalled = ratio > StalledRatio;
         double cut = alpha < 1.0 ? 4.0 : (ratio < 0.1 ? 1e-3 : (ratio < 0.5 ? 0.1 : 0.5));
-        if (alpha == 1.0 && this->Local.empty() && ratio < 1.0)
+        if (alpha == 1.0 && this->Local.empty() && ratio < 1.0 && !corrected)
         {
           // Trust-region test on the merit: when the full step achieved more than 3/4 of the
           // reduction its quadratic model predicted, the model is good and the shift drops
@@ -639,12 +845,74 @@ IterationResult SaddlePointSystem::Iterate()
   return out;
 }
 
+void SaddlePointSystem::MarkSimple()
+{
+  if (!this->IsPatch)
+  {
+    SimpleCells(this->M, this->Simple);
+    return;
+  }
+  this->Simple.assign(this->M.NumberOfFaces(), 0);
+  for (Index f : this->Faces)
+  {
+    this->Simple[f] = std::abs(CellTurning(this->M, f) - 2.0 * Pi) < Pi;
+  }
+}
+
+bool SaddlePointSystem::Breaks() const
+{
+  if (!this->IsPatch)
+  {
+    return StepBreaksCells(this->M, this->Simple);
+  }
+  for (Index e : this->Films)
+  {
+    if (!(std::abs(this->M.bulges[e]) < Pi))
+    {
+      return true;
+    }
+  }
+  for (Index f : this->Faces)
+  {
+    if (this->Simple[f] && !(std::abs(CellTurning(this->M, f) - 2.0 * Pi) < Pi))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool SaddlePointSystem::Converged() const
+{
+  const Mesh& m = this->M;
+  for (Index f : this->Faces)
+  {
+    if (this->Row[f] >= 0 && !(std::abs(AreaResidual(m, f)) <= 0.1 * this->O.areaTolerance))
+    {
+      return false;
+    }
+  }
+  for (Index v : this->Junctions)
+  {
+    double a[3];
+    JunctionAngles(m, v, a);
+    for (double x : a)
+    {
+      if (!(std::abs(x - TwoPiOverThree) <= 0.1 * this->O.angleTolerance))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 bool SaddlePointSystem::ReversedFilms(bool all, std::vector<char>* mark) const
 {
   const Mesh& m = this->M;
   const double shortest = this->O.t1.distance > 0.0 ? this->O.t1.distance : 1e-3;
   bool any = false;
-  for (Index e = 0; e < this->Ne; ++e)
+  for (Index e : this->Films)
   {
     const Index a = m.Origin(2 * e), b = m.Dest(2 * e);
     const Vec2 now = m.Chord(2 * e);
@@ -676,13 +944,13 @@ bool SaddlePointSystem::ChordStep(IterationResult& out)
   this->Assemble(false);
   const double before = this->ResidualNorm();
   this->Saved.Save(m);
-  SimpleCells(m, this->Simple);
+  this->MarkSimple();
   if (!std::isfinite(before) || !this->SolveStep())
   {
     return false;
   }
   this->SetTrial(1.0);
-  if (!StepBreaksCells(m, this->Simple))
+  if (!this->Breaks())
   {
     this->Assemble(false);
     if (this->ResidualNorm() <= ChordRatio * before)
@@ -725,15 +993,16 @@ std::string SaddlePointSystem::Worst() const
     return "no equations";
   }
   const Mesh& m = this->M;
-  if (worst < 2 * this->Nv)
+  const int positions = static_cast<int>(2 * this->Junctions.size());
+  if (worst < positions)
   {
-    const Index v = worst / 2;
+    const Index v = this->Junctions[worst / 2];
     return Cat("largest residual ", value, " in the force balance at junction ", v, " (",
       m.junctions[v].pos.x, ", ", m.junctions[v].pos.y, ")");
   }
   if (worst < this->Ny)
   {
-    const Index e = worst - 2 * this->Nv;
+    const Index e = this->Films[worst - positions];
     return Cat("largest residual ", value, " in the curvature of film ", e, " between junctions ",
       m.Origin(2 * e), " and ", m.Dest(2 * e));
   }
@@ -749,8 +1018,7 @@ std::string SaddlePointSystem::Worst() const
 
 void SaddlePointSystem::Finish()
 {
-
-  if (!this->M.IsPeriodic())
+  if (!this->M.IsPeriodic() || this->IsPatch)
   {
     return;
   }
@@ -772,6 +1040,79 @@ std::unique_ptr<NewtonSystem> MakeSaddlePointSystem(
   Mesh& mesh, const NewtonOptions& options, LinearSolver& solver)
 {
   return std::make_unique<SaddlePointSystem>(mesh, options, solver);
+}
+
+std::vector<char> PatchAround(const Mesh& m, const std::vector<Index>& films, int rings)
+{
+  std::vector<char> inside(m.NumberOfFaces(), 0);
+  std::vector<Index> front;
+  auto take = [&](Index f) {
+    if (!m.IsGhost(f) && !inside[f])
+    {
+      inside[f] = 1;
+      front.push_back(f);
+    }
+  };
+  for (Index e : films)
+  {
+    take(m.Face(2 * e));
+    take(m.Face(2 * e + 1));
+    take(m.Face(m.NextAround(m.NextAround(2 * e))));
+    take(m.Face(m.NextAround(m.NextAround(2 * e + 1))));
+  }
+  for (int ring = 0; ring < rings; ++ring)
+  {
+    std::vector<Index> last;
+    last.swap(front);
+    for (Index f : last)
+    {
+      const Index start = m.cells[f].halfEdge;
+      Index h = start;
+      do
+      {
+        take(m.Face(Mesh::Twin(h)));
+        h = m.Next(h);
+      } while (h != start);
+    }
+  }
+  return inside;
+}
+
+PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>& patch,
+  int maxIterations)
+{
+  PatchResult out;
+  // The patch is small: the sequential direct solver, on every rank alike.
+  const LinearBackend backend =
+    o.linearSolver == LinearBackend::Petsc ? LinearBackend::Auto : o.linearSolver;
+  std::unique_ptr<LinearSolver> solver = MakeLinearSolver(MatrixKind::Indefinite, backend);
+  if (!solver)
+  {
+    return out;
+  }
+  StateCopy start;
+  start.Save(m);
+  SaddlePointSystem s(m, o, *solver, &patch);
+  IterationResult built;
+  if (s.Rebuild(built))
+  {
+    out.unknowns = s.PrimalUnknowns() + s.Constraints();
+    for (; out.iterations < maxIterations && !out.converged; ++out.iterations)
+    {
+      const IterationResult step = s.Iterate();
+      if (!step.failure.empty() || !step.accepted)
+      {
+        break;
+      }
+      out.converged = s.Converged();
+    }
+  }
+  out.factorizations = s.Factorizations;
+  if (!out.converged)
+  {
+    start.Restore(m);
+  }
+  return out;
 }
 
 SaddlePointInertia InertiaOf(const Mesh& mesh, double gamma)

@@ -186,6 +186,7 @@ int T1Policy::Update(Mesh& m, const IterationState& state)
   // Shortest first; a flip moves its neighbours' junctions, so each film is checked again.
   std::sort(due.begin(), due.end());
   int flipped = 0;
+  this->Flipped.clear();
   for (const auto& [length, e] : due)
   {
     (void)length;
@@ -200,7 +201,11 @@ int T1Policy::Update(Mesh& m, const IterationState& state)
       this->BornAt[e] = state.iteration;
       continue;
     }
-    flipped += this->TryFlip(m, e, state.iteration);
+    if (this->TryFlip(m, e, state.iteration))
+    {
+      ++flipped;
+      this->Flipped.push_back(e);
+    }
   }
   if (flipped > 0)
   {

@@ -24,6 +24,16 @@
  * too), a better start than straight or stale arcs. A flip that would make one of its four cells loop
  * (CellTurning other than 2 pi) is undone from a local snapshot (T1Undo) and retried with a new
  * film of half and of twice the length.
+ *
+ * Patches: a batch flipped in a converged network (a warm frame, a coarsening step) leaves it in
+ * equilibrium except around the flips, where the new films are far from theirs (angle errors of
+ * 10-20 degrees). Newton on the whole network from there takes short, shifted steps. So the
+ * saddle-point solver first relaxes the cells within `patchRings` rings of the flips' four cells
+ * with everything else held (FoamNewtonSystem.h's RelaxPatch, a system of a few hundred to a few
+ * thousand unknowns), then the whole network: its residual is then spread thinly over the
+ * patch's boundary (about 1-3 degrees at 3-6 rings, decaying slowly: a foam's elastic response
+ * is long-ranged), and full Newton steps (with a second-order correction where the areas' curvature
+ * refuses them) converge in 2-3 iterations instead of 5.
  */
 #ifndef FoamT1Policy_h
 #define FoamT1Policy_h
@@ -52,6 +62,9 @@ struct T1Options
   double newLength = 1.5; ///< length of a new film, in units of the distance (> 1)
   int cooldown = 5;      ///< EachIteration: iterations during which a new film may not flip
   T1Schedule schedule = T1Schedule::Batch;
+  /** Batch, saddle point: after flipping the due films of a converged network, the cells within
+   *  this many rings around them are relaxed first with the rest held (0: not). */
+  int patchRings = 4;
 };
 
 /** What the solver says of its last iteration. */
@@ -93,6 +106,8 @@ public:
   int Refused() const { return this->RefusedCount; }
   int FlipBacks() const { return this->FlipBackCount; }
   int Batches() const { return this->BatchCount; }
+  /** The films of the last Update's flips (their new films). */
+  const std::vector<Index>& LastFlipped() const { return this->Flipped; }
 
   /** A film below 1e-3 T_dist that can no longer flip (its flips are used up, or a rule refuses
    *  it): the relaxation cannot converge in this topology. A description, or empty. */
@@ -117,6 +132,7 @@ private:
   int FlipBackCount = 0;
   int BatchCount = 0;
   int LastBatch = -1000000; ///< the iteration of the last batch
+  std::vector<Index> Flipped;
 };
 
 } // namespace foam

@@ -379,7 +379,7 @@ TEST(FoamApp, RelaxBadOptions)
   ASSERT_EQ(Foam("generate -q --cells 20 -o '" + in + "'").code, 0);
   for (const char* args : { "--gamma -1", "--gamma nan", "--t-dist -0.1",
          "--solver magic", "--max-iterations 0", "--area-tolerance 0", "--threads 5000",
-         "--max-memory -1" })
+         "--max-memory -1", "--flip-patch -1" })
   {
     const Result r = Foam("relax '" + in + "' -o '" + out + "' " + args);
     EXPECT_EQ(r.code, 2) << args;
@@ -941,7 +941,7 @@ TEST(FoamApp, SimulateBadOptions)
   for (const std::string& args : std::vector<std::string>{ "--gamma -1", "--t-dist 0", "--t-area -1", "--kappa nan",
          "--dt 0", "--gas osmosis", "--every 0", "--steps -2", "--cells 1", "--boundary torus",
          "-i /nonexistent.vtp", "-i " + data + "/Reader/bad-squares.vtp", "--resume",
-         "--max-iterations 0", "--frobnicate", "--gas none" })
+         "--max-iterations 0", "--frobnicate", "--gas none", "--flip-patch 5000" })
   {
     const Result r = Foam("simulate --cells 20 " + args + " -o '" + dir + "'");
     EXPECT_EQ(r.code, 2) << args;

@@ -6,6 +6,7 @@
 #include "FoamGeometry.h"
 #include "FoamLinearSolver.h"
 #include "FoamNewton.h"
+#include "FoamNewtonSystem.h"
 #include "FoamTestUtilities.h"
 #include "FoamTopology.h"
 #include "FoamValidate.h"
@@ -475,5 +476,149 @@ TEST(FoamTopology, UndoT1RestoresTheNetworkExactly)
       ASSERT_TRUE(SameNetwork(m, original, &why)) << "film " << e << ": " << why;
     }
     EXPECT_GT(made, 100);
+  }
+}
+
+namespace
+{
+/** The film of a relaxed network nearest its middle that may flip. */
+Index MiddleFilm(const Mesh& m)
+{
+  Vec2 centre{ 0.0, 0.0 };
+  for (const auto& j : m.junctions)
+  {
+    centre.x += j.pos.x / m.NumberOfJunctions();
+    centre.y += j.pos.y / m.NumberOfJunctions();
+  }
+  Index best = None;
+  double nearest = 1e300;
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    const Vec2 p = m.junctions[m.Origin(2 * e)].pos;
+    const double d = std::hypot(p.x - centre.x, p.y - centre.y);
+    if (d < nearest && CheckT1(m, e) == T1Refusal::Done)
+    {
+      nearest = d;
+      best = e;
+    }
+  }
+  return best;
+}
+} // namespace
+
+TEST(SaddlePoint, PatchRelaxationMovesOnlyThePatch)
+{
+  // A flip in a relaxed network, then the cells within 3 rings relaxed with the rest held:
+  // everything outside exactly as it was, the patch in equilibrium (its moving junctions at 120
+  // degrees, its cells at their targets but one, whose pressure is held, where the patch's films
+  // do not reach the atmosphere); and the whole network relaxed from there reaches the same
+  // equilibrium as from the flip directly.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = Voronoi(b, 300, 4, 3);
+    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
+    const Index e = MiddleFilm(m);
+    ASSERT_NE(e, None);
+    ASSERT_EQ(T1Flip(m, e, 0.1), T1Refusal::Done);
+    const Mesh flipped = m;
+    NewtonOptions o = foamtest::Newton(100, 0.0);
+    const std::vector<char> patch = PatchAround(m, { e }, 3);
+    int inside = 0;
+    for (char c : patch)
+    {
+      inside += c;
+    }
+    EXPECT_GT(inside, 10);
+    EXPECT_LT(inside, m.NumberOfCells() / 2);
+    const PatchResult p = RelaxPatch(m, o, patch, 30);
+    ASSERT_TRUE(p.converged) << p.iterations << " iterations";
+    EXPECT_GT(p.factorizations, 0);
+    auto moves = [&](Index v) {
+      Index h = m.junctions[v].halfEdge;
+      bool all = true;
+      for (int k = 0; k < 3; ++k, h = m.NextAround(h))
+      {
+        all = all && (m.IsGhost(m.Face(h)) || patch[m.Face(h)]);
+      }
+      return all;
+    };
+    int moved = 0, offTarget = 0;
+    for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+    {
+      if (!moves(v))
+      {
+        EXPECT_EQ(m.junctions[v].pos.x, flipped.junctions[v].pos.x) << "junction " << v;
+        EXPECT_EQ(m.junctions[v].pos.y, flipped.junctions[v].pos.y) << "junction " << v;
+        continue;
+      }
+      moved += m.junctions[v].pos.x != flipped.junctions[v].pos.x;
+      double a[3];
+      JunctionAngles(m, v, a);
+      for (double x : a)
+      {
+        EXPECT_LT(std::abs(x - TwoPiOverThree), 0.1 * o.angleTolerance) << "junction " << v;
+      }
+    }
+    EXPECT_GT(moved, 4);
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      const bool in = m.IsGhost(f) || patch[f];
+      for (Index k = 0; k < m.NumberOfFilms() && !in; ++k)
+      {
+        if (m.Face(2 * k) == f || m.Face(2 * k + 1) == f)
+        {
+          EXPECT_EQ(m.bulges[k], flipped.bulges[k]) << "film " << k;
+        }
+      }
+      if (!m.IsGhost(f) && !patch[f])
+      {
+        EXPECT_EQ(m.cells[f].pressure, flipped.cells[f].pressure) << "cell " << f;
+      }
+      if (!m.IsGhost(f) && patch[f])
+      {
+        offTarget += !(std::abs(AreaResidual(m, f)) <= 0.1 * o.areaTolerance);
+      }
+    }
+    EXPECT_LE(offTarget, 1);
+    // The whole network from the patch's state and from the flip: one equilibrium.
+    Mesh direct = flipped;
+    const EquilibriumReport rp = RelaxNewton(m, Tight(NewtonMethod::SaddlePoint));
+    const EquilibriumReport rd = RelaxNewton(direct, Tight(NewtonMethod::SaddlePoint));
+    ASSERT_TRUE(rp.converged) << rp.ToString();
+    ASSERT_TRUE(rd.converged) << rd.ToString();
+    ExpectSameEquilibrium(m, direct);
+    std::cout << BoundaryName(b) << ": patch of " << inside << " cells, " << p.unknowns
+              << " unknowns, " << p.iterations << " iterations; then " << rp.sweeps
+              << " iterations, from the flip " << rd.sweeps << "\n";
+  }
+}
+
+TEST(SaddlePoint, PatchesAroundFlipsReachTheSameWarmEquilibria)
+{
+  // Warm frames whose targets change enough for films to flip after the first convergence: with
+  // the patches around the flips (the default) and without, the same flips and the same
+  // equilibrium.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = Voronoi(b, 600, 3, 3);
+    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
+    ApplyPolydispersity(m, 0.05, b == Boundary::Free ? 9 : 5); // seeds with flips
+    Mesh plain = m;
+    NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
+    o.t1.distance = 0.05;
+    ASSERT_GT(o.t1.patchRings, 0);
+    NewtonOptions without = o;
+    without.t1.patchRings = 0;
+    const EquilibriumReport rp = RelaxNewton(m, o);
+    const EquilibriumReport rn = RelaxNewton(plain, without);
+    ASSERT_TRUE(rp.converged) << rp.ToString();
+    ASSERT_TRUE(rn.converged) << rn.ToString();
+    EXPECT_GT(rp.patches, 0) << rp.ToString();
+    EXPECT_EQ(rn.patches, 0);
+    EXPECT_EQ(rp.t1Flips, rn.t1Flips);
+    ExpectSameEquilibrium(m, plain);
+    std::cout << BoundaryName(b) << ": with patches " << rp.ToString() << "\nwithout: " << rn.ToString() << "\n";
   }
 }
