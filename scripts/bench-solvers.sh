@@ -193,7 +193,7 @@ def fields(path):
         if len(block) == struct.calcsize('<' + fmt):
             out[name] = struct.unpack('<' + fmt, block)[0]
     return out
-frames = sorted(glob.glob(sys.argv[1] + '/foam_*.vtp'))[1:]
+frames = sorted(glob.glob(sys.argv[1] + '/foam_[0-9]*.vtp'))[1:]
 rows = [fields(f) for f in frames]
 if not rows:
     print('| %s | %s | 0 | - | - | - | - | - | %s |' % (sys.argv[2], sys.argv[4], sys.argv[3])); sys.exit()

@@ -283,6 +283,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
         }
       }
       rebuild = true;
+      system->Flipped();
       r = Measure(m, o);
       count();
     }

@@ -49,6 +49,8 @@ public:
   virtual std::string Worst() const = 0;
   /** After the last iteration (e.g. the periodic pressure gauge). */
   virtual void Finish() {}
+  /** A batch of flips was made: the next iteration may expect a saddle. */
+  virtual void Flipped() {}
   int Factorizations = 0;
   int Analyses = 0;
   int ChordSteps = 0; ///< steps made with an earlier factorization

@@ -77,6 +77,7 @@ public:
   IterationResult Iterate() override;
   std::string Worst() const override;
   void Finish() override;
+  void Flipped() override { this->AfterFlips = true; }
 
   /** Assembles K (if `matrix`), the gradient and the constraint residuals at the current state. */
   void Assemble(bool matrix);
@@ -157,6 +158,7 @@ private:
   int Nv = 0, Ne = 0, Ny = 0, N = 0;
   Index Reference = None;
   bool IsPatch = false;
+  bool AfterFlips = false;
   std::vector<char> InPatch;  ///< patch: per face
   double FixedReference = 0.0; ///< patch: the reference pressure at its start
   std::vector<int> Row; ///< per face: its multiplier's row, or -1
@@ -640,6 +642,14 @@ IterationResult SaddlePointSystem::Iterate()
   // Levenberg-Marquardt's damping does). A step is only ever taken with the right inertia: it is
   // a descent direction of the merit, and no saddle attracts it.
   double delta = std::max(DeltaMin, this->LastDelta);
+  if (this->AfterFlips)
+  {
+    // A batch of flips leaves a transition-state saddle (one extra negative eigenvalue per
+    // flip or so) more often than not: the smallest shift is not tried first (measured: the
+    // 10,000-cell warm frame 9 -> 6 factorizations, four Figure-6 steps 123 -> 111).
+    delta = std::max(delta, DeltaFirst);
+  }
+  this->AfterFlips = false;
   for (; delta <= DeltaMax; delta = delta <= DeltaMin ? DeltaFirst : DeltaGrow * delta)
   {
     const LinearStatus status = this->FactorizeShifted(delta);
