@@ -108,9 +108,13 @@ namespace
 constexpr int ParallelUnknowns = 20000;
 /** Flip batches of at most this many films get a patch relaxation (FoamT1Policy.h), of at most
  *  PatchIterations iterations (a larger batch, e.g. of a raw start, disturbs the network
- *  everywhere; measured: a 49-film patch of 28,000 unknowns did not converge in 20). */
+ *  everywhere; measured: a 49-film patch of 28,000 unknowns did not converge in 20). A flip next
+ *  to a small cell can leave it at a fraction of its target: such a patch took up to 31
+ *  iterations (of a system of a few hundred unknowns); with 12, two of four patches of the first
+ *  four 10,000-cell Figure-6 steps were given up and the steps took 111 factorizations of the
+ *  whole network, with 40 78. */
 constexpr std::size_t PatchFlips = 16;
-constexpr int PatchIterations = 12;
+constexpr int PatchIterations = 40;
 /** Repairs of stuck junctions per solve. */
 constexpr int MaxRepairs = 20;
 
