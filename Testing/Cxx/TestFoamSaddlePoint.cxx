@@ -41,6 +41,18 @@ Mesh Voronoi(Boundary b, long long cells, std::uint64_t seed, int lloyd = 0, dou
   return m;
 }
 
+/** A relaxed Lloyd-smoothed network (T1 on), then its targets changed by `change` (0: none). */
+Mesh WarmFrame(Boundary b, long long cells, std::uint64_t seed, double change, std::uint64_t changeSeed)
+{
+  Mesh m = Voronoi(b, cells, seed, 3);
+  EXPECT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
+  if (change > 0.0)
+  {
+    ApplyPolydispersity(m, change, changeSeed);
+  }
+  return m;
+}
+
 /** A network with curved films, and pressures that match neither them nor each other. */
 Mesh Curved(Boundary b, std::uint64_t seed)
 {
@@ -387,9 +399,7 @@ TEST(SaddlePoint, WarmFramesConvergeQuadratically)
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
     SCOPED_TRACE(BoundaryName(b));
-    Mesh m = Voronoi(b, 400, 2, 3);
-    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
-    ApplyPolydispersity(m, 0.01, 8);
+    Mesh m = WarmFrame(b, 400, 2, 0.01, 8);
     const EquilibriumReport r = RelaxNewton(m, foamtest::Newton(50, 0.05));
     ASSERT_TRUE(r.converged) << r.ToString();
     EXPECT_FALSE(r.fallback);
@@ -516,8 +526,7 @@ TEST(SaddlePoint, PatchRelaxationMovesOnlyThePatch)
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
     SCOPED_TRACE(BoundaryName(b));
-    Mesh m = Voronoi(b, 300, 4, 3);
-    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
+    Mesh m = WarmFrame(b, 300, 4, 0.0, 0);
     const Index e = MiddleFilm(m);
     ASSERT_NE(e, None);
     ASSERT_EQ(T1Flip(m, e, 0.1), T1Refusal::Done);
@@ -602,9 +611,7 @@ TEST(SaddlePoint, PatchesAroundFlipsReachTheSameWarmEquilibria)
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
     SCOPED_TRACE(BoundaryName(b));
-    Mesh m = Voronoi(b, 600, 3, 3);
-    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
-    ApplyPolydispersity(m, 0.05, b == Boundary::Free ? 9 : 5); // seeds with flips
+    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 9 : 5); // seeds with flips
     Mesh plain = m;
     NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
     o.t1.distance = 0.05;
