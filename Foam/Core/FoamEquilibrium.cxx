@@ -23,6 +23,7 @@ std::string EquilibriumReport::ToString() const
     " flipped back, ", this->t1Batches, " batches); ", this->factorizations, " factorizations",
     this->patches > 0 ? Cat(" (and ", this->patchFactorizations, " of ", this->patches, " patches around flips)") : std::string(),
     this->fallback ? " (Levenberg-Marquardt after the saddle point failed)" : "",
+    this->stages > 0 ? Cat(" (the targets in ", this->stages, " stages after the saddle point failed)") : std::string(),
     this->failure.empty() ? "" : "; " + this->failure);
 }
 

@@ -71,6 +71,9 @@ struct EquilibriumReport
   int patchFactorizations = 0; ///< ... the factorizations of their (small) systems
   /** The saddle-point solve failed and Levenberg-Marquardt solved from its start (FoamNewton.h). */
   bool fallback = false;
+  /** The saddle-point solve failed and then reached the targets in this many stages from the
+   *  start's own areas (FoamNewton.h; 0: not staged). */
+  int stages = 0;
   std::string failure; ///< empty, or why and where the solve failed
   /** The solve stopped at a limit it was given (time, factor memory), not at a property of the
    *  state: a caller may not read anything about the foam into such a failure. */

@@ -113,6 +113,12 @@ constexpr int ParallelUnknowns = 20000;
  *  iterations (of a system of a few hundred unknowns); with 12, two of four patches of the first
  *  four 10,000-cell Figure-6 steps were given up and the steps took 111 factorizations of the
  *  whole network, with 40 78. */
+/** A failed saddle-point solve whose start has a cell more than this fraction off its target is
+ *  repeated in TargetStages stages of the targets (RelaxNewton) before Levenberg-Marquardt is
+ *  tried (measured: a 2,000-cell periodic start with polydispersity 0.5, seed 8, that the saddle
+ *  point and Levenberg-Marquardt both failed, converged in 4 stages and 127 iterations). */
+constexpr double StagedMismatch = 0.1;
+constexpr int TargetStages = 4;
 constexpr std::size_t PatchFlips = 16;
 constexpr int PatchIterations = 40;
 /** Repairs of stuck junctions per solve. */
@@ -334,6 +340,81 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
   r.seconds = elapsed();
   return r;
 }
+/** The targets reached in TargetStages stages from the start's own areas, when some cell's area
+ *  is more than StagedMismatch off its target; true if every stage converged (m is then the
+ *  last stage's equilibrium and `out` its report, with the stages' iterations, time and
+ *  factorizations summed). */
+bool StagedRelax(Mesh& m, const NewtonOptions& o, EquilibriumReport& out)
+{
+  std::vector<double> from(m.NumberOfFaces(), 0.0), to(m.NumberOfFaces(), 0.0);
+  double worst = 0.0;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      from[f] = CellArea(m, f);
+      to[f] = m.cells[f].targetArea;
+      worst = std::max(worst, std::abs(from[f] / to[f] - 1.0));
+    }
+  }
+  if (!(worst > StagedMismatch))
+  {
+    return false;
+  }
+  EquilibriumReport sum;
+  for (int k = 1; k <= TargetStages; ++k)
+  {
+    const double t = static_cast<double>(k) / TargetStages;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (!m.IsGhost(f))
+      {
+        m.cells[f].targetArea = k == TargetStages ? to[f] : from[f] + t * (to[f] - from[f]);
+      }
+    }
+    NewtonOptions stage = o;
+    if (o.maxSeconds > 0.0)
+    {
+      stage.maxSeconds = std::max(o.maxSeconds - sum.seconds, 1e-3);
+    }
+    const EquilibriumReport r = Solve(m, stage);
+    sum.sweeps += r.sweeps;
+    sum.seconds += r.seconds;
+    sum.factorizations += r.factorizations;
+    sum.analyses += r.analyses;
+    sum.t1Flips += r.t1Flips;
+    sum.t1Refused += r.t1Refused;
+    sum.t1FlipBacks += r.t1FlipBacks;
+    sum.t1Batches += r.t1Batches;
+    sum.patches += r.patches;
+    sum.patchFactorizations += r.patchFactorizations;
+    if (!r.converged)
+    {
+      for (Index f = 0; f < m.NumberOfFaces(); ++f)
+      {
+        m.cells[f].targetArea = to[f];
+      }
+      out = sum;
+      return false;
+    }
+    if (k == TargetStages)
+    {
+      out = r;
+      out.sweeps = sum.sweeps;
+      out.seconds = sum.seconds;
+      out.factorizations = sum.factorizations;
+      out.analyses = sum.analyses;
+      out.t1Flips = sum.t1Flips;
+      out.t1Refused = sum.t1Refused;
+      out.t1FlipBacks = sum.t1FlipBacks;
+      out.t1Batches = sum.t1Batches;
+      out.patches = sum.patches;
+      out.patchFactorizations = sum.patchFactorizations;
+      out.stages = TargetStages;
+    }
+  }
+  return true;
+}
 } // namespace
 
 EquilibriumReport RelaxNewton(Mesh& m, const NewtonOptions& o)
@@ -347,6 +428,23 @@ EquilibriumReport RelaxNewton(Mesh& m, const NewtonOptions& o)
   if (r.converged || r.stoppedByLimit || !CheckSolvable(start, o).empty())
   {
     return r;
+  }
+  // A start far from its targets (e.g. polydisperse targets on a Poisson-Voronoi network: a cell
+  // that has to lose most of its area): the targets are reached in stages from the start's own
+  // areas (continuation), each stage's equilibrium the next one's start.
+  {
+    Mesh staged = start;
+    EquilibriumReport sum;
+    if (StagedRelax(staged, o, sum))
+    {
+      m = std::move(staged);
+      sum.sweeps += r.sweeps;
+      sum.seconds += r.seconds;
+      sum.factorizations += r.factorizations;
+      sum.analyses += r.analyses;
+      return sum;
+    }
+    r.seconds += sum.seconds; // the failed stages' time counts
   }
   // The saddle point's globalization is fragile on some starts far from equilibrium (e.g. a cell
   // that has to lose most of its area in one step); Levenberg-Marquardt's is not. From the same

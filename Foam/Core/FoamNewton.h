@@ -27,7 +27,10 @@
  * Levenberg-Marquardt); a batch of the saddle point's in a converged network is followed by a
  * relaxation of the cells around it with the rest held (FoamT1Policy.h, RelaxPatch). A junction on which no step can be made is repaired by flipping its
  * shortest film that may flip, or by straightening its films, up to 20 times. A saddle-point
- * solve that fails (not at a time or memory limit) is repeated from its start with
+ * solve that fails (not at a time or memory limit) from a start whose areas are far from their
+ * targets (a cell more than 10% off) is repeated from its start in four stages of the targets,
+ * from the start's own areas to the targets (continuation; the report's `stages`); if that fails
+ * too, or the start was near its targets, it is repeated from its start with
  * Levenberg-Marquardt, whose globalization (the residual norm) is the more forgiving one far from
  * equilibrium; the report says so (fallback).
  */

@@ -629,3 +629,29 @@ TEST(SaddlePoint, PatchesAroundFlipsReachTheSameWarmEquilibria)
     std::cout << BoundaryName(b) << ": with patches " << rp.ToString() << "\nwithout: " << rn.ToString() << "\n";
   }
 }
+
+TEST(SaddlePoint, FarTargetsAreReachedInStages)
+{
+  // Polydisperse targets (spread 0.5) on a Poisson-Voronoi torus: the saddle point alone fails
+  // from the raw start; with the default recovery it reaches the targets in stages from the
+  // start's own areas, without Levenberg-Marquardt, to the tolerances.
+  const Mesh start = Voronoi(Boundary::Periodic, 300, 1, 0, 0.5);
+  Mesh alone = start, staged = start;
+  NewtonOptions o = foamtest::Newton(200, 0.05);
+  o.fallback = false;
+  const EquilibriumReport ra = RelaxNewton(alone, o);
+  EXPECT_FALSE(ra.converged) << "the case no longer needs stages: " << ra.ToString();
+  EXPECT_EQ(ra.stages, 0);
+  o.fallback = true;
+  const EquilibriumReport rs = RelaxNewton(staged, o);
+  ASSERT_TRUE(rs.converged) << rs.ToString();
+  EXPECT_EQ(rs.stages, 4) << rs.ToString();
+  EXPECT_FALSE(rs.fallback) << rs.ToString();
+  EXPECT_TRUE(Validate(staged).Ok()) << Problems(Validate(staged));
+  for (Index f = 0; f < staged.NumberOfFaces(); ++f)
+  {
+    EXPECT_EQ(staged.cells[f].targetArea, start.cells[f].targetArea) << "cell " << f;
+    EXPECT_LT(std::abs(AreaResidual(staged, f)), o.areaTolerance) << "cell " << f;
+  }
+  std::cout << rs.ToString() << "\n";
+}
