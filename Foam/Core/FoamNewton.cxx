@@ -109,18 +109,18 @@ constexpr int ParallelUnknowns = 20000;
 /** Flip batches of at most this many films get a patch relaxation (FoamT1Policy.h), of at most
  *  PatchIterations iterations (a larger batch, e.g. of a raw start, disturbs the network
  *  everywhere; measured: a 49-film patch of 28,000 unknowns did not converge in 20). A flip next
- *  to a small cell can leave it at a fraction of its target: such a patch took up to 31
- *  iterations (of a system of a few hundred unknowns); with 12, two of four patches of the first
- *  four 10,000-cell Figure-6 steps were given up and the steps took 111 factorizations of the
- *  whole network, with 40 78. */
+ *  to a small cell can leave it at a fraction of its target, and such a patch may need more:
+ *  with 40 iterations two more patches of the first four 10,000-cell Figure-6 steps converged
+ *  and those steps took 78 instead of 111 factorizations of the whole network, but the whole
+ *  run to the double bubble took 496 s instead of 416 s (one run each, load 1): 12 it is. */
+constexpr std::size_t PatchFlips = 16;
+constexpr int PatchIterations = 12;
 /** A failed saddle-point solve whose start has a cell more than this fraction off its target is
  *  repeated in TargetStages stages of the targets (RelaxNewton) before Levenberg-Marquardt is
  *  tried (measured: a 2,000-cell periodic start with polydispersity 0.5, seed 8, that the saddle
  *  point and Levenberg-Marquardt both failed, converged in 4 stages and 127 iterations). */
 constexpr double StagedMismatch = 0.1;
 constexpr int TargetStages = 4;
-constexpr std::size_t PatchFlips = 16;
-constexpr int PatchIterations = 40;
 /** Repairs of stuck junctions per solve. */
 constexpr int MaxRepairs = 20;
 
