@@ -281,16 +281,12 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
       {
         // The flips of a converged network disturb it around them most: the cells there are
         // relaxed first with the rest held (a small system), and the whole network then starts
-        // from that (measured, 10,000-cell warm frame: 3 flips, 14 -> 10 iterations, 2.85 ->
-        // 2.32 s; the first 5 coarsening steps of Figure 6: 60 -> 50 s).
+        // from that (measured, 10,000-cell warm frame: 3 flips, 14 -> 10 iterations; the first
+        // four coarsening steps of Figure 6: 138 -> 111 factorizations of the whole network).
         const PatchResult p =
           RelaxPatch(m, o, PatchAround(m, t1.LastFlipped(), o.t1.patchRings), PatchIterations);
         patches += 1;
         patchFactorizations += p.factorizations;
-        for (Index v = 0; v < m.NumberOfJunctions(); ++v)
-        {
-          m.WrapJunction(v);
-        }
       }
       rebuild = true;
       system->Flipped();
@@ -340,11 +336,23 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
   r.seconds = elapsed();
   return r;
 }
+/** Adds the work of `part` (iterations, time, factorizations, analyses, patches) to `into`. */
+void AddWork(EquilibriumReport& into, const EquilibriumReport& part)
+{
+  into.sweeps += part.sweeps;
+  into.seconds += part.seconds;
+  into.factorizations += part.factorizations;
+  into.analyses += part.analyses;
+  into.patches += part.patches;
+  into.patchFactorizations += part.patchFactorizations;
+}
+
 /** The targets reached in TargetStages stages from the start's own areas, when some cell's area
- *  is more than StagedMismatch off its target; true if every stage converged (m is then the
- *  last stage's equilibrium and `out` its report, with the stages' iterations, time and
- *  factorizations summed). */
-bool StagedRelax(Mesh& m, const NewtonOptions& o, EquilibriumReport& out)
+ *  is more than StagedMismatch off its target (`spent`: seconds already used of o.maxSeconds).
+ *  True if every stage converged: m is then the last stage's equilibrium and `out` its report
+ *  with the work and the flips of all stages; false: `out` has their work (m is left between
+ *  stages). */
+bool StagedRelax(Mesh& m, const NewtonOptions& o, double spent, EquilibriumReport& out)
 {
   std::vector<double> from(m.NumberOfFaces(), 0.0), to(m.NumberOfFaces(), 0.0);
   double worst = 0.0;
@@ -375,41 +383,29 @@ bool StagedRelax(Mesh& m, const NewtonOptions& o, EquilibriumReport& out)
     NewtonOptions stage = o;
     if (o.maxSeconds > 0.0)
     {
-      stage.maxSeconds = std::max(o.maxSeconds - sum.seconds, 1e-3);
+      stage.maxSeconds = std::max(o.maxSeconds - spent - sum.seconds, 1e-3);
     }
     const EquilibriumReport r = Solve(m, stage);
-    sum.sweeps += r.sweeps;
-    sum.seconds += r.seconds;
-    sum.factorizations += r.factorizations;
-    sum.analyses += r.analyses;
+    AddWork(sum, r);
     sum.t1Flips += r.t1Flips;
     sum.t1Refused += r.t1Refused;
     sum.t1FlipBacks += r.t1FlipBacks;
     sum.t1Batches += r.t1Batches;
-    sum.patches += r.patches;
-    sum.patchFactorizations += r.patchFactorizations;
     if (!r.converged)
     {
-      for (Index f = 0; f < m.NumberOfFaces(); ++f)
-      {
-        m.cells[f].targetArea = to[f];
-      }
       out = sum;
       return false;
     }
     if (k == TargetStages)
     {
-      out = r;
-      out.sweeps = sum.sweeps;
-      out.seconds = sum.seconds;
-      out.factorizations = sum.factorizations;
-      out.analyses = sum.analyses;
+      out = r; // the equilibrium's measures, with every stage's work and flips
+      out.sweeps = out.seconds = 0;
+      out.factorizations = out.analyses = out.patches = out.patchFactorizations = 0;
+      AddWork(out, sum);
       out.t1Flips = sum.t1Flips;
       out.t1Refused = sum.t1Refused;
       out.t1FlipBacks = sum.t1FlipBacks;
       out.t1Batches = sum.t1Batches;
-      out.patches = sum.patches;
-      out.patchFactorizations = sum.patchFactorizations;
       out.stages = TargetStages;
     }
   }
@@ -434,17 +430,14 @@ EquilibriumReport RelaxNewton(Mesh& m, const NewtonOptions& o)
   // areas (continuation), each stage's equilibrium the next one's start.
   {
     Mesh staged = start;
-    EquilibriumReport sum;
-    if (StagedRelax(staged, o, sum))
+    EquilibriumReport stages;
+    if (StagedRelax(staged, o, r.seconds, stages))
     {
       m = std::move(staged);
-      sum.sweeps += r.sweeps;
-      sum.seconds += r.seconds;
-      sum.factorizations += r.factorizations;
-      sum.analyses += r.analyses;
-      return sum;
+      AddWork(stages, r);
+      return stages;
     }
-    r.seconds += sum.seconds; // the failed stages' time counts
+    AddWork(r, stages); // the failed stages' work counts
   }
   // The saddle point's globalization is fragile on some starts far from equilibrium (e.g. a cell
   // that has to lose most of its area in one step); Levenberg-Marquardt's is not. From the same
@@ -477,10 +470,7 @@ EquilibriumReport RelaxNewton(Mesh& m, const NewtonOptions& o)
     return r;
   }
   r.fallback = true;
-  r.sweeps += first.sweeps;
-  r.seconds += first.seconds;
-  r.factorizations += first.factorizations;
-  r.analyses += first.analyses;
+  AddWork(r, first);
   if (!r.converged)
   {
     r.failure = Cat("the saddle point: ", first.failure, "; then Levenberg-Marquardt: ", r.failure);

@@ -87,6 +87,8 @@ public:
   void ConstraintProduct(const Eigen::VectorXd& dy, Eigen::VectorXd& out) const;
   int Constraints() const { return this->N - this->Ny; }
   int PrimalUnknowns() const { return this->Ny; }
+  /** The junctions that move (all, or a patch's). */
+  const std::vector<Index>& MovingJunctions() const { return this->Junctions; }
   double Lambda(Index f) const
   {
     if (this->IsPatch)
@@ -177,9 +179,6 @@ private:
   double PenaltyFloor = 0.0; ///< 2 x the mean perimeter of the cells at the start of the solve
   double LastDelta = 0.0; ///< the last shift that gave the right inertia (0: DeltaMin was enough)
   bool ChordReady = false; ///< the last factorization may serve the next step (see Iterate)
-public:
-  int Corrections = 0; ///< second-order corrections taken
-private:
   double StartMeanPressure = 0.0;
   int LastN = 0; ///< the size of the last analysed system
   StateCopy Saved;
@@ -805,10 +804,6 @@ IterationResult SaddlePointSystem::Iterate()
           {
             this->Step -= correction;
           }
-          else
-          {
-            ++this->Corrections;
-          }
         }
       }
       if (armijo || lowers)
@@ -1121,6 +1116,11 @@ PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>&
   if (!out.converged)
   {
     start.Restore(m);
+    return out;
+  }
+  for (Index v : s.MovingJunctions())
+  {
+    m.WrapJunction(v); // on a torus, back into the periodic rectangle
   }
   return out;
 }
