@@ -38,6 +38,10 @@ std::string CheckCoarseningOptions(const CoarseningOptions& o)
   {
     return "T_area must be positive and finite";
   }
+  if (o.maxStepParts < 1 || o.maxStepParts > 64 || (o.maxStepParts & (o.maxStepParts - 1)) != 0)
+  {
+    return "the largest number of parts of a step must be a power of 2 from 1 to 64";
+  }
   if (o.newton.maxIterations < 1)
   {
     return "the iteration limit must be at least 1";
@@ -122,9 +126,6 @@ EquilibriumReport PrepareStart(Mesh& m, const CoarseningOptions& o)
 
 namespace
 {
-/** A step that splits into parts tries 2 and then 4 parts of dt (CoarseningStep). */
-constexpr int MaxStepParts = 4;
-
 StepReport OneStep(Mesh& m, const CoarseningOptions& o)
 {
   const auto t0 = std::chrono::steady_clock::now();
@@ -209,19 +210,24 @@ StepReport OneStep(Mesh& m, const CoarseningOptions& o)
     r.blocked = BlockedByTopology(m, 1e-6 * o.newton.t1.distance);
   }
   m.CanonicalizeStoredHalfEdges(); // the state a file of it gives back exactly
+  const ValidationReport v = Validate(m);
+  if (!v.Ok())
+  {
+    r.invalid = v.Summary();
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
 /** The step failed in a way a shorter step may not: no equilibrium (not at a time or memory
  *  limit, not blocked by the topology), or an invalid network. */
-bool Retryable(const Mesh& m, const StepReport& r)
+bool Retryable(const StepReport& r)
 {
   if (!r.equilibrium.converged)
   {
     return !r.equilibrium.stoppedByLimit && r.blocked.empty();
   }
-  return !Validate(m).Ok();
+  return !r.invalid.empty();
 }
 
 /** Adds the events and the solver's work of `part` to `into`; the equilibrium's measures are
@@ -241,39 +247,64 @@ void AddPart(StepReport& into, const StepReport& part)
   e.stages = std::max(e.stages, s.stages);
   into.equilibrium = e;
   into.blocked = part.blocked;
+  into.invalid = part.invalid;
+}
+
+/** The whole step, or its parts of dt (parts > 1) one after the other, from `start`; true when
+ *  every part converged to a valid network (`m` is then the result). */
+bool StepInParts(const Mesh& start, Mesh& m, const CoarseningOptions& o, int parts, StepReport& r)
+{
+  Mesh trial = start;
+  CoarseningOptions part = o;
+  part.dt = o.dt / parts;
+  StepReport sum;
+  bool ok = true;
+  for (int k = 0; k < parts && ok && !CoarseningEnded(trial); ++k)
+  {
+    const StepReport p = OneStep(trial, part);
+    part.collapse.clear();
+    AddPart(sum, p);
+    ok = p.equilibrium.converged && !Retryable(p);
+  }
+  if (ok || parts == 1)
+  {
+    m = std::move(trial);
+    sum.parts = parts;
+    r = sum;
+  }
+  return ok;
 }
 } // namespace
 
-StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o)
+StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o, const Mesh* start)
 {
   const auto t0 = std::chrono::steady_clock::now();
-  const Mesh start = m;
-  StepReport r = OneStep(m, o);
+  Mesh own;
+  if (start == nullptr)
+  {
+    own = m;
+    start = &own;
+  }
   // A step too long for the foam (e.g. small cells that lose most of their area at once, so
   // that no equilibrium is found from the start the step gives) is repeated from its start in
   // 2, then 4 parts of dt, each part a step of its own (the chosen cells collapse in the first);
-  // the result is the same as those shorter steps run one by one.
-  for (int parts = 2; parts <= MaxStepParts && Retryable(m, r); parts *= 2)
+  // the result is the same as those shorter steps run one by one. Shorter steps are tried before
+  // the saddle point's last fallback, Levenberg-Marquardt (minutes on 10^4 cells where 2 parts
+  // took 41 iterations); the whole step with it comes last.
+  CoarseningOptions first = o;
+  const bool lmLast = o.newton.method == NewtonMethod::SaddlePoint && o.newton.fallback &&
+    o.newton.levenbergMarquardtFallback;
+  first.newton.levenbergMarquardtFallback = false;
+  StepReport r = OneStep(m, first);
+  for (int parts = 2; parts <= o.maxStepParts && Retryable(r); parts *= 2)
   {
-    Mesh trial = start;
-    CoarseningOptions part = o;
-    part.dt = o.dt / parts;
-    StepReport sum;
-    bool ok = true;
-    for (int k = 0; k < parts && ok && !CoarseningEnded(trial); ++k)
-    {
-      const StepReport p = OneStep(trial, part);
-      part.collapse.clear();
-      AddPart(sum, p);
-      ok = p.equilibrium.converged && !Retryable(trial, p);
-    }
-    if (ok)
-    {
-      m = std::move(trial);
-      sum.parts = parts;
-      r = sum; // (the failed longer attempts' work is in the step's seconds only)
-    }
+    StepInParts(*start, m, first, parts, r);
   }
+  if (lmLast && Retryable(r))
+  {
+    StepInParts(*start, m, o, 1, r);
+  }
+  // (the failed attempts' work is in the step's seconds only)
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -38,6 +38,9 @@ struct CoarseningOptions
   /** BubbleIds to collapse (CollapseCell) in the step, before the other events (the caller
    *  clears the list afterwards if it is meant for one step). Unknown ids are counted as refused. */
   std::vector<std::int64_t> collapse;
+  /** A step that fails is made again in 2, 4, ... up to this many parts of dt (a power of 2;
+   *  1: never; CoarseningStep). */
+  int maxStepParts = 4;
   /** The equilibrium of each step: gamma, tolerances, T1 flips (t1.distance = T_dist, required
    *  > 0), Newton iterations per step (maxIterations) and the time and memory limits. */
   NewtonOptions newton;
@@ -68,6 +71,8 @@ struct StepReport
    * BlockedByTopology). Empty otherwise.
    */
   std::string blocked;
+  /** The network the step left fails Validate (FoamValidate.h): its summary; empty when valid. */
+  std::string invalid;
   /** 1, or the number of parts of dt the step was made in after the whole step failed (2 or
    *  4; CoarseningStep): its events and equilibrium work are the parts' together. */
   int parts = 1;
@@ -97,14 +102,21 @@ EquilibriumReport PrepareStart(Mesh& mesh, const CoarseningOptions& options);
 
 /**
  * One step (see above). Returns the report; report.equilibrium.converged says whether the step
- * reached equilibrium (report.equilibrium.failure says why not). The mesh is valid afterwards.
+ * reached equilibrium (report.equilibrium.failure says why not), report.invalid whether the
+ * network it left is invalid.
  * A step that reaches no equilibrium (not at a time or memory limit, not blocked by the
- * topology) or leaves an invalid network is made again from its start in 2, and then 4, parts
- * of dt, each part a step of its own (report.parts; the chosen cells collapse in the first):
- * the same as running those shorter steps one by one. If they fail too, the report and the
- * state are the whole step's.
+ * topology) or leaves an invalid network is made again from its start in 2, then 4 parts of
+ * dt (up to options.maxStepParts), each part a step of its own (report.parts; the chosen cells
+ * collapse in the first): the same as running those shorter steps one by one. These attempts
+ * leave out the saddle point's Levenberg-Marquardt fallback
+ * (NewtonOptions::levenbergMarquardtFallback); if they all fail, the whole step is made once
+ * more with it (when the options allow it), and the report and the state are that whole step's
+ * (or the first attempt's, without it).
+ * `start`, when the caller keeps one, is a copy of `mesh` as it is before the step (the step
+ * then makes no copy of its own).
  */
-StepReport CoarseningStep(Mesh& mesh, const CoarseningOptions& options);
+StepReport CoarseningStep(Mesh& mesh, const CoarseningOptions& options,
+  const Mesh* start = nullptr);
 
 } // namespace foam
 

@@ -1,7 +1,6 @@
 #include "FoamCoarseningRun.h"
 
 #include "FoamText.h"
-#include "FoamValidate.h"
 
 namespace foam
 {
@@ -55,7 +54,7 @@ CoarseningRun::Status CoarseningRun::Advance()
   o.collapse.swap(this->Collapse);
   this->Collapse.clear();
   this->Previous = this->M;
-  StepReport report = CoarseningStep(this->M, o);
+  StepReport report = CoarseningStep(this->M, o, &this->Previous);
   if (!report.equilibrium.converged && !report.blocked.empty())
   {
     // The end of what this model can coarsen (e.g. a cell that would have to wrap around the
@@ -67,11 +66,10 @@ CoarseningRun::Status CoarseningRun::Advance()
     this->Over = true;
     return Status::Ended;
   }
-  const ValidationReport v = Validate(this->M);
-  if (!v.Ok())
+  if (!report.invalid.empty())
   {
     // The state stays the last valid one (the previous step's), which the caller can write.
-    this->Reason = Cat("step ", this->StepNumber + 1, " left an invalid network: ", v.Summary());
+    this->Reason = Cat("step ", this->StepNumber + 1, " left an invalid network: ", report.invalid);
     std::swap(this->M, this->Previous);
     this->Invalid = true;
     this->Over = true;

@@ -433,6 +433,10 @@ EquilibriumReport RelaxNewton(Mesh& m, const NewtonOptions& o)
     }
     r.AddWork(stages); // the failed stages' work counts
   }
+  if (!o.levenbergMarquardtFallback)
+  {
+    return r; // the saddle point's state, as when Levenberg-Marquardt is refused below
+  }
   // The saddle point's globalization is fragile on some starts far from equilibrium (e.g. a cell
   // that has to lose most of its area in one step); Levenberg-Marquardt's is not. From the same
   // start, with the same options and its own T1 schedule.

@@ -76,9 +76,13 @@ struct NewtonOptions : SolveOptions
   double maxFactorFlops = 0.0;
   /** Levenberg-Marquardt: the Jacobian in closed form (false: central differences). */
   bool closedFormJacobian = true;
-  /** Saddle point: when it fails (not at a limit), solve again from the start with
-   *  Levenberg-Marquardt (EquilibriumReport::fallback says so). */
+  /** Saddle point: when it fails (not at a limit), solve again from the start in stages of the
+   *  targets, then with Levenberg-Marquardt (EquilibriumReport::fallback says so); false:
+   *  neither. */
   bool fallback = true;
+  /** With fallback: false leaves out the last of the two, Levenberg-Marquardt (a coarsening
+   *  step tries shorter steps first; CoarseningStep). */
+  bool levenbergMarquardtFallback = true;
   /** A fresh options object with the T1 schedule each method is meant for. */
   static NewtonOptions For(NewtonMethod method);
 };

@@ -248,6 +248,21 @@ TEST(FoamCoarsening, AStepTooLongIsMadeInParts)
   ASSERT_TRUE(r.equilibrium.converged) << r.equilibrium.ToString();
   ASSERT_GT(r.parts, 1) << "the whole step no longer fails: the case needs a longer dt";
   EXPECT_TRUE(Validate(whole).Ok()) << Problems(Validate(whole));
+  // The parts come before the saddle point's Levenberg-Marquardt fallback, which none of them
+  // needed; without parts (maxStepParts 1) the whole step ends with it, and fails.
+  EXPECT_FALSE(r.equilibrium.fallback) << r.equilibrium.ToString();
+  {
+    CoarseningOptions one = o;
+    one.maxStepParts = 1;
+    Mesh m = start;
+    const StepReport w = CoarseningStep(m, one);
+    EXPECT_EQ(w.parts, 1);
+    EXPECT_TRUE(w.equilibrium.fallback) << w.equilibrium.ToString();
+    EXPECT_FALSE(w.equilibrium.converged) << "Levenberg-Marquardt now makes the whole step: "
+                                          << w.equilibrium.ToString();
+    one.maxStepParts = 3;
+    EXPECT_FALSE(CheckCoarseningOptions(one).empty());
+  }
   CoarseningOptions part = o;
   part.dt = o.dt / r.parts;
   Mesh parts = start;
@@ -326,3 +341,4 @@ TEST(FoamCoarsening, ARunStepsEndsAndRepeatsFromAnyOfItsStates)
   EXPECT_FALSE(refused.Start(start, 0, 0.0, 0, 0, &why));
   EXPECT_NE(why.find("dt"), std::string::npos) << why;
 }
+
