@@ -250,8 +250,9 @@ void AddPart(StepReport& into, const StepReport& part)
   into.invalid = part.invalid;
 }
 
-/** The whole step, or its parts of dt (parts > 1) one after the other, from `start`; true when
- *  every part converged to a valid network (`m` is then the result). */
+/** The whole step, or its parts of dt (parts > 1) one after the other, from `start`, reported
+ *  in `r`; true when every part converged to a valid network. `m` becomes the result when it
+ *  is true or parts is 1. */
 bool StepInParts(const Mesh& start, Mesh& m, const CoarseningOptions& o, int parts, StepReport& r)
 {
   Mesh trial = start;
@@ -266,11 +267,11 @@ bool StepInParts(const Mesh& start, Mesh& m, const CoarseningOptions& o, int par
     AddPart(sum, p);
     ok = p.equilibrium.converged && !Retryable(p);
   }
+  sum.parts = parts;
+  r = sum;
   if (ok || parts == 1)
   {
     m = std::move(trial);
-    sum.parts = parts;
-    r = sum;
   }
   return ok;
 }
@@ -288,23 +289,38 @@ StepReport CoarseningStep(Mesh& m, const CoarseningOptions& o, const Mesh* start
   // A step too long for the foam (e.g. small cells that lose most of their area at once, so
   // that no equilibrium is found from the start the step gives) is repeated from its start in
   // 2, then 4 parts of dt, each part a step of its own (the chosen cells collapse in the first);
-  // the result is the same as those shorter steps run one by one. Shorter steps are tried before
-  // the saddle point's last fallback, Levenberg-Marquardt (minutes on 10^4 cells where 2 parts
-  // took 41 iterations); the whole step with it comes last.
-  CoarseningOptions first = o;
-  const bool lmLast = o.newton.method == NewtonMethod::SaddlePoint && o.newton.fallback &&
-    o.newton.levenbergMarquardtFallback;
-  first.newton.levenbergMarquardtFallback = false;
+  // the result is the same as those shorter steps run one by one. The whole step is tried first
+  // without the saddle point's fallbacks, the parts with its target stages but without
+  // Levenberg-Marquardt (minutes on 10^4 cells where 2 parts took 41 iterations); the whole
+  // step with both comes last.
+  const bool fallbackLast = o.newton.method == NewtonMethod::SaddlePoint && o.newton.fallback;
+  CoarseningOptions first = o, part = o;
+  first.newton.fallback = false;
+  part.newton.levenbergMarquardtFallback = false;
   StepReport r = OneStep(m, first);
+  EquilibriumReport dropped; // the work of the attempts not kept
+  auto attempt = [&](const CoarseningOptions& options, int parts)
+  {
+    StepReport tried;
+    if (StepInParts(*start, m, options, parts, tried) || parts == 1)
+    {
+      dropped.AddWork(r.equilibrium);
+      r = tried;
+    }
+    else
+    {
+      dropped.AddWork(tried.equilibrium);
+    }
+  };
   for (int parts = 2; parts <= o.maxStepParts && Retryable(r); parts *= 2)
   {
-    StepInParts(*start, m, first, parts, r);
+    attempt(part, parts);
   }
-  if (lmLast && Retryable(r))
+  if (fallbackLast && Retryable(r))
   {
-    StepInParts(*start, m, o, 1, r);
+    attempt(o, 1);
   }
-  // (the failed attempts' work is in the step's seconds only)
+  r.equilibrium.AddWork(dropped);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

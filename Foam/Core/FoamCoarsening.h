@@ -74,7 +74,7 @@ struct StepReport
   /** The network the step left fails Validate (FoamValidate.h): its summary; empty when valid. */
   std::string invalid;
   /** 1, or the number of parts of dt the step was made in after the whole step failed (2 or
-   *  4; CoarseningStep): its events and equilibrium work are the parts' together. */
+   *  4; CoarseningStep): its events are the parts' together. */
   int parts = 1;
   double seconds = 0.0;
   int T1() const { return this->equilibrium.t1Flips + this->collapseFlips; }
@@ -107,11 +107,12 @@ EquilibriumReport PrepareStart(Mesh& mesh, const CoarseningOptions& options);
  * A step that reaches no equilibrium (not at a time or memory limit, not blocked by the
  * topology) or leaves an invalid network is made again from its start in 2, then 4 parts of
  * dt (up to options.maxStepParts), each part a step of its own (report.parts; the chosen cells
- * collapse in the first): the same as running those shorter steps one by one. These attempts
- * leave out the saddle point's Levenberg-Marquardt fallback
- * (NewtonOptions::levenbergMarquardtFallback); if they all fail, the whole step is made once
- * more with it (when the options allow it), and the report and the state are that whole step's
- * (or the first attempt's, without it).
+ * collapse in the first): the same as running those shorter steps one by one. The whole step is
+ * tried first without the saddle point's fallbacks (NewtonOptions::fallback), the parts with
+ * its target stages but not Levenberg-Marquardt (NewtonOptions::levenbergMarquardtFallback); if
+ * they all fail, the whole step is made once more with both (when the options allow them), and
+ * the report and the state are that whole step's (or the first attempt's, without them). The
+ * report's work (iterations, factorizations, solve seconds) includes the attempts not kept.
  * `start`, when the caller keeps one, is a copy of `mesh` as it is before the step (the step
  * then makes no copy of its own).
  */

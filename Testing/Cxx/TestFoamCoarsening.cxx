@@ -274,11 +274,15 @@ TEST(FoamCoarsening, AStepTooLongIsMadeInParts)
     EXPECT_EQ(p.parts, 1) << "part " << k;
     sum.t2 += p.T2();
     sum.collapseFlips += p.T1();
+    sum.equilibrium.AddWork(p.equilibrium);
   }
   std::string differ;
   EXPECT_TRUE(SameNetwork(whole, parts, &differ)) << differ;
   EXPECT_EQ(r.T2(), sum.t2);
   EXPECT_EQ(r.T1(), sum.collapseFlips);
+  // The report's work is the parts' and that of the whole step's failed attempt.
+  EXPECT_GT(r.equilibrium.sweeps, sum.equilibrium.sweeps);
+  EXPECT_GT(r.equilibrium.factorizations, sum.equilibrium.factorizations);
   std::cout << "dt " << o.dt << " in " << r.parts << " parts: " << r.T1() << " T1, " << r.T2()
             << " T2, " << r.equilibrium.ToString() << "\n";
 }
