@@ -126,6 +126,10 @@ constexpr int PatchIterations = 25;
  *  point and Levenberg-Marquardt both failed, converged in 4 stages and 127 iterations). */
 constexpr double StagedMismatch = 0.1;
 constexpr int TargetStages = 4;
+/** A failed stage is made again with half its step, down to a step of 1/MinStageFraction, at most
+ *  MaxStages stages (converged or not) in all. */
+constexpr int MinStageFraction = 32;
+constexpr int MaxStages = 24;
 /** Repairs of stuck junctions per solve. */
 constexpr int MaxRepairs = 20;
 
@@ -348,11 +352,16 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
   r.seconds = elapsed();
   return r;
 }
-/** The targets reached in TargetStages stages from the start's own areas, when some cell's area
- *  is more than StagedMismatch off its target (`spent`: seconds already used of o.maxSeconds).
- *  True if every stage converged: m is then the last stage's equilibrium and `out` its report
- *  with the work and the flips of all stages; false: `out` has their work (m is left between
- *  stages). */
+/** The targets reached by continuation from the start's own areas, when some cell's area is more
+ *  than StagedMismatch off its target (`spent`: seconds already used of o.maxSeconds). Stage k's
+ *  targets lie on the geometric path from^(1-t) to^t (on a torus rescaled to the box's area), so
+ *  that a cell that has to shrink 5 times shrinks by the same factor in every stage (a straight
+ *  path leaves it half its area to lose in the last of four). t goes in steps of 1/TargetStages;
+ *  a stage that fails is made again from the last stage's equilibrium with half the step (at
+ *  least 1/MinStageFraction), and after a stage that converged the step doubles back towards
+ *  1/TargetStages; at most MaxStages stages in all. True if the targets were reached: m is then
+ *  their equilibrium and `out` its report with the work and the flips of all stages (`stages`
+ *  how many converged); false: `out` has their work (m is left at a stage's state). */
 bool StagedRelax(Mesh& m, const NewtonOptions& o, double spent, EquilibriumReport& out)
 {
   std::vector<double> from(m.NumberOfFaces(), 0.0), to(m.NumberOfFaces(), 0.0);
@@ -364,46 +373,92 @@ bool StagedRelax(Mesh& m, const NewtonOptions& o, double spent, EquilibriumRepor
       from[f] = CellArea(m, f);
       to[f] = m.cells[f].targetArea;
       worst = std::max(worst, std::abs(from[f] / to[f] - 1.0));
+      if (!(from[f] > 0.0) || !(to[f] > 0.0))
+      {
+        return false; // no geometric path (a turned-over or empty cell): not this way
+      }
     }
   }
   if (!(worst > StagedMismatch))
   {
     return false;
   }
-  EquilibriumReport sum;
-  for (int k = 1; k <= TargetStages; ++k)
-  {
-    const double t = static_cast<double>(k) / TargetStages;
-    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  const double full = 1.0 / TargetStages, least = 1.0 / MinStageFraction;
+  auto setTargets = [&](Mesh& mesh, double t) {
+    double sum = 0.0;
+    for (Index f = 0; f < mesh.NumberOfFaces(); ++f)
     {
-      if (!m.IsGhost(f))
+      if (!mesh.IsGhost(f))
       {
-        m.cells[f].targetArea = k == TargetStages ? to[f] : from[f] + t * (to[f] - from[f]);
+        mesh.cells[f].targetArea = t >= 1.0 ? to[f] : from[f] * std::pow(to[f] / from[f], t);
+        sum += mesh.cells[f].targetArea;
       }
     }
+    if (t < 1.0 && mesh.IsPeriodic() && sum > 0.0)
+    {
+      const double k = mesh.lx * mesh.ly / sum;
+      for (Index f = 0; f < mesh.NumberOfFaces(); ++f)
+      {
+        if (!mesh.IsGhost(f))
+        {
+          mesh.cells[f].targetArea *= k;
+        }
+      }
+      BalancePeriodicTargets(mesh);
+    }
+  };
+  EquilibriumReport sum;
+  Mesh reached = m; // the last stage's equilibrium (at first the start)
+  double t = 0.0, step = full;
+  int converged = 0;
+  for (int attempt = 0; attempt < MaxStages; ++attempt)
+  {
+    const double next = std::min(1.0, t + step);
+    const bool last = next >= 1.0 - 1e-12;
+    m = reached;
+    setTargets(m, last ? 1.0 : next);
     NewtonOptions stage = o;
     if (o.maxSeconds > 0.0)
     {
-      stage.maxSeconds = std::max(o.maxSeconds - spent - sum.seconds, 1e-3);
+      const double left = o.maxSeconds - spent - sum.seconds;
+      if (!(left > 0.0))
+      {
+        break;
+      }
+      stage.maxSeconds = left;
     }
     const EquilibriumReport r = Solve(m, stage);
     sum.AddWork(r);
     sum.AddFlips(r);
     if (!r.converged)
     {
-      out = sum;
-      return false;
+      if (r.stoppedByLimit)
+      {
+        break; // out of time or memory: a shorter stage would not be let through either
+      }
+      step *= 0.5;
+      if (step < least * (1.0 - 1e-12))
+      {
+        break;
+      }
+      continue;
     }
-    if (k == TargetStages)
+    ++converged;
+    if (last)
     {
       out = r; // the equilibrium's measures, with every stage's work and flips
       out.ClearWorkAndFlips();
       out.AddWork(sum);
       out.AddFlips(sum);
-      out.stages = TargetStages;
+      out.stages = converged;
+      return true;
     }
+    t = next;
+    reached = m;
+    step = std::min(full, 2.0 * step);
   }
-  return true;
+  out = sum;
+  return false;
 }
 } // namespace
 

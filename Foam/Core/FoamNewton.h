@@ -29,8 +29,9 @@
  * (FoamT1Policy.h, RelaxPatch). A junction on which no step can be made is repaired by flipping its
  * shortest film that may flip, or by straightening its films, up to 20 times. A saddle-point
  * solve that fails (not at a time or memory limit) from a start whose areas are far from their
- * targets (a cell more than 10% off) is repeated from its start in four stages of the targets,
- * from the start's own areas to the targets (continuation; the report's `stages`); if that fails
+ * targets (a cell more than 10% off) is repeated from its start in stages of the targets, on the
+ * geometric path from the start's own areas to the targets (continuation; four stages, a stage
+ * that fails made again in half the step, down to 1/32; the report's `stages`); if that fails
  * too, or the start was near its targets, it is repeated from its start with
  * Levenberg-Marquardt, whose globalization (the residual norm) is the more forgiving one far from
  * equilibrium; the report says so (fallback).

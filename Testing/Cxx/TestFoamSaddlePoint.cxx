@@ -738,3 +738,25 @@ TEST(SaddlePoint, FarTargetsAreReachedInStages)
   }
   std::cout << rs.ToString() << "\n";
 }
+
+TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
+{
+  // Log-normal targets of spread 1 on a 300-cell Poisson-Voronoi torus (seed 1): the first of the
+  // four stages fails, is made again in half the step from the start, and the rest follow, on
+  // the geometric path, without Levenberg-Marquardt. Without the halving (stages of a quarter
+  // only), neither the stages nor Levenberg-Marquardt after them reach the targets (measured).
+  const Mesh start = Voronoi(Boundary::Periodic, 300, 1, 0, 1.0);
+  Mesh m = start;
+  const NewtonOptions o = foamtest::Newton(200, 0.05);
+  const EquilibriumReport r = RelaxNewton(m, o);
+  ASSERT_TRUE(r.converged) << r.ToString();
+  EXPECT_GT(r.stages, 4) << "no stage failed: the case no longer tests the halving; " << r.ToString();
+  EXPECT_FALSE(r.fallback) << r.ToString();
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    EXPECT_EQ(m.cells[f].targetArea, start.cells[f].targetArea) << "cell " << f;
+    EXPECT_LT(std::abs(AreaResidual(m, f)), o.areaTolerance) << "cell " << f;
+  }
+  std::cout << r.ToString() << "\n";
+}
