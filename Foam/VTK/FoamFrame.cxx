@@ -50,6 +50,7 @@ void AddReportFieldData(vtkPolyData* pd, const EquilibriumReport& e)
   AddNumber(pd, "FoamRelaxT1Batches", e.t1Batches);
   AddNumber(pd, "FoamRelaxFactorizations", e.factorizations);
   AddNumber(pd, "FoamRelaxFallback", e.fallback ? 1.0 : 0.0);
+  AddNumber(pd, "FoamRelaxStages", e.stages);
 }
 
 void AddFrameFieldData(vtkPolyData* pd, const CoarseningOptions& o, const FrameInfo& f)
@@ -74,6 +75,7 @@ void AddFrameFieldData(vtkPolyData* pd, const CoarseningOptions& o, const FrameI
   number("FoamStepLenses", r.lenses);
   number("FoamStepCollapses", r.collapses);
   number("FoamStepRefused", r.refused + r.equilibrium.t1Refused);
+  number("FoamStepParts", r.parts);
   number("FoamTotalT1", static_cast<double>(f.t1Total));
   number("FoamTotalT2", static_cast<double>(f.t2Total));
   AddReportFieldData(pd, r.equilibrium);

@@ -46,7 +46,8 @@ RunParameters ReadRunParameters(vtkPolyData* frame);
  * Adds a solve's report as field data: FoamRelaxConverged, FoamRelaxIterations, FoamRelaxSeconds,
  * FoamRelaxMax/MeanAreaError, FoamRelaxMax/MeanAngleErrorDegrees, FoamRelaxEnergy,
  * FoamRelaxT1Flips, FoamRelaxT1Refused, FoamRelaxT1FlipBacks, FoamRelaxT1Batches,
- * FoamRelaxFactorizations, FoamRelaxFallback.
+ * FoamRelaxFactorizations, FoamRelaxFallback, FoamRelaxStages (0, or the stages of the targets
+ * in which a failed saddle-point solve reached them).
  */
 void AddReportFieldData(vtkPolyData* data, const EquilibriumReport& report);
 
@@ -54,7 +55,8 @@ void AddReportFieldData(vtkPolyData* data, const EquilibriumReport& report);
  * Adds the run's field data: FoamTime, FoamStep, FoamGasModel, FoamGamma, FoamKappa,
  * FoamVonNeumannSlope ((2 pi / 3) gamma kappa, 0 without exchange), FoamDt,
  * FoamTDist, FoamTArea, FoamStepT1, FoamStepT2, FoamStepLenses, FoamStepCollapses,
- * FoamStepRefused, FoamTotalT1, FoamTotalT2 and the solver report (AddReportFieldData).
+ * FoamStepRefused, FoamStepParts (1, or the parts of dt the step was made in after the whole
+ * step failed), FoamTotalT1, FoamTotalT2 and the solver report (AddReportFieldData).
  */
 void AddFrameFieldData(vtkPolyData* data, const CoarseningOptions& options, const FrameInfo& frame);
 

@@ -504,6 +504,34 @@ TEST(FoamApp, SimulateWritesAParaViewSeries)
   EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
 }
 
+TEST(FoamApp, SimulateFramesSayHowTheirEquilibriumWasReached)
+{
+  // A 100-cell torus with log-normal targets (CV 0.5, seed 1): its first equilibrium is reached
+  // only in stages of the targets, and its first step of dt 30 (44 cells go) only in parts of
+  // dt. The frames say so: FoamRelaxStages and FoamStepParts, as the progress line does.
+  const std::string dir = Temp("sim-stages-parts");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+  const Result r = Foam("simulate --cells 100 --seed 1 --boundary periodic --polydispersity 0.5 "
+                        "--gas diffusion --dt 30 --steps 1 -o '" + dir + "'");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.err.find("parts of dt)"), std::string::npos) << r.err;
+  CheckSeries(dir);
+  auto field = [&](const std::string& file, const char* name) {
+    vtkSmartPointer<vtkPolyData> pd = foam::ReadPolyDataFile(dir + "/" + file, nullptr);
+    vtkDataArray* a = pd ? pd->GetFieldData()->GetArray(name) : nullptr;
+    return a ? a->GetComponent(0, 0) : -1.0;
+  };
+  EXPECT_GE(field("foam_000000.vtp", "FoamRelaxStages"), 4.0);
+  EXPECT_EQ(field("foam_000000.vtp", "FoamStepParts"), 1.0);
+  EXPECT_EQ(field("foam_000000.vtp", "FoamRelaxConverged"), 1.0);
+  const double parts = field("foam_000001.vtp", "FoamStepParts");
+  EXPECT_GE(parts, 2.0);
+  EXPECT_NE(r.err.find("(in " + std::to_string(static_cast<int>(parts)) + " parts of dt)"),
+    std::string::npos) << r.err;
+  EXPECT_EQ(field("foam_000001.vtp", "FoamRelaxConverged"), 1.0);
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
 TEST(FoamApp, SimulateATorusWhoseLastRemovalsAreRefusedEnds)
 {
   // Data/Coarsening/torus-four-cells-refused.vtp: step 20,370 of `foam simulate --cells 300
