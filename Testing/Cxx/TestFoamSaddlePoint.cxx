@@ -713,6 +713,23 @@ TEST(SaddlePoint, LargeFlipBatchesAreFlippedInPatchedChunks)
   }
 }
 
+namespace
+{
+/** A staged relaxation's end: converged without Levenberg-Marquardt, valid, its targets those of
+ *  the start (the stages' own targets undone) and met to the tolerance. */
+void ExpectStagedEquilibrium(const Mesh& start, const Mesh& m, const EquilibriumReport& r, double tolerance)
+{
+  EXPECT_FALSE(r.fallback) << r.ToString();
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    EXPECT_EQ(m.cells[f].targetArea, start.cells[f].targetArea) << "cell " << f;
+    EXPECT_LT(std::abs(AreaResidual(m, f)), tolerance) << "cell " << f;
+  }
+  std::cout << r.ToString() << "\n";
+}
+} // namespace
+
 TEST(SaddlePoint, FarTargetsAreReachedInStages)
 {
   // Polydisperse targets (spread 0.5) on a Poisson-Voronoi torus: the saddle point alone fails
@@ -729,14 +746,7 @@ TEST(SaddlePoint, FarTargetsAreReachedInStages)
   const EquilibriumReport rs = RelaxNewton(staged, o);
   ASSERT_TRUE(rs.converged) << rs.ToString();
   EXPECT_EQ(rs.stages, 4) << rs.ToString();
-  EXPECT_FALSE(rs.fallback) << rs.ToString();
-  EXPECT_TRUE(Validate(staged).Ok()) << Problems(Validate(staged));
-  for (Index f = 0; f < staged.NumberOfFaces(); ++f)
-  {
-    EXPECT_EQ(staged.cells[f].targetArea, start.cells[f].targetArea) << "cell " << f;
-    EXPECT_LT(std::abs(AreaResidual(staged, f)), o.areaTolerance) << "cell " << f;
-  }
-  std::cout << rs.ToString() << "\n";
+  ExpectStagedEquilibrium(start, staged, rs, o.areaTolerance);
 }
 
 TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
@@ -751,12 +761,5 @@ TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
   const EquilibriumReport r = RelaxNewton(m, o);
   ASSERT_TRUE(r.converged) << r.ToString();
   EXPECT_GT(r.stages, 4) << "no stage failed: the case no longer tests the halving; " << r.ToString();
-  EXPECT_FALSE(r.fallback) << r.ToString();
-  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
-  for (Index f = 0; f < m.NumberOfFaces(); ++f)
-  {
-    EXPECT_EQ(m.cells[f].targetArea, start.cells[f].targetArea) << "cell " << f;
-    EXPECT_LT(std::abs(AreaResidual(m, f)), o.areaTolerance) << "cell " << f;
-  }
-  std::cout << r.ToString() << "\n";
+  ExpectStagedEquilibrium(start, m, r, o.areaTolerance);
 }
