@@ -248,18 +248,22 @@ TEST(FoamCoarsening, AStepTooLongIsMadeInParts)
   ASSERT_TRUE(r.equilibrium.converged) << r.equilibrium.ToString();
   ASSERT_GT(r.parts, 1) << "the whole step no longer fails: the case needs a longer dt";
   EXPECT_TRUE(Validate(whole).Ok()) << Problems(Validate(whole));
-  // The parts come before the saddle point's Levenberg-Marquardt fallback, which none of them
-  // needed; without parts (maxStepParts 1) the whole step ends with it, and fails.
+  // The parts come before the saddle point's fallbacks, which none of them needed; without
+  // parts (maxStepParts 1) the whole step is made with the fallbacks, and its target stages
+  // (the geometric path; with the straight one it ended in Levenberg-Marquardt, failing) reach
+  // an equilibrium without Levenberg-Marquardt.
   EXPECT_FALSE(r.equilibrium.fallback) << r.equilibrium.ToString();
+  EXPECT_EQ(r.equilibrium.stages, 0) << r.equilibrium.ToString();
   {
     CoarseningOptions one = o;
     one.maxStepParts = 1;
     Mesh m = start;
     const StepReport w = CoarseningStep(m, one);
     EXPECT_EQ(w.parts, 1);
-    EXPECT_TRUE(w.equilibrium.fallback) << w.equilibrium.ToString();
-    EXPECT_FALSE(w.equilibrium.converged) << "Levenberg-Marquardt now makes the whole step: "
-                                          << w.equilibrium.ToString();
+    ASSERT_TRUE(w.equilibrium.converged) << w.equilibrium.ToString();
+    EXPECT_GE(w.equilibrium.stages, 4) << w.equilibrium.ToString();
+    EXPECT_FALSE(w.equilibrium.fallback) << w.equilibrium.ToString();
+    EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
     one.maxStepParts = 3;
     EXPECT_FALSE(CheckCoarseningOptions(one).empty());
   }
