@@ -385,26 +385,16 @@ bool StagedRelax(Mesh& m, const NewtonOptions& o, double spent, EquilibriumRepor
   }
   const double full = 1.0 / TargetStages, least = 1.0 / MinStageFraction;
   auto setTargets = [&](Mesh& mesh, double t) {
-    double sum = 0.0;
     for (Index f = 0; f < mesh.NumberOfFaces(); ++f)
     {
       if (!mesh.IsGhost(f))
       {
         mesh.cells[f].targetArea = t >= 1.0 ? to[f] : from[f] * std::pow(to[f] / from[f], t);
-        sum += mesh.cells[f].targetArea;
       }
     }
-    if (t < 1.0 && mesh.IsPeriodic() && sum > 0.0)
+    if (t < 1.0)
     {
-      const double k = mesh.lx * mesh.ly / sum;
-      for (Index f = 0; f < mesh.NumberOfFaces(); ++f)
-      {
-        if (!mesh.IsGhost(f))
-        {
-          mesh.cells[f].targetArea *= k;
-        }
-      }
-      BalancePeriodicTargets(mesh);
+      BalancePeriodicTargets(mesh); // on a torus, in proportion to the box's area
     }
   };
   EquilibriumReport sum;
