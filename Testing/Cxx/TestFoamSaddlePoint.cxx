@@ -751,8 +751,8 @@ TEST(SaddlePoint, FarTargetsAreReachedInStages)
 
 TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
 {
-  // Log-normal targets of spread 1 on a 300-cell Poisson-Voronoi torus (seed 1): the first of the
-  // four stages fails, is made again in half the step from the start, and the rest follow, on
+  // Log-normal targets of spread 1 on a 300-cell Poisson-Voronoi torus (seed 1): one of the four
+  // stages fails, is made again in half the step from the last stage's end, and the rest follow, on
   // the geometric path, without Levenberg-Marquardt. Without the halving (stages of a quarter
   // only), neither the stages nor Levenberg-Marquardt after them reach the targets (measured).
   const Mesh start = Voronoi(Boundary::Periodic, 300, 1, 0, 1.0);
