@@ -212,7 +212,9 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
   while (!run.Ended() && (maxSteps == 0 || run.Step() < maxSteps) && !outOfTime)
   {
     const Index before = run.State().NumberOfCells();
+    const double stepStart = elapsed();
     const CoarseningRun::Status result = run.Advance();
+    const double thisStep = elapsed() - stepStart;
     if (result == CoarseningRun::Status::Ended)
     {
       // Nothing new (the model cannot coarsen further): the last equilibrium is the last frame.
@@ -269,8 +271,8 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
                 << last.equilibrium.maxAreaError << ", angle error " << last.equilibrium.maxAngleError
                 << " deg, " << last.equilibrium.sweeps << " it"
                 << (last.parts > 1 ? Cat(" (in ", last.parts, " parts of dt)") : std::string())
-                << ", " << stepSeconds
-                << " s/step, left ~" << Duration(left) << "      " << std::flush;
+                << ", " << thisStep << " s (" << stepSeconds
+                << " s/step since the start), left ~" << Duration(left) << "      " << std::flush;
     }
     if (failed)
     {
