@@ -153,6 +153,19 @@ private:
   int Saved;
 };
 
+/** The largest angle error at junction v (1e300 if not finite). */
+double AngleError(const Mesh& m, Index v)
+{
+  double a[3];
+  JunctionAngles(m, v, a);
+  double largest = 0.0;
+  for (double x : a)
+  {
+    largest = std::max(largest, std::isfinite(x) ? std::abs(x - TwoPiOverThree) : 1e300);
+  }
+  return largest;
+}
+
 /** The junction with the largest angle error (a stuck solve repairs it). */
 Index WorstJunction(const Mesh& m)
 {
@@ -160,18 +173,33 @@ Index WorstJunction(const Mesh& m)
   double largest = -1.0;
   for (Index v = 0; v < m.NumberOfJunctions(); ++v)
   {
-    double a[3];
-    JunctionAngles(m, v, a);
-    for (double x : a)
+    const double d = AngleError(m, v);
+    if (d > largest)
     {
-      const double d = std::isfinite(x) ? std::abs(x - TwoPiOverThree) : 1e300;
-      if (d > largest)
-      {
-        largest = d;
-        worst = v;
-      }
+      largest = d;
+      worst = v;
     }
   }
+  return worst;
+}
+
+/** The junction of cell f with the largest angle error. */
+Index WorstJunctionOf(const Mesh& m, Index f)
+{
+  Index worst = None;
+  double largest = -1.0;
+  const Index start = m.cells[f].halfEdge;
+  Index h = start;
+  do
+  {
+    const double d = AngleError(m, m.Origin(h));
+    if (d > largest)
+    {
+      largest = d;
+      worst = m.Origin(h);
+    }
+    h = m.Next(h);
+  } while (h != start);
   return worst;
 }
 
@@ -316,10 +344,42 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
       {
         // Stuck (films crossing, a cell folded over its neighbours): repair the junction with the
         // largest angle error by flipping its shortest film that may flip, or else by
-        // straightening its films, and go on.
-        const Index v = WorstJunction(m);
-        if (t1.Active() && repairs < MaxRepairs && v != None &&
-          (t1.Repair(m, v, it) || Straighten(m, v)))
+        // straightening its films, and go on. When the refusal names the cells that looped at
+        // every trial, each of them gets its own worst junction repaired, all in one go (they
+        // are often far apart: a 100,000-cell step had ten such cells, repaired one per refused
+        // iteration before).
+        bool repaired = false;
+        if (t1.Active() && repairs < MaxRepairs)
+        {
+          // A cell next to one repaired here waits for the next refusal (the repair moved it).
+          std::vector<char> touched(m.NumberOfFaces(), 0);
+          for (Index f : step.tangled)
+          {
+            if (touched[f])
+            {
+              continue;
+            }
+            const Index v = WorstJunctionOf(m, f);
+            if (v != None && (t1.Repair(m, v, it) || Straighten(m, v)))
+            {
+              repaired = true;
+              std::vector<Index> films;
+              Index h = m.junctions[v].halfEdge;
+              for (int k = 0; k < 3; ++k, h = m.NextAround(h))
+              {
+                films.push_back(Mesh::FilmOf(h));
+              }
+              const std::vector<char> near = PatchAround(m, films, 1);
+              for (Index g = 0; g < m.NumberOfFaces(); ++g)
+              {
+                touched[g] = touched[g] || near[g];
+              }
+            }
+          }
+        }
+        const Index v = repaired ? None : WorstJunction(m);
+        if (repaired || (t1.Active() && repairs < MaxRepairs && v != None &&
+          (t1.Repair(m, v, it) || Straighten(m, v))))
         {
           ++repairs;
           rebuild = true;

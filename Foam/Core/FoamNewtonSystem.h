@@ -35,6 +35,8 @@ struct IterationResult
   double step = 0.0;     ///< the fraction of the full step taken
   std::string failure;   ///< the linear algebra failed (not the step): why
   bool limit = false;    ///< ... because of the memory limit
+  /** Refused: the cells that looped at every trial (no shorter step helps them; see Iterate). */
+  std::vector<Index> tangled;
 };
 
 class NewtonSystem

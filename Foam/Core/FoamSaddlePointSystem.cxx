@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace foam
@@ -43,6 +45,14 @@ constexpr double MinimumAreaFraction = 1e-3;
 constexpr int LocalHalvings = 4;
 /** Trial steps of one factorization: 1, 1/2, 1/4 (then the shift grows). */
 constexpr int LineSearchSteps = 3;
+
+/** FOAMVTK_TRACE_NEWTON=1: one line per iteration on stderr (each factorization's shift and
+ *  inertia, how the line search ended). A diagnostic for developers. */
+bool TraceNewton()
+{
+  static const bool on = std::getenv("FOAMVTK_TRACE_NEWTON") != nullptr;
+  return on;
+}
 
 /**
  * Unknowns: junction v's x and y at 2v, 2v + 1; film e's bulge at 2 V + e (y, ny in all); then
@@ -649,6 +659,9 @@ IterationResult SaddlePointSystem::Iterate()
     delta = std::max(delta, DeltaFirst);
   }
   this->AfterFlips = false;
+  std::string trace;
+  int tangledRuns = 0;
+  std::vector<Index> tangled; // the cells that looped at the last trial
   for (; delta <= DeltaMax; delta = delta <= DeltaMin ? DeltaFirst : DeltaGrow * delta)
   {
     const LinearStatus status = this->FactorizeShifted(delta);
@@ -658,6 +671,12 @@ IterationResult SaddlePointSystem::Iterate()
       return out;
     }
     const int negative = status == LinearStatus::Ok ? this->Solver.NegativeEigenvalues() : -2;
+    if (TraceNewton())
+    {
+      char text[64]; // the shift, and the negative eigenvalues beyond a stable foam's
+      std::snprintf(text, sizeof text, " d%.3g:%d", delta, negative - constraints);
+      trace += text;
+    }
     if (!(negative == constraints || negative == -1) || !this->SolveStep())
     {
       continue;
@@ -700,6 +719,8 @@ IterationResult SaddlePointSystem::Iterate()
     const double slope = slopeE + this->Nu * slopeC;
     const double merit0 = energy0 + this->Nu * c1;
     double alpha = 1.0;
+    bool onlyBroken = true; // every trial of this factorization tangled a cell
+    std::size_t firstTangled = 0; // how many cells looped at its first trial
     for (int halving = 0; halving < LineSearchSteps; ++halving, alpha *= 0.5)
     {
       this->Local.clear();
@@ -756,8 +777,31 @@ IterationResult SaddlePointSystem::Iterate()
       }
       if (broken)
       {
+        tangled.clear();
+        for (Index f : this->Faces)
+        {
+          if (this->Simple[f] && !(std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi))
+          {
+            tangled.push_back(f);
+          }
+        }
+        if (halving == 0)
+        {
+          firstTangled = tangled.size();
+        }
+        if (TraceNewton())
+        {
+          int bulges = 0;
+          for (Index e : this->Films)
+          {
+            bulges += !(std::abs(m.bulges[e]) < Pi);
+          }
+          // b<films beyond pi>/<cells looping>/<a film turned round>
+          trace += Cat(" b", bulges, "/", tangled.size(), "/", static_cast<int>(this->ReversedFilms(false)));
+        }
         continue;
       }
+      onlyBroken = false;
       double violation = this->AbsoluteConstraints();
       double merit = this->Energy() + this->Nu * violation;
       bool armijo = std::isfinite(merit) && slope < 0.0 &&
@@ -838,14 +882,44 @@ IterationResult SaddlePointSystem::Iterate()
           }
         }
         this->LastDelta = delta * cut < 1e-9 ? 0.0 : delta * cut;
+        if (TraceNewton())
+        {
+          std::fprintf(stderr, "newton %s n=%d r0=%.3g:%s -> a=%g local=%d ratio=%.3g %s%s\n",
+            this->IsPatch ? "patch" : "whole", this->N, residual0, trace.c_str(), alpha,
+            static_cast<int>(!this->Local.empty()), ratio, armijo ? "armijo" : "lowers",
+            corrected ? " soc" : "");
+        }
         this->ChordReady = alpha == 1.0 && delta <= ChordShift && ratio <= ChordRatio;
         return out;
       }
     }
     this->Saved.Restore(m);
     this->Assemble(false);
+    if (TraceNewton())
+    {
+      trace += " f";
+    }
+    // Cells that loop at every trial of two shifts in a row, as many at a quarter of the step
+    // as at the full one (their own share cut 16-fold too): shorter steps do not help them (in
+    // the traces, none did up to a shift of 1e8). With flips on, the iteration is refused at
+    // once and the Newton loop repairs them (a flip at each one's worst junction) instead of
+    // growing the shift through ten more factorizations (measured: a 40,000-cell coarsening
+    // step had 8 such refusals of 10 factorizations each). Where halving the step untangles
+    // some (a raw start: 59, 40, 18 cells at 1, 1/2, 1/4), the shift grows as before.
+    const bool stuck = onlyBroken && !tangled.empty() && tangled.size() >= firstTangled;
+    tangledRuns = stuck ? tangledRuns + 1 : 0;
+    if (tangledRuns >= 2 && this->O.t1.distance > 0.0)
+    {
+      out.tangled = tangled;
+      break;
+    }
   }
   this->Saved.Restore(m);
+  if (TraceNewton())
+  {
+    std::fprintf(stderr, "newton %s n=%d r0=%.3g:%s -> refused\n", this->IsPatch ? "patch" : "whole",
+      this->N, residual0, trace.c_str());
+  }
   out.stalled = true;
   return out;
 }

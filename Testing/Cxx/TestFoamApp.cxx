@@ -507,12 +507,13 @@ TEST(FoamApp, SimulateWritesAParaViewSeries)
 TEST(FoamApp, SimulateFramesSayHowTheirEquilibriumWasReached)
 {
   // A 100-cell torus with log-normal targets (CV 0.5, seed 1): its first equilibrium is reached
-  // only in stages of the targets, and its first step of dt 30 (44 cells go) only in parts of
-  // dt. The frames say so: FoamRelaxStages and FoamStepParts, as the progress line does.
+  // only in stages of the targets, and its first step of dt 60 (54 cells go) only in parts of
+  // dt. The frames say so: FoamRelaxStages and FoamStepParts, as the progress line does. (A step
+  // of dt 30 needed parts too until cells that loop at every trial were repaired at once.)
   const std::string dir = Temp("sim-stages-parts");
   ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
   const Result r = Foam("simulate --cells 100 --seed 1 --boundary periodic --polydispersity 0.5 "
-                        "--gas diffusion --dt 30 --steps 1 -o '" + dir + "'");
+                        "--gas diffusion --dt 60 --steps 1 -o '" + dir + "'");
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   EXPECT_NE(r.err.find("parts of dt)"), std::string::npos) << r.err;
   CheckSeries(dir);

@@ -236,13 +236,14 @@ TEST(FoamCoarsening, GasModelsAndTheirVonNeumannSlope)
 
 TEST(FoamCoarsening, AStepTooLongIsMadeInParts)
 {
-  // Gas diffusion on a 100-cell torus with dt 30: the small cells lose most of their area in one
+  // Gas diffusion on a 100-cell torus with dt 40: the small cells lose most of their area in one
   // step and the whole step reaches no equilibrium; it is made in parts of dt instead, and the
-  // result is exactly that of the shorter steps run one by one.
+  // result is exactly that of the shorter steps run one by one. (dt 30 was enough to fail until
+  // cells that loop at every trial were repaired at once.)
   Mesh start = RelaxedFoam(Boundary::Periodic, 100, 1);
   CoarseningOptions o;
   o.gas.model = GasModel::Diffusion;
-  o.dt = 30.0;
+  o.dt = 40.0;
   Mesh whole = start;
   const StepReport r = CoarseningStep(whole, o);
   ASSERT_TRUE(r.equilibrium.converged) << r.equilibrium.ToString();

@@ -749,13 +749,32 @@ TEST(SaddlePoint, FarTargetsAreReachedInStages)
   ExpectStagedEquilibrium(start, staged, rs, o.areaTolerance);
 }
 
+TEST(SaddlePoint, ACellThatLoopsAtEveryTrialIsRepairedAtOnce)
+{
+  // Log-normal targets of spread 1 on a 300-cell Poisson-Voronoi torus (seed 1): on the way, some
+  // cell loops at every trial step, however large the shift. Growing the shift to its limit
+  // (ten factorizations) before the repair left one of the four target stages unconverged (it
+  // was made again in half the step: 5 stages); refusing after two shifts in a row and
+  // repairing at once, all four stages converge.
+  const Mesh start = Voronoi(Boundary::Periodic, 300, 1, 0, 1.0);
+  Mesh m = start;
+  const NewtonOptions o = foamtest::Newton(200, 0.05);
+  const EquilibriumReport r = RelaxNewton(m, o);
+  ASSERT_TRUE(r.converged) << r.ToString();
+  EXPECT_EQ(r.stages, 4) << r.ToString();
+  ExpectStagedEquilibrium(start, m, r, o.areaTolerance);
+}
+
 TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
 {
-  // Log-normal targets of spread 1 on a 300-cell Poisson-Voronoi torus (seed 1): one of the four
+  // Log-normal targets of spread 1.6 on a 300-cell Poisson-Voronoi torus (seed 3): one of the four
   // stages fails, is made again in half the step from the last stage's end, and the rest follow, on
   // the geometric path, without Levenberg-Marquardt. Without the halving (stages of a quarter
   // only), neither the stages nor Levenberg-Marquardt after them reach the targets (measured).
-  const Mesh start = Voronoi(Boundary::Periodic, 300, 1, 0, 1.0);
+  // (Spread 1, seed 1 was the case until cells that loop at every trial got repairs at once
+  // instead of ever larger shifts: its four stages then all converge, as they do for seeds 1-8
+  // at spreads 1 and 1.2, and 5 of seeds 1-6 at spread 1.6.)
+  const Mesh start = Voronoi(Boundary::Periodic, 300, 3, 0, 1.6);
   Mesh m = start;
   const NewtonOptions o = foamtest::Newton(200, 0.05);
   const EquilibriumReport r = RelaxNewton(m, o);
