@@ -728,6 +728,24 @@ void ExpectStagedEquilibrium(const Mesh& start, const Mesh& m, const Equilibrium
   }
   std::cout << r.ToString() << "\n";
 }
+
+/** A 300-cell Poisson-Voronoi torus with log-normal targets of this spread, relaxed with flips
+ *  (T_dist 0.05): checks that it reached its targets without Levenberg-Marquardt and returns
+ *  how many target stages that took (-1: not converged). */
+int StagesOnTorus(std::uint64_t seed, double spread)
+{
+  const Mesh start = Voronoi(Boundary::Periodic, 300, seed, 0, spread);
+  Mesh m = start;
+  const NewtonOptions o = foamtest::Newton(200, 0.05);
+  const EquilibriumReport r = RelaxNewton(m, o);
+  EXPECT_TRUE(r.converged) << r.ToString();
+  if (!r.converged)
+  {
+    return -1;
+  }
+  ExpectStagedEquilibrium(start, m, r, o.areaTolerance);
+  return r.stages;
+}
 } // namespace
 
 TEST(SaddlePoint, FarTargetsAreReachedInStages)
@@ -756,13 +774,7 @@ TEST(SaddlePoint, ACellThatLoopsAtEveryTrialIsRepairedAtOnce)
   // (ten factorizations) before the repair left one of the four target stages unconverged (it
   // was made again in half the step: 5 stages); refusing after two shifts in a row and
   // repairing at once, all four stages converge.
-  const Mesh start = Voronoi(Boundary::Periodic, 300, 1, 0, 1.0);
-  Mesh m = start;
-  const NewtonOptions o = foamtest::Newton(200, 0.05);
-  const EquilibriumReport r = RelaxNewton(m, o);
-  ASSERT_TRUE(r.converged) << r.ToString();
-  EXPECT_EQ(r.stages, 4) << r.ToString();
-  ExpectStagedEquilibrium(start, m, r, o.areaTolerance);
+  EXPECT_EQ(StagesOnTorus(1, 1.0), 4);
 }
 
 TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
@@ -774,11 +786,5 @@ TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
   // (Spread 1, seed 1 was the case until cells that loop at every trial got repairs at once
   // instead of ever larger shifts: its four stages then all converge, as they do for seeds 1-8
   // at spreads 1 and 1.2, and 5 of seeds 1-6 at spread 1.6.)
-  const Mesh start = Voronoi(Boundary::Periodic, 300, 3, 0, 1.6);
-  Mesh m = start;
-  const NewtonOptions o = foamtest::Newton(200, 0.05);
-  const EquilibriumReport r = RelaxNewton(m, o);
-  ASSERT_TRUE(r.converged) << r.ToString();
-  EXPECT_GT(r.stages, 4) << "no stage failed: the case no longer tests the halving; " << r.ToString();
-  ExpectStagedEquilibrium(start, m, r, o.areaTolerance);
+  EXPECT_GT(StagesOnTorus(3, 1.6), 4) << "no stage failed: the case no longer tests the halving";
 }
