@@ -203,6 +203,38 @@ Index WorstJunctionOf(const Mesh& m, Index f)
   return worst;
 }
 
+bool Straighten(Mesh& m, Index v);
+
+/** Repairs each cell's worst junction (a flip, else its films straightened); a cell within a
+ *  ring of the films of a junction repaired here waits for the next refusal (the repair moved
+ *  it). True if any was repaired. */
+bool RepairCells(Mesh& m, T1Policy& t1, const std::vector<Index>& cells, int iteration)
+{
+  bool repaired = false;
+  std::vector<char> touched(m.NumberOfFaces(), 0);
+  for (Index f : cells)
+  {
+    const Index v = touched[f] ? None : WorstJunctionOf(m, f);
+    if (v == None || !(t1.Repair(m, v, iteration) || Straighten(m, v)))
+    {
+      continue;
+    }
+    repaired = true;
+    std::vector<Index> films;
+    Index h = m.junctions[v].halfEdge;
+    for (int k = 0; k < 3; ++k, h = m.NextAround(h))
+    {
+      films.push_back(Mesh::FilmOf(h));
+    }
+    const std::vector<char> near = PatchAround(m, films, 1);
+    for (Index g = 0; g < m.NumberOfFaces(); ++g)
+    {
+      touched[g] = touched[g] || near[g];
+    }
+  }
+  return repaired;
+}
+
 /** Straightens the films of junction v; false (and nothing changed) if they were straight or
  *  straight films would leave a cell around it without area or looping (e.g. a lens). */
 bool Straighten(Mesh& m, Index v)
@@ -351,35 +383,11 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
         bool repaired = false;
         if (t1.Active() && repairs < MaxRepairs)
         {
-          // A cell next to one repaired here waits for the next refusal (the repair moved it).
-          std::vector<char> touched(m.NumberOfFaces(), 0);
-          for (Index f : step.tangled)
-          {
-            if (touched[f])
-            {
-              continue;
-            }
-            const Index v = WorstJunctionOf(m, f);
-            if (v != None && (t1.Repair(m, v, it) || Straighten(m, v)))
-            {
-              repaired = true;
-              std::vector<Index> films;
-              Index h = m.junctions[v].halfEdge;
-              for (int k = 0; k < 3; ++k, h = m.NextAround(h))
-              {
-                films.push_back(Mesh::FilmOf(h));
-              }
-              const std::vector<char> near = PatchAround(m, films, 1);
-              for (Index g = 0; g < m.NumberOfFaces(); ++g)
-              {
-                touched[g] = touched[g] || near[g];
-              }
-            }
-          }
+          repaired = RepairCells(m, t1, step.tangled, it);
+          const Index v = repaired ? None : WorstJunction(m);
+          repaired = repaired || (v != None && (t1.Repair(m, v, it) || Straighten(m, v)));
         }
-        const Index v = repaired ? None : WorstJunction(m);
-        if (repaired || (t1.Active() && repairs < MaxRepairs && v != None &&
-          (t1.Repair(m, v, it) || Straighten(m, v))))
+        if (repaired)
         {
           ++repairs;
           rebuild = true;

@@ -144,6 +144,11 @@ private:
   /** SimpleCells and StepBreaksCells over the system's faces and films. */
   void MarkSimple();
   bool Breaks() const;
+  /** Cell f was a simple loop at the start of the iteration and the trial makes it loop. */
+  bool Loops(Index f) const
+  {
+    return this->Simple[f] && !(std::abs(CellTurning(this->M, f) - 2.0 * Pi) < Pi);
+  }
   /** The numbering of the unknowns: all of them, or a patch's. */
   void Number();
   double Energy() const; ///< 2 * total film length (E / gamma)
@@ -740,7 +745,7 @@ IterationResult SaddlePointSystem::Iterate()
         std::vector<char> cut(m.NumberOfFaces(), 0);
         for (Index f : this->Faces)
         {
-          cut[f] = this->Simple[f] && !(std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi);
+          cut[f] = this->Loops(f);
         }
         this->ReversedFilms(true, &cut);
         bool found = false;
@@ -777,12 +782,16 @@ IterationResult SaddlePointSystem::Iterate()
       }
       if (broken)
       {
-        tangled.clear();
-        for (Index f : this->Faces)
+        // The looping cells at the first and the last trial (the rule after the line search).
+        if (halving == 0 || halving == LineSearchSteps - 1 || TraceNewton())
         {
-          if (this->Simple[f] && !(std::abs(CellTurning(m, f) - 2.0 * Pi) < Pi))
+          tangled.clear();
+          for (Index f : this->Faces)
           {
-            tangled.push_back(f);
+            if (this->Loops(f))
+            {
+              tangled.push_back(f);
+            }
           }
         }
         if (halving == 0)
@@ -953,7 +962,7 @@ bool SaddlePointSystem::Breaks() const
   }
   for (Index f : this->Faces)
   {
-    if (this->Simple[f] && !(std::abs(CellTurning(this->M, f) - 2.0 * Pi) < Pi))
+    if (this->Loops(f))
     {
       return true;
     }
