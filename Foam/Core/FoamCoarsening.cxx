@@ -149,47 +149,57 @@ StepReport OneStep(Mesh& m, const CoarseningOptions& o)
     r.collapseFlips += c.t1Flips;
     (c.result == RemovalRefusal::Done ? r.collapses : r.refused)++;
   }
-  // Small cells, smallest target first, by BubbleId (removals renumber the cells).
-  std::vector<std::pair<double, std::int64_t>> small;
-  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  // Small cells, smallest target first, by BubbleId (removals renumber the cells); again while
+  // removals leave new ones (a removed cell's neighbours lose a side: a small four-sided one
+  // becomes three-sided), a cell refused once not tried again.
+  std::vector<std::int64_t> refused;
+  for (bool removed = true; removed && !CoarseningEnded(m);)
   {
-    if (!m.IsGhost(f))
+    removed = false;
+    std::vector<std::pair<double, std::int64_t>> small;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
     {
-      const int n = m.Sides(f);
-      const double a = m.cells[f].targetArea;
-      if ((n <= 3 && a <= o.t2Area) || a <= floor)
+      if (!m.IsGhost(f))
       {
-        small.emplace_back(a, m.cells[f].id);
+        const int n = m.Sides(f);
+        const double a = m.cells[f].targetArea;
+        if (((n <= 3 && a <= o.t2Area) || a <= floor) &&
+          std::find(refused.begin(), refused.end(), m.cells[f].id) == refused.end())
+        {
+          small.emplace_back(a, m.cells[f].id);
+        }
       }
     }
-  }
-  std::sort(small.begin(), small.end());
-  for (const auto& [area, id] : small)
-  {
-    (void)area;
-    if (CoarseningEnded(m))
+    std::sort(small.begin(), small.end());
+    for (const auto& [area, id] : small)
     {
-      break;
-    }
-    const Index f = FindCell(m, id);
-    if (f == None)
-    {
-      continue;
-    }
-    const int n = m.Sides(f);
-    if (n > 3 && m.cells[f].targetArea > floor)
-    {
-      continue; // a neighbour's removal changed it
-    }
-    const CollapseResult c = CollapseCell(m, id, o.newton.t1.newLength * o.newton.t1.distance);
-    r.collapseFlips += c.t1Flips;
-    if (c.result == RemovalRefusal::Done)
-    {
-      (n == 2 ? r.lenses : (n == 3 ? r.t2 : r.collapses))++;
-    }
-    else
-    {
-      ++r.refused;
+      (void)area;
+      if (CoarseningEnded(m))
+      {
+        break;
+      }
+      const Index f = FindCell(m, id);
+      if (f == None)
+      {
+        continue;
+      }
+      const int n = m.Sides(f);
+      if (n > 3 && m.cells[f].targetArea > floor)
+      {
+        continue; // a neighbour's removal changed it
+      }
+      const CollapseResult c = CollapseCell(m, id, o.newton.t1.newLength * o.newton.t1.distance);
+      r.collapseFlips += c.t1Flips;
+      if (c.result == RemovalRefusal::Done)
+      {
+        (n == 2 ? r.lenses : (n == 3 ? r.t2 : r.collapses))++;
+        removed = true;
+      }
+      else
+      {
+        ++r.refused;
+        refused.push_back(id);
+      }
     }
   }
   for (Index f = 0; f < m.NumberOfFaces(); ++f)
@@ -201,8 +211,13 @@ StepReport OneStep(Mesh& m, const CoarseningOptions& o)
   }
   // Keep the sum exactly Lx*Ly on a torus (rounding, and the floor above).
   BalancePeriodicTargets(m);
-  // 3. Equilibrium.
-  r.equilibrium = RelaxNewton(m, o.newton);
+  // 3. Equilibrium; the cells that its flips leave with two or three sides and a target of at
+  // most T_area vanish in it (T1Options::t2Area).
+  NewtonOptions newton = o.newton;
+  newton.t1.t2Area = o.t2Area;
+  r.equilibrium = RelaxNewton(m, newton);
+  r.t2 += r.equilibrium.t2Removals;
+  r.lenses += r.equilibrium.lensRemovals;
   if (!r.equilibrium.converged && !r.equilibrium.stoppedByLimit)
   {
     // Only a film that has collapsed (far below T_dist; such a film cannot stay in an

@@ -28,6 +28,8 @@ void EquilibriumReport::AddFlips(const EquilibriumReport& part)
   this->t1Refused += part.t1Refused;
   this->t1FlipBacks += part.t1FlipBacks;
   this->t1Batches += part.t1Batches;
+  this->t2Removals += part.t2Removals;
+  this->lensRemovals += part.lensRemovals;
   this->t1LargestConvergedBatch = std::max(this->t1LargestConvergedBatch, part.t1LargestConvergedBatch);
 }
 
@@ -38,6 +40,7 @@ void EquilibriumReport::ClearWorkAndFlips()
   this->seconds = 0.0;
   this->t1Flips = this->t1Refused = this->t1FlipBacks = this->t1Batches = 0;
   this->t1LargestConvergedBatch = 0;
+  this->t2Removals = this->lensRemovals = 0;
 }
 
 std::string EquilibriumReport::ToString() const
@@ -48,7 +51,10 @@ std::string EquilibriumReport::ToString() const
     this->meanAngleError, " deg; Laplace ", this->maxLaplaceError, "; turning ",
     this->maxTurningError, "; energy ", this->energy,
     "; T1 flips ", this->t1Flips, " (", this->t1Refused, " refused, ", this->t1FlipBacks,
-    " flipped back, ", this->t1Batches, " batches); ", this->factorizations, " factorizations",
+    " flipped back, ", this->t1Batches, " batches); ",
+    this->t2Removals + this->lensRemovals > 0
+      ? Cat(this->t2Removals, " three-sided and ", this->lensRemovals, " two-sided cells vanished; ")
+      : std::string(), this->factorizations, " factorizations",
     this->patches > 0 ? Cat(" (and ", this->patchFactorizations, " of ", this->patches, " patches around flips)") : std::string(),
     this->fallback ? " (Levenberg-Marquardt after the saddle point failed)" : "",
     this->stages > 0 ? Cat(" (the targets in ", this->stages, " stages after the saddle point failed)") : std::string(),

@@ -66,6 +66,10 @@ struct EquilibriumReport
   int t1FlipBacks = 0; ///< flips of a film that an earlier flip of the same solve had made
   int t1Batches = 0; ///< batches (or chunks) of flips (FoamT1Policy.h)
   int t1LargestConvergedBatch = 0; ///< the most films one batch of a converged network flipped
+  /** Three- and two-sided cells that flips of the solve made and that vanished at once
+   *  (T1Options::t2Area; FoamT1Policy.h RemoveSmallCells). */
+  int t2Removals = 0;
+  int lensRemovals = 0;
   int factorizations = 0; ///< Newton: numerical factorizations
   int analyses = 0;       ///< Newton: symbolic analyses (one per topology)
   int patches = 0;        ///< Newton: chunks of flips whose cells were relaxed first (FoamT1Policy.h)
@@ -82,7 +86,8 @@ struct EquilibriumReport
   std::string ToString() const;
   /** Adds the work of `part` (iterations, time, factorizations, analyses, patches). */
   void AddWork(const EquilibriumReport& part);
-  /** Adds the flips of `part` (flips, refusals, flip-backs, batches; the largest batch). */
+  /** Adds the flips of `part` (flips, refusals, flip-backs, batches, the cells that vanished;
+   *  the largest batch). */
   void AddFlips(const EquilibriumReport& part);
   /** Sets the work and the flips to none (e.g. before adding those of several solves). */
   void ClearWorkAndFlips();

@@ -310,6 +310,8 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.t1FlipBacks = t1.FlipBacks();
     r.t1Batches = t1.Batches();
     r.t1LargestConvergedBatch = t1.LargestConvergedBatch();
+    r.t2Removals = t1.T2();
+    r.lensRemovals = t1.Lenses();
     r.factorizations = system->Factorizations;
     r.analyses = system->Analyses;
     r.patches = patches;
@@ -352,7 +354,17 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
       o.t1.patchRings > 0 && r.converged;
     const IterationState state{ it, r.converged, step.stalled };
     const int limit = chunked ? PatchFlips : std::numeric_limits<int>::max();
-    if (t1.Update(m, state, limit) > 0)
+    // Flips, and the small cells they leave with two or three sides (T1Options::t2Area:
+    // measured: a 40,000-cell coarsening step 52 -> 16 factorizations, a 10^5-cell one 49 -> 16).
+    auto flip = [&]() {
+      const int flipped = t1.Update(m, state, limit);
+      if (flipped > 0)
+      {
+        t1.RemoveSmallCells(m, it);
+      }
+      return flipped;
+    };
+    if (flip() > 0)
     {
       for (bool more = chunked; more;)
       {
@@ -362,7 +374,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
         patchFactorizations += p.factorizations;
         // A patch that does not converge is left at its flips' state: the whole network goes on.
         more = p.converged && !(o.maxSeconds > 0.0 && elapsed() > o.maxSeconds) &&
-          t1.Update(m, state, limit) > 0;
+          flip() > 0;
       }
       rebuild = true;
       system->Flipped();
@@ -389,6 +401,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
         }
         if (repaired)
         {
+          t1.RemoveSmallCells(m, it);
           ++repairs;
           rebuild = true;
           r = Measure(m, o);
@@ -476,6 +489,7 @@ bool StagedRelax(Mesh& m, const NewtonOptions& o, double spent, EquilibriumRepor
     m = reached;
     setTargets(m, last ? 1.0 : next);
     NewtonOptions stage = o;
+    stage.t1.t2Area = 0.0; // the targets of the stages are per cell (from, to): no cell vanishes
     if (o.maxSeconds > 0.0)
     {
       const double left = o.maxSeconds - spent - sum.seconds;

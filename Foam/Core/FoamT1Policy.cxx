@@ -6,7 +6,9 @@
 #include "FoamTopology.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 
 namespace foam
 {
@@ -242,6 +244,131 @@ bool T1Policy::Repair(Mesh& m, Index v, int iteration)
     }
   }
   return false;
+}
+
+namespace
+{
+/** A film known by its four cells: the two it separates and the third at each of its ends. */
+using FilmKey = std::array<std::int64_t, 4>;
+
+FilmKey KeyOf(const Mesh& m, Index e)
+{
+  auto id = [&](Index f) { return m.IsGhost(f) ? std::int64_t{ -1 } : m.cells[f].id; };
+  const Index h = 2 * e, t = Mesh::Twin(h);
+  const std::int64_t a = id(m.Face(h)), b = id(m.Face(t));
+  const std::int64_t c = id(m.Face(Mesh::Twin(m.Next(h)))), d = id(m.Face(Mesh::Twin(m.Next(t))));
+  return { std::min(a, b), std::max(a, b), std::min(c, d), std::max(c, d) };
+}
+} // namespace
+
+int T1Policy::RemoveSmallCells(Mesh& m, int iteration)
+{
+  if (!(this->Options.t2Area > 0.0))
+  {
+    return 0;
+  }
+  std::vector<std::pair<double, std::int64_t>> small;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f) && m.Sides(f) <= 3 && m.cells[f].targetArea <= this->Options.t2Area)
+    {
+      small.emplace_back(m.cells[f].targetArea, m.cells[f].id);
+    }
+  }
+  if (small.empty())
+  {
+    return 0;
+  }
+  std::sort(small.begin(), small.end());
+  // The films by their keys (a key that two films share is nobody's).
+  std::map<FilmKey, Index> before;
+  for (Index e = 0; e < m.NumberOfFilms(); ++e)
+  {
+    const auto [at, added] = before.emplace(KeyOf(m, e), e);
+    if (!added)
+    {
+      at->second = None;
+    }
+  }
+  std::vector<char> flipped(m.NumberOfFilms(), 0);
+  for (Index e : this->Flipped)
+  {
+    flipped[e] = 1;
+  }
+  int removed = 0;
+  std::vector<std::int64_t> touched, neighbours;
+  for (const auto& [area, id] : small)
+  {
+    (void)area;
+    const Index f = FindCell(m, id);
+    if (f == None)
+    {
+      continue;
+    }
+    const int sides = m.Sides(f);
+    if (RemoveCell(m, f, &neighbours) == RemovalRefusal::Done)
+    {
+      ++removed;
+      ++(sides == 2 ? this->LensCount : this->T2Count);
+      touched.insert(touched.end(), neighbours.begin(), neighbours.end());
+    }
+  }
+  if (removed == 0)
+  {
+    return 0;
+  }
+  const Index films = m.NumberOfFilms();
+  std::vector<double> lastLength(films), startLength(films);
+  std::vector<int> shrinks(films, 0), flipsOf(films, 0), bornAt(films, iteration);
+  std::vector<Index> renumbered;
+  std::vector<char> listed(films, 0);
+  for (Index e = 0; e < films; ++e)
+  {
+    const auto at = before.find(KeyOf(m, e));
+    const Index old = at == before.end() ? None : at->second;
+    if (old == None)
+    {
+      lastLength[e] = startLength[e] = this->Length(m, e); // a film whose cells changed
+      continue;
+    }
+    lastLength[e] = this->LastLength[old];
+    startLength[e] = this->StartLength[old];
+    shrinks[e] = this->Shrinks[old];
+    flipsOf[e] = this->FlipsOf[old];
+    bornAt[e] = this->BornAt[old];
+    if (flipped[old])
+    {
+      renumbered.push_back(e);
+      listed[e] = 1;
+    }
+  }
+  for (std::int64_t id : touched)
+  {
+    const Index f = FindCell(m, id);
+    if (f == None)
+    {
+      continue;
+    }
+    const Index start = m.cells[f].halfEdge;
+    Index h = start;
+    do
+    {
+      const Index e = Mesh::FilmOf(h);
+      if (!listed[e])
+      {
+        renumbered.push_back(e);
+        listed[e] = 1;
+      }
+      h = m.Next(h);
+    } while (h != start);
+  }
+  this->LastLength = std::move(lastLength);
+  this->StartLength = std::move(startLength);
+  this->Shrinks = std::move(shrinks);
+  this->FlipsOf = std::move(flipsOf);
+  this->BornAt = std::move(bornAt);
+  this->Flipped = std::move(renumbered);
+  return removed;
 }
 
 std::string T1Policy::Stuck(const Mesh& m) const

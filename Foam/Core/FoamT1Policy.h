@@ -67,6 +67,11 @@ struct T1Options
    *  and after each chunk the cells within this many rings around its flips are relaxed first
    *  with the rest held (0: not, and all due films flip in one batch). */
   int patchRings = 2;
+  /** Cells that the flips of the solve leave with two or three sides and a target area at most
+   *  this vanish at once (T2, or the lens rule; FoamTopology.h RemoveCell) instead of staying
+   *  in the solve until the next coarsening step: such a cell, far below its equilibrium size,
+   *  makes the system indefinite around it (coarsening sets T_area; 0: no cell vanishes). */
+  double t2Area = 0.0;
 };
 
 /** What the solver says of its last iteration. */
@@ -102,6 +107,13 @@ public:
   /** A film below this fraction of T_dist has collapsed and flips at once, shrinking or not. */
   static constexpr double CollapsedFraction = 1e-3;
 
+  /** After flips: the cells that Options.t2Area makes vanish (smallest target first; see
+   *  T1Options), removed. The state of each film that stays follows it (films are renumbered;
+   *  a film is known by its four cells' BubbleIds, and one whose cells changed starts afresh);
+   *  LastFlipped() is renumbered and gets the films of the removed cells' neighbours. Returns
+   *  how many cells vanished. */
+  int RemoveSmallCells(Mesh& mesh, int iteration);
+
   /** A stuck junction: flips its shortest film that may flip. False if none could. */
   bool Repair(Mesh& mesh, Index junction, int iteration);
 
@@ -109,6 +121,9 @@ public:
   int Refused() const { return this->RefusedCount; }
   int FlipBacks() const { return this->FlipBackCount; }
   int Batches() const { return this->BatchCount; }
+  /** Three-sided and two-sided cells that RemoveSmallCells removed. */
+  int T2() const { return this->T2Count; }
+  int Lenses() const { return this->LensCount; }
   /** The most films one Update flipped in a converged network. */
   int LargestConvergedBatch() const { return this->LargestConverged; }
   /** The films of the last Update's flips (their new films). */
@@ -137,6 +152,8 @@ private:
   int FlipBackCount = 0;
   int BatchCount = 0;
   int LargestConverged = 0;
+  int T2Count = 0;
+  int LensCount = 0;
   int LastBatch = -1000000; ///< the iteration of the last batch
   std::vector<Index> Flipped;
 };

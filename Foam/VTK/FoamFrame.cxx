@@ -48,6 +48,7 @@ void AddReportFieldData(vtkPolyData* pd, const EquilibriumReport& e)
   AddNumber(pd, "FoamRelaxT1Refused", e.t1Refused);
   AddNumber(pd, "FoamRelaxT1FlipBacks", e.t1FlipBacks);
   AddNumber(pd, "FoamRelaxT1Batches", e.t1Batches);
+  AddNumber(pd, "FoamRelaxVanishedCells", e.t2Removals + e.lensRemovals);
   AddNumber(pd, "FoamRelaxFactorizations", e.factorizations);
   AddNumber(pd, "FoamRelaxFallback", e.fallback ? 1.0 : 0.0);
   AddNumber(pd, "FoamRelaxStages", e.stages);

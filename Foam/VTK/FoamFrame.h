@@ -46,7 +46,8 @@ RunParameters ReadRunParameters(vtkPolyData* frame);
  * Adds a solve's report as field data: FoamRelaxConverged, FoamRelaxIterations, FoamRelaxSeconds,
  * FoamRelaxMax/MeanAreaError, FoamRelaxMax/MeanAngleErrorDegrees, FoamRelaxEnergy,
  * FoamRelaxT1Flips, FoamRelaxT1Refused, FoamRelaxT1FlipBacks, FoamRelaxT1Batches,
- * FoamRelaxFactorizations, FoamRelaxFallback, FoamRelaxStages (0, or the stages of the targets
+ * FoamRelaxVanishedCells (cells the solve's flips left small with two or three sides, removed in
+ * it; counted in the step's FoamStepT2 and FoamStepLenses too), FoamRelaxFactorizations, FoamRelaxFallback, FoamRelaxStages (0, or the stages of the targets
  * in which a failed saddle-point solve reached them).
  */
 void AddReportFieldData(vtkPolyData* data, const EquilibriumReport& report);

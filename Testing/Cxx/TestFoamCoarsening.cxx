@@ -236,14 +236,15 @@ TEST(FoamCoarsening, GasModelsAndTheirVonNeumannSlope)
 
 TEST(FoamCoarsening, AStepTooLongIsMadeInParts)
 {
-  // Gas diffusion on a 100-cell torus with dt 40: the small cells lose most of their area in one
+  // Gas diffusion on a 100-cell torus with dt 60: the small cells lose most of their area in one
   // step and the whole step reaches no equilibrium; it is made in parts of dt instead, and the
   // result is exactly that of the shorter steps run one by one. (dt 30 was enough to fail until
-  // cells that loop at every trial were repaired at once.)
+  // cells that loop at every trial were repaired at once, dt 40 until small cells that the
+  // solve's flips leave three-sided vanished in it; dt 50 fails too.)
   Mesh start = RelaxedFoam(Boundary::Periodic, 100, 1);
   CoarseningOptions o;
   o.gas.model = GasModel::Diffusion;
-  o.dt = 40.0;
+  o.dt = 60.0;
   Mesh whole = start;
   const StepReport r = CoarseningStep(whole, o);
   ASSERT_TRUE(r.equilibrium.converged) << r.equilibrium.ToString();
@@ -351,3 +352,46 @@ TEST(FoamCoarsening, ARunStepsEndsAndRepeatsFromAnyOfItsStates)
   EXPECT_NE(why.find("dt"), std::string::npos) << why;
 }
 
+
+TEST(FoamCoarsening, CellsThatTheSolvesFlipsLeaveSmallVanishInTheStep)
+{
+  // A 500-cell Poisson-Voronoi torus with gas diffusion (the CLI's start, seed 1): in many steps
+  // the solve's flips leave a small cell with three (or two) sides; it vanishes in that solve
+  // (T1Options::t2Area) instead of staying, far below its equilibrium size, until the next step.
+  // After every step no such cell is left; the cells that went are the step's T2 count, and the
+  // targets still fill the torus.
+  GeneratorOptions g;
+  g.boundary = Boundary::Periodic;
+  g.cells = 500;
+  g.seed = 1;
+  Mesh m;
+  std::string err;
+  ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+  CoarseningOptions o;
+  o.gas.model = GasModel::Diffusion;
+  ASSERT_TRUE(PrepareStart(m, o).converged);
+  const double box = m.lx * m.ly;
+  int inSolve = 0, steps = 0;
+  const int wanted = static_cast<int>(foamtest::Scaled(40, 20));
+  for (; steps < wanted; ++steps)
+  {
+    const Index cells = m.NumberOfCells();
+    const StepReport r = CoarseningStep(m, o);
+    ASSERT_TRUE(r.equilibrium.converged) << "step " << steps << ": " << r.equilibrium.ToString();
+    EXPECT_EQ(cells - m.NumberOfCells(), r.T2()) << "step " << steps;
+    inSolve += r.equilibrium.t2Removals + r.equilibrium.lensRemovals;
+    double total = 0.0;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      total += m.cells[f].targetArea;
+      EXPECT_FALSE(m.Sides(f) <= 3 && m.cells[f].targetArea <= o.t2Area)
+        << "step " << steps << ": cell " << m.cells[f].id << " has " << m.Sides(f)
+        << " sides and target " << m.cells[f].targetArea;
+    }
+    EXPECT_NEAR(total, box, 1e-9 * box) << "step " << steps;
+    ASSERT_TRUE(Validate(m).Ok()) << "step " << steps << ": " << Problems(Validate(m));
+  }
+  std::cout << steps << " steps: " << 500 - m.NumberOfCells() << " cells gone, " << inSolve
+            << " of them in the solves\n";
+  EXPECT_GT(inSolve, 3);
+}

@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -787,4 +789,142 @@ TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
   // instead of ever larger shifts: its four stages then all converge, as they do for seeds 1-8
   // at spreads 1 and 1.2, and 5 of seeds 1-6 at spread 1.6.)
   EXPECT_GT(StagesOnTorus(3, 1.6), 4) << "no stage failed: the case no longer tests the halving";
+}
+
+namespace
+{
+/** A film by its four cells' BubbleIds (the two it separates, the third at each end; -1 the ghost). */
+std::array<std::int64_t, 4> FourCells(const Mesh& m, Index e)
+{
+  auto id = [&](Index f) { return m.IsGhost(f) ? std::int64_t{ -1 } : m.cells[f].id; };
+  const Index h = 2 * e, t = Mesh::Twin(h);
+  const std::int64_t a = id(m.Face(h)), b = id(m.Face(t));
+  const std::int64_t c = id(m.Face(Mesh::Twin(m.Next(h)))), d = id(m.Face(Mesh::Twin(m.Next(t))));
+  return { std::min(a, b), std::max(a, b), std::min(c, d), std::max(c, d) };
+}
+} // namespace
+
+TEST(SaddlePoint, SmallCellsThatFlipsLeaveThreeSidedVanishAtOnce)
+{
+  // T1Options::t2Area: after flips, a cell with two or three sides and a target at or below it
+  // vanishes (RemoveCell); a four-sided one with the same target stays, and without t2Area
+  // nothing vanishes. The films are renumbered: the film a flip just made is still in
+  // LastFlipped() (by its four cells), and so are the films of the removed cell's neighbours.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m;
+    Index three = None, four = None;
+    for (std::uint64_t seed = 1; seed < 40 && (three == None || four == None); ++seed)
+    {
+      m = Voronoi(b, 300, seed);
+      three = four = None;
+      for (Index f = 0; f < m.NumberOfFaces(); ++f)
+      {
+        bool inner = !m.IsGhost(f);
+        for (Index h = m.cells[f].halfEdge, s = h; inner;)
+        {
+          inner = !m.IsGhost(m.Face(Mesh::Twin(h)));
+          h = m.Next(h);
+          if (h == s)
+          {
+            break;
+          }
+        }
+        if (inner && m.Sides(f) == 3 && three == None)
+        {
+          three = f;
+        }
+        if (inner && m.Sides(f) == 4 && four == None)
+        {
+          four = f;
+        }
+      }
+    }
+    ASSERT_NE(three, None) << "no network with an inner three-sided cell";
+    ASSERT_NE(four, None);
+    const std::int64_t threeId = m.cells[three].id, fourId = m.cells[four].id;
+    m.cells[three].targetArea = 0.01;
+    m.cells[four].targetArea = 0.01;
+    double total = 0.0;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      total += m.IsGhost(f) ? 0.0 : m.cells[f].targetArea;
+    }
+
+    T1Options o;
+    o.schedule = T1Schedule::Batch;
+    o.distance = 0.5 * MeanFilmLength(m);
+    {
+      Mesh off = m;
+      T1Policy p(o, off, Gamma);
+      EXPECT_EQ(p.RemoveSmallCells(off, 0), 0);
+      EXPECT_EQ(off.NumberOfFaces(), m.NumberOfFaces());
+    }
+    o.t2Area = 0.05;
+    T1Policy p(o, m, Gamma);
+    // One flip first, far from the three-sided cell (the shortest due film elsewhere).
+    const IterationState converged{ 0, true, false };
+    ASSERT_EQ(p.Update(m, converged, 1), 1);
+    ASSERT_EQ(p.LastFlipped().size(), 1u);
+    const auto flippedCells = FourCells(m, p.LastFlipped()[0]);
+    const bool nearFlip = std::find(flippedCells.begin(), flippedCells.end(), threeId) != flippedCells.end();
+    const Index faces = m.NumberOfFaces();
+    // The three-sided cell's neighbours (they get its target).
+    std::vector<std::int64_t> neighbours;
+    const Index t3 = FindCell(m, threeId);
+    ASSERT_NE(t3, None);
+    ASSERT_EQ(m.Sides(t3), 3) << "the flip changed the three-sided cell: pick another case";
+    for (Index h = m.cells[t3].halfEdge, s = h;;)
+    {
+      neighbours.push_back(m.cells[m.Face(Mesh::Twin(h))].id);
+      h = m.Next(h);
+      if (h == s)
+      {
+        break;
+      }
+    }
+
+    EXPECT_EQ(p.RemoveSmallCells(m, 1), 1);
+    EXPECT_EQ(p.T2(), 1);
+    EXPECT_EQ(p.Lenses(), 0);
+    EXPECT_EQ(m.NumberOfFaces(), faces - 1);
+    EXPECT_EQ(FindCell(m, threeId), None);
+    EXPECT_NE(FindCell(m, fourId), None) << "a four-sided cell does not vanish";
+    EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+    double after = 0.0;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      after += m.IsGhost(f) ? 0.0 : m.cells[f].targetArea;
+    }
+    EXPECT_NEAR(after, total, 1e-12 * total) << "the vanished cell's target goes to its neighbours";
+    std::vector<std::array<std::int64_t, 4>> listed;
+    for (Index e : p.LastFlipped())
+    {
+      ASSERT_LT(e, m.NumberOfFilms());
+      listed.push_back(FourCells(m, e));
+    }
+    if (!nearFlip)
+    {
+      EXPECT_NE(std::find(listed.begin(), listed.end(), flippedCells), listed.end())
+        << "the flipped film is no longer listed";
+    }
+    for (std::int64_t id : neighbours)
+    {
+      const Index f = FindCell(m, id);
+      ASSERT_NE(f, None);
+      for (Index h = m.cells[f].halfEdge, s = h;;)
+      {
+        EXPECT_NE(std::find(p.LastFlipped().begin(), p.LastFlipped().end(), Mesh::FilmOf(h)),
+          p.LastFlipped().end()) << "a film of neighbour " << id << " is not listed";
+        h = m.Next(h);
+        if (h == s)
+        {
+          break;
+        }
+      }
+    }
+    // Nothing else is small and three-sided: a second call removes nothing.
+    EXPECT_EQ(p.RemoveSmallCells(m, 2), 0);
+  }
 }
