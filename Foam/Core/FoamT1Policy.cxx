@@ -246,21 +246,6 @@ bool T1Policy::Repair(Mesh& m, Index v, int iteration)
   return false;
 }
 
-namespace
-{
-/** A film known by its four cells: the two it separates and the third at each of its ends. */
-using FilmKey = std::array<std::int64_t, 4>;
-
-FilmKey KeyOf(const Mesh& m, Index e)
-{
-  auto id = [&](Index f) { return m.IsGhost(f) ? std::int64_t{ -1 } : m.cells[f].id; };
-  const Index h = 2 * e, t = Mesh::Twin(h);
-  const std::int64_t a = id(m.Face(h)), b = id(m.Face(t));
-  const std::int64_t c = id(m.Face(Mesh::Twin(m.Next(h)))), d = id(m.Face(Mesh::Twin(m.Next(t))));
-  return { std::min(a, b), std::max(a, b), std::min(c, d), std::max(c, d) };
-}
-} // namespace
-
 int T1Policy::RemoveSmallCells(Mesh& m, int iteration)
 {
   if (!(this->Options.t2Area > 0.0))
@@ -281,10 +266,10 @@ int T1Policy::RemoveSmallCells(Mesh& m, int iteration)
   }
   std::sort(small.begin(), small.end());
   // The films by their keys (a key that two films share is nobody's).
-  std::map<FilmKey, Index> before;
+  std::map<std::array<std::int64_t, 4>, Index> before;
   for (Index e = 0; e < m.NumberOfFilms(); ++e)
   {
-    const auto [at, added] = before.emplace(KeyOf(m, e), e);
+    const auto [at, added] = before.emplace(FilmCells(m, e), e);
     if (!added)
     {
       at->second = None;
@@ -324,7 +309,7 @@ int T1Policy::RemoveSmallCells(Mesh& m, int iteration)
   std::vector<char> listed(films, 0);
   for (Index e = 0; e < films; ++e)
   {
-    const auto at = before.find(KeyOf(m, e));
+    const auto at = before.find(FilmCells(m, e));
     const Index old = at == before.end() ? None : at->second;
     if (old == None)
     {

@@ -211,6 +211,15 @@ Index FindCell(const Mesh& m, std::int64_t id)
   return None;
 }
 
+std::array<std::int64_t, 4> FilmCells(const Mesh& m, Index e)
+{
+  auto id = [&](Index f) { return m.IsGhost(f) ? std::int64_t{ -1 } : m.cells[f].id; };
+  const Index h = 2 * e, t = Mesh::Twin(h);
+  const std::int64_t a = id(m.Face(h)), b = id(m.Face(t));
+  const std::int64_t c = id(m.Face(Mesh::Twin(m.Next(h)))), d = id(m.Face(Mesh::Twin(m.Next(t))));
+  return { std::min(a, b), std::max(a, b), std::min(c, d), std::max(c, d) };
+}
+
 namespace
 {
 /** Moves the last film into film e's place (e's half-edges must be unreferenced). */

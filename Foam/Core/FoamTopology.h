@@ -16,6 +16,7 @@
 
 #include "FoamMesh.h"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -115,6 +116,10 @@ CollapseResult CollapseCell(Mesh& mesh, std::int64_t bubbleId, double newLength)
 
 /** Index of the cell with the given BubbleId, or None. O(cells). */
 Index FindCell(const Mesh& mesh, std::int64_t bubbleId);
+
+/** A film named by its four cells' BubbleIds, which removals do not change: the two it separates
+ *  and the third cell at each of its ends, each pair in ascending order (-1: the ghost). */
+std::array<std::int64_t, 4> FilmCells(const Mesh& mesh, Index film);
 
 } // namespace foam
 

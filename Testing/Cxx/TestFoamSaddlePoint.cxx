@@ -791,19 +791,6 @@ TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
   EXPECT_GT(StagesOnTorus(3, 1.6), 4) << "no stage failed: the case no longer tests the halving";
 }
 
-namespace
-{
-/** A film by its four cells' BubbleIds (the two it separates, the third at each end; -1 the ghost). */
-std::array<std::int64_t, 4> FourCells(const Mesh& m, Index e)
-{
-  auto id = [&](Index f) { return m.IsGhost(f) ? std::int64_t{ -1 } : m.cells[f].id; };
-  const Index h = 2 * e, t = Mesh::Twin(h);
-  const std::int64_t a = id(m.Face(h)), b = id(m.Face(t));
-  const std::int64_t c = id(m.Face(Mesh::Twin(m.Next(h)))), d = id(m.Face(Mesh::Twin(m.Next(t))));
-  return { std::min(a, b), std::max(a, b), std::min(c, d), std::max(c, d) };
-}
-} // namespace
-
 TEST(SaddlePoint, SmallCellsThatFlipsLeaveThreeSidedVanishAtOnce)
 {
   // T1Options::t2Area: after flips, a cell with two or three sides and a target at or below it
@@ -867,7 +854,7 @@ TEST(SaddlePoint, SmallCellsThatFlipsLeaveThreeSidedVanishAtOnce)
     const IterationState converged{ 0, true, false };
     ASSERT_EQ(p.Update(m, converged, 1), 1);
     ASSERT_EQ(p.LastFlipped().size(), 1u);
-    const auto flippedCells = FourCells(m, p.LastFlipped()[0]);
+    const auto flippedCells = FilmCells(m, p.LastFlipped()[0]);
     const bool nearFlip = std::find(flippedCells.begin(), flippedCells.end(), threeId) != flippedCells.end();
     const Index faces = m.NumberOfFaces();
     // The three-sided cell's neighbours (they get its target).
@@ -902,7 +889,7 @@ TEST(SaddlePoint, SmallCellsThatFlipsLeaveThreeSidedVanishAtOnce)
     for (Index e : p.LastFlipped())
     {
       ASSERT_LT(e, m.NumberOfFilms());
-      listed.push_back(FourCells(m, e));
+      listed.push_back(FilmCells(m, e));
     }
     if (!nearFlip)
     {
