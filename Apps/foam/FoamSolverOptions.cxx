@@ -91,6 +91,9 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "comparison)")
     ("max-memory", po::value<double>()->default_value(0.0)->value_name("MIB"),
      "Newton: refuse systems whose factorization would need more (0: 80% of the memory)")
+    ("no-start-estimate", "newton: keep a start's equal pressures and its films (e.g. a "
+     "straightened network) instead of estimating pressures and arcs from the cells' turning "
+     "where they fit")
     ("no-fallback", "newton: when the saddle point fails, do not solve again with "
      "levenberg-marquardt (for benchmarks)");
   if (relax)
@@ -163,6 +166,7 @@ SolverChoice SolverOptionsFrom(const po::variables_map& vm, SolverUse use)
   }
   o.closedFormJacobian = jacobian == "closed-form";
   o.fallback = vm.count("no-fallback") == 0;
+  o.startEstimate = vm.count("no-start-estimate") == 0;
   const int iterations = vm["max-iterations"].as<int>();
   auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
   if (!positive(o.gamma))

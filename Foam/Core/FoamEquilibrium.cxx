@@ -4,6 +4,7 @@
 #include "FoamText.h"
 
 #include <Eigen/Dense>
+#include <Eigen/Sparse>
 
 #include <algorithm>
 #include <chrono>
@@ -58,6 +59,7 @@ std::string EquilibriumReport::ToString() const
     this->patches > 0 ? Cat(" (and ", this->patchFactorizations, " of ", this->patches, " patches around flips)") : std::string(),
     this->fallback ? " (Levenberg-Marquardt after the saddle point failed)" : "",
     this->stages > 0 ? Cat(" (the targets in ", this->stages, " stages after the saddle point failed)") : std::string(),
+    this->startEstimated ? "; start pressures and arcs from the cells' turning" : "",
     this->failure.empty() ? "" : "; " + this->failure);
 }
 
@@ -227,6 +229,114 @@ int BulgesFromPressures(Mesh& m, double gamma)
     m.bulges[e] = major ? (s >= 0 ? Pi - minor : -Pi - minor) : minor;
   }
   return impossible;
+}
+
+bool EqualPressures(const Mesh& m)
+{
+  const Index first = m.IsGhost(0) ? 1 : 0;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f) && m.cells[f].pressure != m.cells[first].pressure)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+double MeanAngleError(const Mesh& m)
+{
+  double sum = 0.0;
+  for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+  {
+    double a[3];
+    JunctionAngles(m, v, a);
+    for (double x : a)
+    {
+      sum += std::abs(x - TwoPiOverThree);
+    }
+  }
+  return m.NumberOfJunctions() > 0 ? sum / (3.0 * m.NumberOfJunctions()) : 0.0;
+}
+
+bool EstimateStartPressures(Mesh& m, double gamma)
+{
+  // Unknowns: every real cell's pressure but the held one's.
+  const Index faces = m.NumberOfFaces();
+  const Index held = m.IsPeriodic() ? faces - 1 : m.ghost;
+  std::vector<int> column(faces, -1);
+  int n = 0;
+  for (Index f = 0; f < faces; ++f)
+  {
+    column[f] = f == held ? -1 : n++;
+  }
+  if (n == 0 || !(gamma > 0.0))
+  {
+    return false;
+  }
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd rhs(n);
+  for (Index f = 0; f < faces; ++f)
+  {
+    const int row = column[f];
+    if (row < 0)
+    {
+      continue;
+    }
+    const Index start = m.cells[f].halfEdge;
+    Index h = start;
+    int sides = 0;
+    double b = 0.0;
+    do
+    {
+      ++sides;
+      const Index g = m.Face(Mesh::Twin(h));
+      if (g != f)
+      {
+        const Vec2 c = m.Chord(h);
+        const double length = std::hypot(c.x, c.y);
+        entries.emplace_back(row, row, length);
+        if (column[g] >= 0)
+        {
+          entries.emplace_back(row, column[g], -length);
+        }
+        else
+        {
+          b += length * m.cells[g].pressure;
+        }
+      }
+      h = m.Next(h);
+    } while (h != start);
+    rhs[row] = b + 2.0 * gamma * (2.0 * Pi - sides * Pi / 3.0);
+  }
+  Eigen::SparseMatrix<double> laplacian(n, n);
+  laplacian.setFromTriplets(entries.begin(), entries.end()); // duplicates are summed
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(laplacian);
+  if (ldlt.info() != Eigen::Success)
+  {
+    return false;
+  }
+  const Eigen::VectorXd p = ldlt.solve(rhs);
+  if (ldlt.info() != Eigen::Success || !p.allFinite())
+  {
+    return false;
+  }
+  const double before = MeanAngleError(m);
+  Mesh estimate = m;
+  for (Index f = 0; f < faces; ++f)
+  {
+    if (column[f] >= 0)
+    {
+      estimate.cells[f].pressure = p[column[f]];
+    }
+  }
+  BulgesFromPressures(estimate, gamma);
+  if (!(MeanAngleError(estimate) <= 0.5 * before))
+  {
+    return false;
+  }
+  m = std::move(estimate);
+  return true;
 }
 
 double TurningResidual(const Mesh& m, Index f, double gamma)

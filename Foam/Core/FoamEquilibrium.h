@@ -79,6 +79,8 @@ struct EquilibriumReport
   /** The saddle-point solve failed and then reached the targets in this many stages from the
    *  start's own areas (FoamNewton.h; 0: not staged). */
   int stages = 0;
+  /** Newton: the start's pressures and arcs came from EstimateStartPressures. */
+  bool startEstimated = false;
   std::string failure; ///< empty, or why and where the solve failed
   /** The solve stopped at a limit it was given (time, factor memory), not at a property of the
    *  state: a caller may not read anything about the foam into such a failure. */
@@ -113,6 +115,29 @@ EquilibriumReport Measure(const Mesh& mesh, const SolveOptions& options);
  * how many.
  */
 int BulgesFromPressures(Mesh& mesh, double gamma);
+
+/** Whether every real cell has the same pressure (a raw network, straightened films, imported
+ *  polygons: nothing about the pressures is known yet). */
+bool EqualPressures(const Mesh& mesh);
+
+/**
+ * A start for the saddle point where the pressures are unknown: the pressures that satisfy the
+ * turning identity (TurningResidual) of every real cell with the chords taken for the arcs,
+ * sum_j (p_f - p_j) L_fj = 2 gamma (2 pi - n pi / 3): a sparse linear system over the cells (a
+ * graph Laplacian weighted by the chord lengths, solved by Eigen's LDL^T; the ghost's pressure
+ * held, or on a torus the last cell's; a cell's films to itself left out), then each film's arc
+ * from these pressures (BulgesFromPressures). Kept (true) when the arcs bring the junctions at
+ * least twice as close to 120 degrees on average, else the state is left as it was (false).
+ * Measured: a straightened equilibrium goes from 12-14 to 0.2-0.4 degrees (the estimate is
+ * nearly the equilibrium), a raw Poisson-Voronoi network from 24-25 to 20-21 and a Lloyd-relaxed
+ * one from 11 to 8, which are left alone: on raw 10,000-cell starts the pressures alone gave
+ * fewer iterations on some seeds and more on others, the arcs more on most. Positions, targets
+ * and the topology are never touched.
+ */
+bool EstimateStartPressures(Mesh& mesh, double gamma);
+
+/** The mean |angle - 120 degrees| over the junctions' three angles, in radians. */
+double MeanAngleError(const Mesh& mesh);
 
 /**
  * The junctions in colour classes: no two junctions of one class lie on the same real cell, so

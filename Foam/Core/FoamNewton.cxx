@@ -297,6 +297,8 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
   // The saddle point drops one cell's area constraint on a torus (it follows from the others): its
   // cell then carries any difference between Lx*Ly and the exact sum of the targets.
   BalancePeriodicTargets(m);
+  const bool estimated =
+    o.method == NewtonMethod::SaddlePoint && o.startEstimate && EqualPressures(m) && EstimateStartPressures(m, o.gamma);
   const SerialScope threads(2 * m.NumberOfJunctions() + m.NumberOfFaces() + m.NumberOfFilms() < ParallelUnknowns);
   std::unique_ptr<NewtonSystem> system = o.method == NewtonMethod::SaddlePoint
     ? MakeSaddlePointSystem(m, o, *solver)
@@ -316,6 +318,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.analyses = system->Analyses;
     r.patches = patches;
     r.patchFactorizations = patchFactorizations;
+    r.startEstimated = estimated;
   };
   bool rebuild = true;
   int repairs = 0;

@@ -84,6 +84,9 @@ struct NewtonOptions : SolveOptions
   /** With fallback: false leaves out the last of the two, Levenberg-Marquardt (a coarsening
    *  step tries shorter steps first; CoarseningStep). */
   bool levenbergMarquardtFallback = true;
+  /** Saddle point: a start whose real cells all have the same pressure gets its pressures and
+   *  arcs from EstimateStartPressures (FoamEquilibrium.h) first, where they fit. */
+  bool startEstimate = true;
   /** A fresh options object with the T1 schedule each method is meant for. */
   static NewtonOptions For(NewtonMethod method);
 };

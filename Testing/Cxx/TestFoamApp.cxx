@@ -373,6 +373,37 @@ TEST(FoamApp, RelaxWritesAnEquilibriumWithItsReport)
   }
 }
 
+TEST(FoamApp, RelaxEstimatesAStraightenedStartUnlessTold)
+{
+  const std::string in = Temp("estimate-in.vtp"), relaxed = Temp("estimate-relaxed.vtp"),
+                    straight = Temp("estimate-straight.vtp"), a = Temp("estimate-a.vtp"),
+                    b = Temp("estimate-b.vtp");
+  ASSERT_EQ(Foam("generate -q --cells 200 --seed 4 -o '" + in + "'").code, 0);
+  ASSERT_EQ(Foam("relax -q '" + in + "' -o '" + relaxed + "'").code, 0);
+  ASSERT_EQ(Foam("generate -q --from '" + relaxed + "' --straighten -o '" + straight + "'").code, 0);
+  const Result on = Foam("relax '" + straight + "' -o '" + a + "' --t-dist 0");
+  const Result off = Foam("relax '" + straight + "' -o '" + b + "' --t-dist 0 --no-start-estimate");
+  ASSERT_EQ(on.code, 0) << on.err;
+  ASSERT_EQ(off.code, 0) << off.err;
+  const std::string said = "start pressures and arcs from the cells' turning";
+  EXPECT_NE(on.out.find(said), std::string::npos) << on.out;
+  EXPECT_EQ(off.out.find(said), std::string::npos) << off.out;
+  // A raw network is not estimated.
+  const Result raw = Foam("relax '" + in + "' -o '" + b + "'");
+  ASSERT_EQ(raw.code, 0) << raw.err;
+  EXPECT_EQ(raw.out.find(said), std::string::npos) << raw.out;
+  // Both reach the same network.
+  foam::Mesh ma, mb;
+  std::string err;
+  ASSERT_TRUE(foam::ReadNetworkFile(a, ma, &err)) << err;
+  ASSERT_TRUE(foam::ReadNetworkFile(relaxed, mb, &err)) << err;
+  EXPECT_NEAR(foam::Measure(ma, foam::SolveOptions()).energy / foam::Measure(mb, foam::SolveOptions()).energy, 1.0, 1e-10);
+  for (const auto& p : { in, relaxed, straight, a, b })
+  {
+    std::remove(p.c_str());
+  }
+}
+
 TEST(FoamApp, RelaxBadOptions)
 {
   const std::string in = Temp("relax-bad-in.vtp"), out = Temp("relax-bad-out.vtp");

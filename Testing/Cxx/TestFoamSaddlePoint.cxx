@@ -915,3 +915,153 @@ TEST(SaddlePoint, SmallCellsThatFlipsLeaveThreeSidedVanishAtOnce)
     EXPECT_EQ(p.RemoveSmallCells(m, 2), 0);
   }
 }
+
+namespace
+{
+/** A relaxed raw network (T1 on), its films then straightened and its pressures made equal:
+ *  the fixed-topology start of the benchmarks (foam generate --straighten). */
+std::pair<Mesh, Mesh> StraightenedEquilibrium(Boundary b, long long cells, std::uint64_t seed)
+{
+  Mesh relaxed = Voronoi(b, cells, seed);
+  EXPECT_TRUE(RelaxNewton(relaxed, foamtest::Newton(400, 0.05)).converged);
+  Mesh straight = relaxed;
+  StraightenFilms(straight);
+  return { relaxed, straight };
+}
+} // namespace
+
+TEST(SaddlePoint, StartEstimateSolvesTheTurningIdentityOfTheChords)
+{
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    auto [relaxed, m] = StraightenedEquilibrium(b, 300, 2);
+    ASSERT_TRUE(EqualPressures(m));
+    const Mesh before = m;
+    const double straightError = MeanAngleError(m);
+    ASSERT_TRUE(EstimateStartPressures(m, Gamma));
+    EXPECT_FALSE(EqualPressures(m));
+    // Every real cell: sum_j (p_f - p_j) L_fj = 2 gamma (2 pi - n pi / 3), L the chords.
+    double worst = 0.0;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (m.IsGhost(f))
+      {
+        continue;
+      }
+      double sum = 0.0;
+      int sides = 0;
+      for (Index h : m.FaceHalfEdges(f))
+      {
+        ++sides;
+        const Vec2 c = m.Chord(h);
+        sum += (m.cells[f].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure) * std::hypot(c.x, c.y);
+      }
+      worst = std::max(worst, std::abs(sum / (2.0 * Gamma) - (2.0 * Pi - sides * Pi / 3.0)));
+    }
+    EXPECT_LT(worst, 1e-9) << "turning identity of the chords off by " << worst << " rad";
+    // The arcs obey Laplace-Young with these pressures (where an arc exists: sin(theta) <= 1;
+    // BulgesFromPressures makes the others semicircles), the junctions are the start's, and the
+    // held pressure (the ghost's, or a torus's last cell's) is kept.
+    const Index held = m.IsPeriodic() ? m.NumberOfFaces() - 1 : m.ghost;
+    EXPECT_EQ(m.cells[held].pressure, before.cells[held].pressure);
+    int arcs = 0;
+    for (Index h = 0; h < 2 * m.NumberOfFilms(); h += 2)
+    {
+      const Vec2 c = m.Chord(h);
+      const double s = std::hypot(c.x, c.y) * (m.cells[m.Face(h)].pressure - m.cells[m.Face(h + 1)].pressure) / (4 * Gamma);
+      if (std::abs(s) <= 1.0)
+      {
+        ++arcs;
+        EXPECT_NEAR(LaplaceResidual(m, h, Gamma), 0.0, 1e-12);
+      }
+      else
+      {
+        EXPECT_NEAR(std::abs(m.bulges[h / 2]), Pi / 2, 1e-15);
+      }
+    }
+    EXPECT_GT(arcs, 0.99 * m.NumberOfFilms());
+    for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+    {
+      ASSERT_EQ(m.junctions[v].pos.x, before.junctions[v].pos.x);
+      ASSERT_EQ(m.junctions[v].pos.y, before.junctions[v].pos.y);
+    }
+    // The estimate is nearly the equilibrium: the junctions near 120 degrees, the pressures near
+    // the relaxed network's (periodic: up to their mean).
+    const double estimatedError = MeanAngleError(m);
+    double meanE = 0.0, meanR = 0.0, spread = 0.0, off = 0.0;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      meanE += m.IsPeriodic() ? m.cells[f].pressure / m.NumberOfFaces() : 0.0;
+      meanR += m.IsPeriodic() ? relaxed.cells[f].pressure / m.NumberOfFaces() : 0.0;
+    }
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      spread = std::max(spread, std::abs(relaxed.cells[f].pressure - meanR - relaxed.cells[held].pressure));
+      off = std::max(off, std::abs((m.cells[f].pressure - meanE) - (relaxed.cells[f].pressure - meanR)));
+    }
+    std::cout << (m.IsPeriodic() ? "periodic" : "free") << ": mean angle error " << straightError * 180 / Pi
+              << " -> " << estimatedError * 180 / Pi << " deg; pressures off by at most " << off / spread
+              << " of the relaxed network's spread\n";
+    EXPECT_GT(straightError * 180 / Pi, 5.0);
+    EXPECT_LT(estimatedError * 180 / Pi, 1.0);
+    EXPECT_LT(off / spread, 0.1);
+  }
+}
+
+TEST(SaddlePoint, StartEstimateLeavesARawNetworkAsItIs)
+{
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    for (int lloyd : { 0, 10 })
+    {
+      Mesh m = Voronoi(b, 300, 3, lloyd);
+      ASSERT_TRUE(EqualPressures(m));
+      const Mesh before = m;
+      EXPECT_FALSE(EstimateStartPressures(m, Gamma)) << "lloyd " << lloyd;
+      for (Index f = 0; f < m.NumberOfFaces(); ++f)
+      {
+        ASSERT_EQ(m.cells[f].pressure, before.cells[f].pressure);
+      }
+      ASSERT_EQ(m.bulges, before.bulges);
+      // Its solve is the one without the estimate, iteration for iteration.
+      NewtonOptions off = foamtest::Newton(400, 0.05);
+      off.startEstimate = false;
+      Mesh a = before, c = before;
+      const EquilibriumReport ra = RelaxNewton(a, foamtest::Newton(400, 0.05));
+      const EquilibriumReport rc = RelaxNewton(c, off);
+      EXPECT_FALSE(ra.startEstimated);
+      EXPECT_EQ(ra.sweeps, rc.sweeps);
+      EXPECT_EQ(ra.factorizations, rc.factorizations);
+      EXPECT_EQ(Measure(a, SolveOptions{}).energy, Measure(c, SolveOptions{}).energy);
+    }
+  }
+}
+
+TEST(SaddlePoint, StartEstimateReachesTheSameFixedTopologyEquilibriumWithFewerFactorizations)
+{
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    for (std::uint64_t seed : { 2, 4 })
+    {
+      auto [relaxed, straight] = StraightenedEquilibrium(b, 600, seed);
+      NewtonOptions on = Tight(NewtonMethod::SaddlePoint, 200);
+      NewtonOptions off = on;
+      off.startEstimate = false;
+      Mesh a = straight, c = straight;
+      const EquilibriumReport ra = RelaxNewton(a, on);
+      const EquilibriumReport rc = RelaxNewton(c, off);
+      ASSERT_TRUE(ra.converged) << ra.ToString();
+      EXPECT_TRUE(ra.startEstimated);
+      EXPECT_FALSE(rc.startEstimated);
+      std::cout << (b == Boundary::Free ? "free" : "periodic") << " seed " << seed << ": "
+                << ra.sweeps << " iterations, " << ra.factorizations << " factorizations with the estimate, "
+                << rc.sweeps << " and " << rc.factorizations << " without (" << (rc.converged ? "converged" : "not converged") << ")\n";
+      ExpectSameEquilibrium(a, relaxed);
+      if (rc.converged)
+      {
+        ExpectSameEquilibrium(a, c);
+      }
+      EXPECT_LT(ra.factorizations, rc.factorizations);
+    }
+  }
+}
