@@ -53,6 +53,7 @@ void AddReportFieldData(vtkPolyData* pd, const EquilibriumReport& e)
   AddNumber(pd, "FoamRelaxFactorizations", e.factorizations);
   AddNumber(pd, "FoamRelaxFallback", e.fallback ? 1.0 : 0.0);
   AddNumber(pd, "FoamRelaxStages", e.stages);
+  AddNumber(pd, "FoamRelaxStartEstimated", e.startEstimated ? 1.0 : 0.0);
 }
 
 void AddFrameFieldData(vtkPolyData* pd, const CoarseningOptions& o, const FrameInfo& f)

@@ -57,7 +57,8 @@ std::vector<long long> ReadVanishedBySides(vtkPolyData* frame);
  * FoamRelaxT1Flips, FoamRelaxT1Refused, FoamRelaxT1FlipBacks, FoamRelaxT1Batches,
  * FoamRelaxVanishedCells (cells the solve's flips left small with two or three sides, removed in
  * it; counted in the step's FoamStepT2 and FoamStepLenses too), FoamRelaxFactorizations, FoamRelaxFallback, FoamRelaxStages (0, or the stages of the targets
- * in which a failed saddle-point solve reached them).
+ * in which a failed saddle-point solve reached them), FoamRelaxStartEstimated (1 when the start's
+ * equal pressures were replaced by EstimateStartPressures' pressures and arcs, else 0).
  */
 void AddReportFieldData(vtkPolyData* data, const EquilibriumReport& report);
 

@@ -388,13 +388,21 @@ TEST(FoamApp, RelaxEstimatesAStraightenedStartUnlessTold)
   const std::string said = "start pressures and arcs from the cells' turning";
   EXPECT_NE(on.out.find(said), std::string::npos) << on.out;
   EXPECT_EQ(off.out.find(said), std::string::npos) << off.out;
+  // The frames say so.
+  std::string err;
+  for (const auto& [file, expected] : { std::pair<std::string, double>{ a, 1.0 }, { b, 0.0 } })
+  {
+    vtkSmartPointer<vtkPolyData> pd = foam::ReadPolyDataFile(file, &err);
+    ASSERT_TRUE(pd) << err;
+    ASSERT_NE(pd->GetFieldData()->GetArray("FoamRelaxStartEstimated"), nullptr);
+    EXPECT_EQ(pd->GetFieldData()->GetArray("FoamRelaxStartEstimated")->GetComponent(0, 0), expected);
+  }
   // A raw network is not estimated.
   const Result raw = Foam("relax '" + in + "' -o '" + b + "'");
   ASSERT_EQ(raw.code, 0) << raw.err;
   EXPECT_EQ(raw.out.find(said), std::string::npos) << raw.out;
   // Both reach the same network.
   foam::Mesh ma, mb;
-  std::string err;
   ASSERT_TRUE(foam::ReadNetworkFile(a, ma, &err)) << err;
   ASSERT_TRUE(foam::ReadNetworkFile(relaxed, mb, &err)) << err;
   EXPECT_NEAR(foam::Measure(ma, foam::SolveOptions()).energy / foam::Measure(mb, foam::SolveOptions()).energy, 1.0, 1e-10);
