@@ -259,6 +259,12 @@ double MeanAngleError(const Mesh& m)
   return m.NumberOfJunctions() > 0 ? sum / (3.0 * m.NumberOfJunctions()) : 0.0;
 }
 
+namespace
+{
+/** EstimateStartPressures' passes at most. */
+constexpr int EstimatePasses = 8;
+}
+
 bool EstimateStartPressures(Mesh& m, double gamma)
 {
   // Unknowns: every real cell's pressure but the held one's.
@@ -274,68 +280,94 @@ bool EstimateStartPressures(Mesh& m, double gamma)
   {
     return false;
   }
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::VectorXd rhs(n);
-  for (Index f = 0; f < faces; ++f)
-  {
-    const int row = column[f];
-    if (row < 0)
-    {
-      continue;
-    }
-    const Index start = m.cells[f].halfEdge;
-    Index h = start;
-    int sides = 0;
-    double b = 0.0;
-    do
-    {
-      ++sides;
-      const Index g = m.Face(Mesh::Twin(h));
-      if (g != f)
-      {
-        const Vec2 c = m.Chord(h);
-        const double length = std::hypot(c.x, c.y);
-        entries.emplace_back(row, row, length);
-        if (column[g] >= 0)
-        {
-          entries.emplace_back(row, column[g], -length);
-        }
-        else
-        {
-          b += length * m.cells[g].pressure;
-        }
-      }
-      h = m.Next(h);
-    } while (h != start);
-    rhs[row] = b + 2.0 * gamma * (2.0 * Pi - sides * Pi / 3.0);
-  }
-  Eigen::SparseMatrix<double> laplacian(n, n);
-  laplacian.setFromTriplets(entries.begin(), entries.end()); // duplicates are summed
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(laplacian);
-  if (ldlt.info() != Eigen::Success)
-  {
-    return false;
-  }
-  const Eigen::VectorXd p = ldlt.solve(rhs);
-  if (ldlt.info() != Eigen::Success || !p.allFinite())
-  {
-    return false;
-  }
   const double before = MeanAngleError(m);
   Mesh estimate = m;
-  for (Index f = 0; f < faces; ++f)
+  Eigen::SparseMatrix<double> laplacian(n, n);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  // Passes: each solves the identity with the previous pass's arc lengths (the first with the
+  // start's), while the mean angle error keeps falling by a fifth; the best pass is kept.
+  Mesh best;
+  double bestError = before;
+  for (int pass = 0; pass < EstimatePasses; ++pass)
   {
-    if (column[f] >= 0)
+    // The films' arc lengths: the start's (the chords of straight films), then those of the
+    // previous pass's arcs.
+    std::vector<Eigen::Triplet<double>> entries;
+    Eigen::VectorXd rhs(n);
+    for (Index f = 0; f < faces; ++f)
     {
-      estimate.cells[f].pressure = p[column[f]];
+      const int row = column[f];
+      if (row < 0)
+      {
+        continue;
+      }
+      const Index start = estimate.cells[f].halfEdge;
+      Index h = start;
+      int sides = 0;
+      double b = 0.0;
+      do
+      {
+        ++sides;
+        const Index g = estimate.Face(Mesh::Twin(h));
+        if (g != f)
+        {
+          const Vec2 c = estimate.Chord(h);
+          const double length = ArcLength(estimate.Bulge(h), std::hypot(c.x, c.y));
+          entries.emplace_back(row, row, length);
+          if (column[g] >= 0)
+          {
+            entries.emplace_back(row, column[g], -length);
+          }
+          else
+          {
+            b += length * estimate.cells[g].pressure;
+          }
+        }
+        h = estimate.Next(h);
+      } while (h != start);
+      rhs[row] = b + 2.0 * gamma * (2.0 * Pi - sides * Pi / 3.0);
+    }
+    laplacian.setFromTriplets(entries.begin(), entries.end()); // duplicates are summed
+    if (pass == 0)
+    {
+      ldlt.analyzePattern(laplacian);
+    }
+    ldlt.factorize(laplacian);
+    if (ldlt.info() != Eigen::Success)
+    {
+      return false;
+    }
+    const Eigen::VectorXd p = ldlt.solve(rhs);
+    if (ldlt.info() != Eigen::Success || !p.allFinite())
+    {
+      return false;
+    }
+    for (Index f = 0; f < faces; ++f)
+    {
+      if (column[f] >= 0)
+      {
+        estimate.cells[f].pressure = p[column[f]];
+      }
+    }
+    BulgesFromPressures(estimate, gamma);
+    const double error = MeanAngleError(estimate);
+    if (!(error < bestError))
+    {
+      break;
+    }
+    const bool falling = error < 0.8 * bestError;
+    best = estimate;
+    bestError = error;
+    if (!falling)
+    {
+      break;
     }
   }
-  BulgesFromPressures(estimate, gamma);
-  if (!(MeanAngleError(estimate) <= 0.5 * before))
+  if (!(bestError <= 0.5 * before))
   {
     return false;
   }
-  m = std::move(estimate);
+  m = std::move(best);
   return true;
 }
 

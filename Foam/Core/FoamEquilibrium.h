@@ -122,17 +122,22 @@ bool EqualPressures(const Mesh& mesh);
 
 /**
  * A start for the saddle point where the pressures are unknown: the pressures that satisfy the
- * turning identity (TurningResidual) of every real cell with the chords taken for the arcs,
- * sum_j (p_f - p_j) L_fj = 2 gamma (2 pi - n pi / 3): a sparse linear system over the cells (a
- * graph Laplacian weighted by the chord lengths, solved by Eigen's LDL^T; the ghost's pressure
- * held, or on a torus the last cell's; a cell's films to itself left out), then each film's arc
- * from these pressures (BulgesFromPressures). Kept (true) when the arcs bring the junctions at
+ * turning identity (TurningResidual) of every real cell, sum_j (p_f - p_j) s_fj = 2 gamma (2 pi -
+ * n pi / 3), and each film's arc from them by Laplace-Young (BulgesFromPressures). Junction
+ * positions, targets and the topology are never touched. In passes: each pass solves the identity
+ * for the pressures with the arc lengths of the previous pass (the first with the start's: the
+ * chords of straight films), a sparse linear system over the cells (a graph Laplacian weighted by
+ * the arc lengths, Eigen's LDL^T; the ghost's pressure held, or on a torus the last cell's; a
+ * cell's films to itself left out), then sets the arcs; at most 8 passes, while the mean angle
+ * error falls by a fifth; the best pass is kept. Kept (true) when its arcs bring the junctions at
  * least twice as close to 120 degrees on average, else the state is left as it was (false).
- * Measured: a straightened equilibrium goes from 12-14 to 0.2-0.4 degrees (the estimate is
- * nearly the equilibrium), a raw Poisson-Voronoi network from 24-25 to 20-21 and a Lloyd-relaxed
- * one from 11 to 8, which are left alone: on raw 10,000-cell starts the pressures alone gave
- * fewer iterations on some seeds and more on others, the arcs more on most. Positions, targets
- * and the topology are never touched.
+ * Measured: a straightened equilibrium goes from 12-15 degrees to 0.002-0.01 (free) and 1e-9
+ * (periodic: the passes converge to the equilibrium itself, whose junctions the straightened
+ * network kept; a free cluster's strongly curved boundary films keep one or two of its films
+ * at semicircles and the passes short of it); a raw Poisson-Voronoi network from 24-25 to 20-21
+ * and a Lloyd-relaxed one from 11 to 8 in the first pass, and those are left alone: on raw
+ * 10,000-cell starts the pressures alone gave fewer iterations on some seeds and more on
+ * others, the arcs more on most.
  */
 bool EstimateStartPressures(Mesh& mesh, double gamma);
 

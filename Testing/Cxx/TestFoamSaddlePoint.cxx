@@ -930,7 +930,7 @@ std::pair<Mesh, Mesh> StraightenedEquilibrium(Boundary b, long long cells, std::
 }
 } // namespace
 
-TEST(SaddlePoint, StartEstimateSolvesTheTurningIdentityOfTheChords)
+TEST(SaddlePoint, StartEstimateRecoversAStraightenedEquilibrium)
 {
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
@@ -940,25 +940,18 @@ TEST(SaddlePoint, StartEstimateSolvesTheTurningIdentityOfTheChords)
     const double straightError = MeanAngleError(m);
     ASSERT_TRUE(EstimateStartPressures(m, Gamma));
     EXPECT_FALSE(EqualPressures(m));
-    // Every real cell: sum_j (p_f - p_j) L_fj = 2 gamma (2 pi - n pi / 3), L the chords.
+    // Every real cell nearly obeys the turning identity sum_j (p_f - p_j) s_fj = 2 gamma (2 pi -
+    // n pi / 3) with its arcs (each pass solves it exactly with the previous pass's arc lengths).
     double worst = 0.0;
     for (Index f = 0; f < m.NumberOfFaces(); ++f)
     {
-      if (m.IsGhost(f))
+      if (!m.IsGhost(f))
       {
-        continue;
+        worst = std::max(worst, std::abs(TurningResidual(m, f, Gamma)) / (2.0 * Gamma));
       }
-      double sum = 0.0;
-      int sides = 0;
-      for (Index h : m.FaceHalfEdges(f))
-      {
-        ++sides;
-        const Vec2 c = m.Chord(h);
-        sum += (m.cells[f].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure) * std::hypot(c.x, c.y);
-      }
-      worst = std::max(worst, std::abs(sum / (2.0 * Gamma) - (2.0 * Pi - sides * Pi / 3.0)));
     }
-    EXPECT_LT(worst, 1e-9) << "turning identity of the chords off by " << worst << " rad";
+    std::cout << (m.IsPeriodic() ? "periodic" : "free") << ": turning identity off by " << worst << " rad\n";
+    EXPECT_LT(worst, m.IsPeriodic() ? 1e-8 : 1e-2);
     // The arcs obey Laplace-Young with these pressures (where an arc exists: sin(theta) <= 1;
     // BulgesFromPressures makes the others semicircles), the junctions are the start's, and the
     // held pressure (the ghost's, or a torus's last cell's) is kept.
@@ -1002,9 +995,12 @@ TEST(SaddlePoint, StartEstimateSolvesTheTurningIdentityOfTheChords)
     std::cout << (m.IsPeriodic() ? "periodic" : "free") << ": mean angle error " << straightError * 180 / Pi
               << " -> " << estimatedError * 180 / Pi << " deg; pressures off by at most " << off / spread
               << " of the relaxed network's spread\n";
+    // On a torus the junctions of the straightened network are exactly the equilibrium's, and so
+    // are the pressures and arcs the passes converge to; a free cluster's strongly curved
+    // boundary films leave the passes short of it.
     EXPECT_GT(straightError * 180 / Pi, 5.0);
-    EXPECT_LT(estimatedError * 180 / Pi, 1.0);
-    EXPECT_LT(off / spread, 0.1);
+    EXPECT_LT(estimatedError * 180 / Pi, m.IsPeriodic() ? 1e-6 : 0.01);
+    EXPECT_LT(off / spread, m.IsPeriodic() ? 1e-9 : 1e-3);
   }
 }
 
