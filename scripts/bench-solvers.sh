@@ -11,7 +11,9 @@
 #   cold     the raw Voronoi network (straight films), T1 flips on
 #   warm     the relaxed network with its target areas changed by 1%, T1 flips on
 #   fixed    the relaxed network's topology from straight films (foam generate --straighten),
-#            no T1 (the exact comparison: the same network, the same energy)
+#            no T1 (the exact comparison: the same network, the same energy); Newton with its
+#            start estimate (pressures and arcs from the junctions, FoamEquilibrium.h) and
+#            without it (--no-start-estimate: Newton's own way from straight films)
 # Sizes of 100,000 cells and more: periodic only (cold, and warm as a relaxed 10,000-cell network
 # tiled to the size), Newton only, with a time limit (NEWTON_SECONDS) and --max-memory 2048.
 # Then the time per coarsening step (foam simulate from the relaxed network, imposed gas, kappa
@@ -136,6 +138,7 @@ for n in "${sizes[@]}"; do
       relax "$n" "$b" warm gauss-seidel "$dir/warm.vtp" "$dir/w3.vtp" --solver gauss-seidel --t-dist 0 --max-seconds "$gsLimit" --max-iterations 1000000
       "$foam" generate -q --from "$dir/relaxed.vtp" --straighten -o "$dir/straight.vtp"
       relax "$n" "$b" fixed newton "$dir/straight.vtp" "$dir/f1.vtp" --t-dist 0 --no-fallback
+      relax "$n" "$b" fixed "newton --no-start-estimate" "$dir/straight.vtp" "$dir/f0.vtp" --t-dist 0 --no-fallback --no-start-estimate
       relax "$n" "$b" fixed levenberg-marquardt "$dir/straight.vtp" "$dir/f2.vtp" --t-dist 0 --solver levenberg-marquardt
       [ "$useEvolver" = 1 ] && evolver "$n" "$b" fixed "$dir/straight.vtp" "$dir/fixed.cmd" quadratic
       if [ "$b" = free ]; then cp "$dir/relaxed.vtp" "$dir/relaxed-free-$n.vtp"; fi
