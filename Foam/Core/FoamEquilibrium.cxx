@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 namespace foam
 {
@@ -261,9 +262,139 @@ double MeanAngleError(const Mesh& m)
 
 namespace
 {
-/** EstimateStartPressures' passes at most. */
-constexpr int EstimatePasses = 8;
+/** Newton on every cell's turning identity in its bulges, sum_h theta_h(p) = pi (6 - n) / 6 with
+ *  sin(theta_h) = L_h (p_f - p_g) / (4 gamma), over the pressures of `column` (from the start's;
+ *  each step halved until no film passes the semicircle and |F| falls; the Jacobian a graph
+ *  Laplacian weighted by L / (4 gamma cos theta), Eigen's LDL^T). True when the root mean square
+ *  of F fell below 1e-10 rad; the pressures are then set, and the arcs from them. */
+bool TurningPressuresByNewton(Mesh& estimate, double gamma, const std::vector<int>& column, int n)
+{
+  const Index faces = estimate.NumberOfFaces();
+  std::vector<double> chord(estimate.NumberOfFilms());
+  std::vector<char> major(estimate.NumberOfFilms());
+  for (Index e = 0; e < estimate.NumberOfFilms(); ++e)
+  {
+    const Vec2 c = estimate.Chord(2 * e);
+    chord[e] = std::hypot(c.x, c.y);
+    major[e] = std::abs(estimate.bulges[e]) > Pi / 2;
+  }
+  // theta of half-edge h (face f on its left) and d theta / d (p_f - p_g). A major arc (the outer
+  // film of a lens, which straight-film starts keep curved) keeps its bulge: beyond the
+  // semicircle theta falls as the pressure difference grows, and at equal pressures it would be
+  // a full circle.
+  auto theta = [&](Index h, double& slope) {
+    const Index e = Mesh::FilmOf(h);
+    if (major[e])
+    {
+      slope = 0.0;
+      return estimate.Bulge(h);
+    }
+    const double x = chord[e] * (estimate.cells[estimate.Face(h)].pressure -
+                       estimate.cells[estimate.Face(Mesh::Twin(h))].pressure) / (4.0 * gamma);
+    if (!(std::abs(x) < 1.0))
+    {
+      slope = 0.0;
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    slope = chord[e] / (4.0 * gamma * std::sqrt(1.0 - x * x));
+    return std::asin(x);
+  };
+  auto residual = [&](Eigen::VectorXd& F, std::vector<Eigen::Triplet<double>>* J) {
+    for (Index f = 0; f < faces; ++f)
+    {
+      const int row = column[f];
+      if (row < 0)
+      {
+        continue;
+      }
+      const Index start = estimate.cells[f].halfEdge;
+      Index h = start;
+      int sides = 0;
+      double sum = 0.0;
+      do
+      {
+        ++sides;
+        const Index g = estimate.Face(Mesh::Twin(h));
+        if (g != f)
+        {
+          double slope = 0.0;
+          sum += theta(h, slope);
+          if (J)
+          {
+            J->emplace_back(row, row, slope);
+            if (column[g] >= 0)
+            {
+              J->emplace_back(row, column[g], -slope);
+            }
+          }
+        }
+        h = estimate.Next(h);
+      } while (h != start);
+      F[row] = sum - Pi * (6.0 - sides) / 6.0;
+    }
+    return F.allFinite() ? F.norm() : std::numeric_limits<double>::infinity();
+  };
+  Eigen::VectorXd F(n), trialF(n);
+  Eigen::SparseMatrix<double> jacobian(n, n);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  std::vector<Eigen::Triplet<double>> entries;
+  const double converged = 1e-10 * std::sqrt(static_cast<double>(n));
+  double norm = residual(F, nullptr);
+  for (int it = 0; it < 30 && !(norm <= converged); ++it)
+  {
+    entries.clear();
+    residual(F, &entries);
+    jacobian.setFromTriplets(entries.begin(), entries.end());
+    if (it == 0)
+    {
+      ldlt.analyzePattern(jacobian);
+    }
+    ldlt.factorize(jacobian);
+    if (ldlt.info() != Eigen::Success)
+    {
+      break;
+    }
+    const Eigen::VectorXd step = ldlt.solve(-F);
+    if (!step.allFinite())
+    {
+      break;
+    }
+    std::vector<double> saved(faces);
+    for (Index f = 0; f < faces; ++f)
+    {
+      saved[f] = estimate.cells[f].pressure;
+    }
+    bool accepted = false;
+    for (double alpha = 1.0; alpha > 1e-6 && !accepted; alpha *= 0.5)
+    {
+      for (Index f = 0; f < faces; ++f)
+      {
+        estimate.cells[f].pressure = column[f] >= 0 ? saved[f] + alpha * step[column[f]] : saved[f];
+      }
+      const double trial = residual(trialF, nullptr);
+      if (trial < norm)
+      {
+        accepted = true;
+        norm = trial;
+      }
+    }
+    if (!accepted)
+    {
+      for (Index f = 0; f < faces; ++f)
+      {
+        estimate.cells[f].pressure = saved[f];
+      }
+      break;
+    }
+  }
+  if (!(norm <= converged))
+  {
+    return false;
+  }
+  BulgesFromPressures(estimate, gamma);
+  return true;
 }
+} // namespace
 
 bool EstimateStartPressures(Mesh& m, double gamma)
 {
@@ -282,92 +413,11 @@ bool EstimateStartPressures(Mesh& m, double gamma)
   }
   const double before = MeanAngleError(m);
   Mesh estimate = m;
-  Eigen::SparseMatrix<double> laplacian(n, n);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
-  // Passes: each solves the identity with the previous pass's arc lengths (the first with the
-  // start's), while the mean angle error keeps falling by a fifth; the best pass is kept.
-  Mesh best;
-  double bestError = before;
-  for (int pass = 0; pass < EstimatePasses; ++pass)
-  {
-    // The films' arc lengths: the start's (the chords of straight films), then those of the
-    // previous pass's arcs.
-    std::vector<Eigen::Triplet<double>> entries;
-    Eigen::VectorXd rhs(n);
-    for (Index f = 0; f < faces; ++f)
-    {
-      const int row = column[f];
-      if (row < 0)
-      {
-        continue;
-      }
-      const Index start = estimate.cells[f].halfEdge;
-      Index h = start;
-      int sides = 0;
-      double b = 0.0;
-      do
-      {
-        ++sides;
-        const Index g = estimate.Face(Mesh::Twin(h));
-        if (g != f)
-        {
-          const Vec2 c = estimate.Chord(h);
-          const double length = ArcLength(estimate.Bulge(h), std::hypot(c.x, c.y));
-          entries.emplace_back(row, row, length);
-          if (column[g] >= 0)
-          {
-            entries.emplace_back(row, column[g], -length);
-          }
-          else
-          {
-            b += length * estimate.cells[g].pressure;
-          }
-        }
-        h = estimate.Next(h);
-      } while (h != start);
-      rhs[row] = b + 2.0 * gamma * (2.0 * Pi - sides * Pi / 3.0);
-    }
-    laplacian.setFromTriplets(entries.begin(), entries.end()); // duplicates are summed
-    if (pass == 0)
-    {
-      ldlt.analyzePattern(laplacian);
-    }
-    ldlt.factorize(laplacian);
-    if (ldlt.info() != Eigen::Success)
-    {
-      return false;
-    }
-    const Eigen::VectorXd p = ldlt.solve(rhs);
-    if (ldlt.info() != Eigen::Success || !p.allFinite())
-    {
-      return false;
-    }
-    for (Index f = 0; f < faces; ++f)
-    {
-      if (column[f] >= 0)
-      {
-        estimate.cells[f].pressure = p[column[f]];
-      }
-    }
-    BulgesFromPressures(estimate, gamma);
-    const double error = MeanAngleError(estimate);
-    if (!(error < bestError))
-    {
-      break;
-    }
-    const bool falling = error < 0.8 * bestError;
-    best = estimate;
-    bestError = error;
-    if (!falling)
-    {
-      break;
-    }
-  }
-  if (!(bestError <= 0.5 * before))
+  if (!TurningPressuresByNewton(estimate, gamma, column, n) || !(MeanAngleError(estimate) <= 0.5 * before))
   {
     return false;
   }
-  m = std::move(best);
+  m = std::move(estimate);
   return true;
 }
 

@@ -121,23 +121,22 @@ int BulgesFromPressures(Mesh& mesh, double gamma);
 bool EqualPressures(const Mesh& mesh);
 
 /**
- * A start for the saddle point where the pressures are unknown: the pressures that satisfy the
- * turning identity (TurningResidual) of every real cell, sum_j (p_f - p_j) s_fj = 2 gamma (2 pi -
- * n pi / 3), and each film's arc from them by Laplace-Young (BulgesFromPressures). Junction
- * positions, targets and the topology are never touched. In passes: each pass solves the identity
- * for the pressures with the arc lengths of the previous pass (the first with the start's: the
- * chords of straight films), a sparse linear system over the cells (a graph Laplacian weighted by
- * the arc lengths, Eigen's LDL^T; the ghost's pressure held, or on a torus the last cell's; a
- * cell's films to itself left out), then sets the arcs; at most 8 passes, while the mean angle
- * error falls by a fifth; the best pass is kept. Kept (true) when its arcs bring the junctions at
- * least twice as close to 120 degrees on average, else the state is left as it was (false).
- * Measured: a straightened equilibrium goes from 12-15 degrees to 0.002-0.01 (free) and 1e-9
- * (periodic: the passes converge to the equilibrium itself, whose junctions the straightened
- * network kept; a free cluster's strongly curved boundary films keep one or two of its films
- * at semicircles and the passes short of it); a raw Poisson-Voronoi network from 24-25 to 20-21
- * and a Lloyd-relaxed one from 11 to 8 in the first pass, and those are left alone: on raw
- * 10,000-cell starts the pressures alone gave fewer iterations on some seeds and more on
- * others, the arcs more on most.
+ * A start for the saddle point where the pressures are unknown: with the junctions where they
+ * are, the pressures for which every real cell obeys the turning identity (TurningResidual) with
+ * Laplace-Young arcs, i.e. sum_h theta_h = pi (6 - n) / 6 over its films with sin(theta_h) = L_h
+ * (p_f - p_g) / (4 gamma) (the junctions' 120 degrees on average around each cell); then each
+ * film's arc from them (BulgesFromPressures). Solved by Newton over the cells' pressures (the
+ * ghost's held, or on a torus the last cell's; its first step from equal pressures is the
+ * chord-weighted Laplacian of the linearised identity; a major arc, a lens's outer film, keeps
+ * its bulge; a cell's films to itself are left out). Junction positions, targets and the
+ * topology are never touched. Kept (true) when Newton converged and the arcs bring the
+ * junctions at least twice as close to 120 degrees on average, else the state is left as it
+ * was (false). From a straightened equilibrium, whose junctions are the equilibrium's, the
+ * result is the equilibrium itself (measured: mean angle errors of 12-15 degrees to 1e-9,
+ * pressures to 1e-11 of their spread); a raw Poisson-Voronoi network's 24-25 degrees fall to
+ * 20-21 and a Lloyd-relaxed one's 11 to 8 with the linearised step, and those starts are left
+ * alone (on raw 10,000-cell starts the pressures alone gave fewer iterations on some seeds and
+ * more on others, the arcs more on most).
  */
 bool EstimateStartPressures(Mesh& mesh, double gamma);
 

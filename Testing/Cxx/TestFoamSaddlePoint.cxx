@@ -940,8 +940,8 @@ TEST(SaddlePoint, StartEstimateRecoversAStraightenedEquilibrium)
     const double straightError = MeanAngleError(m);
     ASSERT_TRUE(EstimateStartPressures(m, Gamma));
     EXPECT_FALSE(EqualPressures(m));
-    // Every real cell nearly obeys the turning identity sum_j (p_f - p_j) s_fj = 2 gamma (2 pi -
-    // n pi / 3) with its arcs (each pass solves it exactly with the previous pass's arc lengths).
+    // Every real cell obeys the turning identity sum_j (p_f - p_j) s_fj = 2 gamma (2 pi - n pi /
+    // 3) with its arcs.
     double worst = 0.0;
     for (Index f = 0; f < m.NumberOfFaces(); ++f)
     {
@@ -951,7 +951,7 @@ TEST(SaddlePoint, StartEstimateRecoversAStraightenedEquilibrium)
       }
     }
     std::cout << (m.IsPeriodic() ? "periodic" : "free") << ": turning identity off by " << worst << " rad\n";
-    EXPECT_LT(worst, m.IsPeriodic() ? 1e-8 : 1e-2);
+    EXPECT_LT(worst, 1e-9);
     // The arcs obey Laplace-Young with these pressures (where an arc exists: sin(theta) <= 1;
     // BulgesFromPressures makes the others semicircles), the junctions are the start's, and the
     // held pressure (the ghost's, or a torus's last cell's) is kept.
@@ -995,12 +995,11 @@ TEST(SaddlePoint, StartEstimateRecoversAStraightenedEquilibrium)
     std::cout << (m.IsPeriodic() ? "periodic" : "free") << ": mean angle error " << straightError * 180 / Pi
               << " -> " << estimatedError * 180 / Pi << " deg; pressures off by at most " << off / spread
               << " of the relaxed network's spread\n";
-    // On a torus the junctions of the straightened network are exactly the equilibrium's, and so
-    // are the pressures and arcs the passes converge to; a free cluster's strongly curved
-    // boundary films leave the passes short of it.
+    // The junctions of the straightened network are the equilibrium's, and so are the pressures
+    // and arcs that follow from them.
     EXPECT_GT(straightError * 180 / Pi, 5.0);
-    EXPECT_LT(estimatedError * 180 / Pi, m.IsPeriodic() ? 1e-6 : 0.01);
-    EXPECT_LT(off / spread, m.IsPeriodic() ? 1e-9 : 1e-3);
+    EXPECT_LT(estimatedError * 180 / Pi, 1e-6);
+    EXPECT_LT(off / spread, 1e-9);
   }
 }
 
