@@ -334,10 +334,28 @@ bool TurningPressuresByNewton(Mesh& estimate, double gamma, const std::vector<in
     }
     return F.allFinite() ? F.norm() : std::numeric_limits<double>::infinity();
   };
+  // From equal pressures: every unknown at the held cell's (the ghost's may differ from the
+  // cells' on a straightened network), so that the first step is the linearised identity's.
+  double heldPressure = 0.0;
+  for (Index f = 0; f < faces; ++f)
+  {
+    if (column[f] < 0)
+    {
+      heldPressure = estimate.cells[f].pressure; // the one held cell
+    }
+  }
+  for (Index f = 0; f < faces; ++f)
+  {
+    if (column[f] >= 0)
+    {
+      estimate.cells[f].pressure = heldPressure;
+    }
+  }
   Eigen::VectorXd F(n), trialF(n);
   Eigen::SparseMatrix<double> jacobian(n, n);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   std::vector<Eigen::Triplet<double>> entries;
+  std::vector<double> saved(faces);
   const double converged = 1e-10 * std::sqrt(static_cast<double>(n));
   double norm = residual(F, nullptr);
   for (int it = 0; it < 30 && !(norm <= converged); ++it)
@@ -359,7 +377,6 @@ bool TurningPressuresByNewton(Mesh& estimate, double gamma, const std::vector<in
     {
       break;
     }
-    std::vector<double> saved(faces);
     for (Index f = 0; f < faces; ++f)
     {
       saved[f] = estimate.cells[f].pressure;
@@ -391,7 +408,16 @@ bool TurningPressuresByNewton(Mesh& estimate, double gamma, const std::vector<in
   {
     return false;
   }
+  // The arcs from the pressures; the major arcs keep their bulges, as in the identities solved.
+  const std::vector<double> start = estimate.bulges;
   BulgesFromPressures(estimate, gamma);
+  for (Index e = 0; e < estimate.NumberOfFilms(); ++e)
+  {
+    if (major[e])
+    {
+      estimate.bulges[e] = start[e];
+    }
+  }
   return true;
 }
 } // namespace
@@ -413,7 +439,7 @@ bool EstimateStartPressures(Mesh& m, double gamma)
   }
   const double before = MeanAngleError(m);
   Mesh estimate = m;
-  if (!TurningPressuresByNewton(estimate, gamma, column, n) || !(MeanAngleError(estimate) <= 0.5 * before))
+  if (!TurningPressuresByNewton(estimate, gamma, column, n) || !(MeanAngleError(estimate) < 0.5 * before))
   {
     return false;
   }

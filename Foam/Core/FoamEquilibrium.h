@@ -133,10 +133,10 @@ bool EqualPressures(const Mesh& mesh);
  * junctions at least twice as close to 120 degrees on average, else the state is left as it
  * was (false). From a straightened equilibrium, whose junctions are the equilibrium's, the
  * result is the equilibrium itself (measured: mean angle errors of 12-15 degrees to 1e-9,
- * pressures to 1e-11 of their spread); a raw Poisson-Voronoi network's 24-25 degrees fall to
- * 20-21 and a Lloyd-relaxed one's 11 to 8 with the linearised step, and those starts are left
- * alone (on raw 10,000-cell starts the pressures alone gave fewer iterations on some seeds and
- * more on others, the arcs more on most).
+ * pressures to 1e-11 of their spread). Raw Poisson-Voronoi and Lloyd-relaxed networks are left
+ * alone (tested): the arcs do not halve their angle errors (with the linearised step, 24-25 ->
+ * 20-21 and 11 -> 8 degrees), and on raw starts neither the arcs nor the pressures alone were a
+ * gain (measured: fewer iterations on some seeds, more on others).
  */
 bool EstimateStartPressures(Mesh& mesh, double gamma);
 

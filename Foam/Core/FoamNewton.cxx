@@ -297,8 +297,15 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
   // The saddle point drops one cell's area constraint on a torus (it follows from the others): its
   // cell then carries any difference between Lx*Ly and the exact sum of the targets.
   BalancePeriodicTargets(m);
-  const bool estimated =
-    o.method == NewtonMethod::SaddlePoint && o.startEstimate && EqualPressures(m) && EstimateStartPressures(m, o.gamma);
+  bool estimated = false;
+  if (o.method == NewtonMethod::SaddlePoint && o.startEstimate && !r.converged && EqualPressures(m))
+  {
+    estimated = EstimateStartPressures(m, o.gamma);
+    if (estimated)
+    {
+      r = Measure(m, o);
+    }
+  }
   const SerialScope threads(2 * m.NumberOfJunctions() + m.NumberOfFaces() + m.NumberOfFilms() < ParallelUnknowns);
   std::unique_ptr<NewtonSystem> system = o.method == NewtonMethod::SaddlePoint
     ? MakeSaddlePointSystem(m, o, *solver)

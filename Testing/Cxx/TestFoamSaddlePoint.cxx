@@ -989,7 +989,8 @@ TEST(SaddlePoint, StartEstimateRecoversAStraightenedEquilibrium)
     }
     for (Index f = 0; f < m.NumberOfFaces(); ++f)
     {
-      spread = std::max(spread, std::abs(relaxed.cells[f].pressure - meanR - relaxed.cells[held].pressure));
+      // Free: from the ghost's pressure; periodic: from the mean.
+      spread = std::max(spread, std::abs(relaxed.cells[f].pressure - (m.IsPeriodic() ? meanR : relaxed.cells[held].pressure)));
       off = std::max(off, std::abs((m.cells[f].pressure - meanE) - (relaxed.cells[f].pressure - meanR)));
     }
     std::cout << (m.IsPeriodic() ? "periodic" : "free") << ": mean angle error " << straightError * 180 / Pi
@@ -1058,5 +1059,56 @@ TEST(SaddlePoint, StartEstimateReachesTheSameFixedTopologyEquilibriumWithFewerFa
       }
       EXPECT_LT(ra.factorizations, rc.factorizations);
     }
+  }
+}
+
+TEST(SaddlePoint, StartEstimateKeepsMajorArcsAndLeavesWhatItCannotSolve)
+{
+  // A major arc (a lens's outer film) keeps its bulge: one film of a straightened equilibrium
+  // made a major arc, the rest estimated around it.
+  {
+    auto [relaxed, m] = StraightenedEquilibrium(Boundary::Free, 300, 2);
+    Index film = None;
+    for (Index e = 0; e < m.NumberOfFilms() && film == None; ++e)
+    {
+      film = m.IsGhost(m.Face(2 * e)) || m.IsGhost(m.Face(2 * e + 1)) ? e : None;
+    }
+    ASSERT_NE(film, None);
+    m.bulges[film] = (m.IsGhost(m.Face(2 * film)) ? -1.0 : 1.0) * 1.8; // bulging out of the cluster
+    const double before = m.bulges[film];
+    const bool kept = EstimateStartPressures(m, Gamma);
+    EXPECT_TRUE(kept);
+    EXPECT_EQ(m.bulges[film], before);
+    for (Index e = 0; e < m.NumberOfFilms(); ++e)
+    {
+      ASSERT_TRUE(std::abs(m.bulges[e]) < Pi) << e;
+    }
+  }
+  // A double bubble: both cells two-sided, their outer films major arcs; nothing ties their
+  // pressures to the ghost's, so there is no estimate, and the start relaxes as it was.
+  {
+    GeneratorOptions g;
+    g.kind = NetworkKind::Double;
+    Mesh m;
+    std::string err;
+    ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(50, 0.0)).converged);
+    StraightenFilms(m);
+    const Mesh before = m;
+    EXPECT_FALSE(EstimateStartPressures(m, Gamma));
+    EXPECT_EQ(m.bulges, before.bulges);
+    EXPECT_EQ(m.cells[0].pressure, before.cells[0].pressure);
+    EXPECT_TRUE(RelaxNewton(m, foamtest::Newton(50, 0.0)).converged);
+  }
+  // Tori of a few cells (cells that border themselves): whatever the estimate does, the state
+  // stays solvable and relaxes.
+  for (long long cells : { 3, 4, 5 })
+  {
+    Mesh m = Voronoi(Boundary::Periodic, cells, 1);
+    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged) << cells;
+    StraightenFilms(m);
+    EstimateStartPressures(m, Gamma);
+    EXPECT_EQ(CheckSolvable(m, SolveOptions{}), "") << cells;
+    EXPECT_TRUE(RelaxNewton(m, foamtest::Newton(50, 0.0)).converged) << cells;
   }
 }
