@@ -245,26 +245,11 @@ bool EqualPressures(const Mesh& m)
   return true;
 }
 
-double MeanAngleError(const Mesh& m)
-{
-  double sum = 0.0;
-  for (Index v = 0; v < m.NumberOfJunctions(); ++v)
-  {
-    double a[3];
-    JunctionAngles(m, v, a);
-    for (double x : a)
-    {
-      sum += std::abs(x - TwoPiOverThree);
-    }
-  }
-  return m.NumberOfJunctions() > 0 ? sum / (3.0 * m.NumberOfJunctions()) : 0.0;
-}
-
 namespace
 {
 /** Newton on every cell's turning identity in its bulges, sum_h theta_h(p) = pi (6 - n) / 6 with
- *  sin(theta_h) = L_h (p_f - p_g) / (4 gamma), over the pressures of `column` (from the start's;
- *  each step halved until no film passes the semicircle and |F| falls; the Jacobian a graph
+ *  sin(theta_h) = L_h (p_f - p_g) / (4 gamma), over the pressures of `column` (from the held
+ *  cell's pressure; each step halved until no film passes the semicircle and |F| falls; the Jacobian a graph
  *  Laplacian weighted by L / (4 gamma cos theta), Eigen's LDL^T). True when the root mean square
  *  of F fell below 1e-10 rad; the pressures are then set, and the arcs from them. */
 bool TurningPressuresByNewton(Mesh& estimate, double gamma, const std::vector<int>& column, int n)
@@ -437,9 +422,11 @@ bool EstimateStartPressures(Mesh& m, double gamma)
   {
     return false;
   }
-  const double before = MeanAngleError(m);
+  SolveOptions o;
+  o.gamma = gamma;
+  const double before = Measure(m, o).meanAngleError;
   Mesh estimate = m;
-  if (!TurningPressuresByNewton(estimate, gamma, column, n) || !(MeanAngleError(estimate) < 0.5 * before))
+  if (!TurningPressuresByNewton(estimate, gamma, column, n) || !(Measure(estimate, o).meanAngleError < 0.5 * before))
   {
     return false;
   }

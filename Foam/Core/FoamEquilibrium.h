@@ -130,7 +130,7 @@ bool EqualPressures(const Mesh& mesh);
  * chord-weighted Laplacian of the linearised identity; a major arc, a lens's outer film, keeps
  * its bulge; a cell's films to itself are left out). Junction positions, targets and the
  * topology are never touched. Kept (true) when Newton converged and the arcs bring the
- * junctions at least twice as close to 120 degrees on average, else the state is left as it
+ * junctions more than twice as close to 120 degrees on average (Measure's meanAngleError), else the state is left as it
  * was (false). From a straightened equilibrium, whose junctions are the equilibrium's, the
  * result is the equilibrium itself (measured: mean angle errors of 12-15 degrees to 1e-9,
  * pressures to 1e-11 of their spread). Raw Poisson-Voronoi and Lloyd-relaxed networks are left
@@ -139,9 +139,6 @@ bool EqualPressures(const Mesh& mesh);
  * gain (measured: fewer iterations on some seeds, more on others).
  */
 bool EstimateStartPressures(Mesh& mesh, double gamma);
-
-/** The mean |angle - 120 degrees| over the junctions' three angles, in radians. */
-double MeanAngleError(const Mesh& mesh);
 
 /**
  * The junctions in colour classes: no two junctions of one class lie on the same real cell, so

@@ -937,7 +937,7 @@ TEST(SaddlePoint, StartEstimateRecoversAStraightenedEquilibrium)
     auto [relaxed, m] = StraightenedEquilibrium(b, 300, 2);
     ASSERT_TRUE(EqualPressures(m));
     const Mesh before = m;
-    const double straightError = MeanAngleError(m);
+    const double straightError = Measure(m, SolveOptions{}).meanAngleError; // degrees
     ASSERT_TRUE(EstimateStartPressures(m, Gamma));
     EXPECT_FALSE(EqualPressures(m));
     // Every real cell obeys the turning identity sum_j (p_f - p_j) s_fj = 2 gamma (2 pi - n pi /
@@ -980,7 +980,7 @@ TEST(SaddlePoint, StartEstimateRecoversAStraightenedEquilibrium)
     }
     // The estimate is nearly the equilibrium: the junctions near 120 degrees, the pressures near
     // the relaxed network's (periodic: up to their mean).
-    const double estimatedError = MeanAngleError(m);
+    const double estimatedError = Measure(m, SolveOptions{}).meanAngleError;
     double meanE = 0.0, meanR = 0.0, spread = 0.0, off = 0.0;
     for (Index f = 0; f < m.NumberOfFaces(); ++f)
     {
@@ -993,13 +993,13 @@ TEST(SaddlePoint, StartEstimateRecoversAStraightenedEquilibrium)
       spread = std::max(spread, std::abs(relaxed.cells[f].pressure - (m.IsPeriodic() ? meanR : relaxed.cells[held].pressure)));
       off = std::max(off, std::abs((m.cells[f].pressure - meanE) - (relaxed.cells[f].pressure - meanR)));
     }
-    std::cout << (m.IsPeriodic() ? "periodic" : "free") << ": mean angle error " << straightError * 180 / Pi
-              << " -> " << estimatedError * 180 / Pi << " deg; pressures off by at most " << off / spread
+    std::cout << (m.IsPeriodic() ? "periodic" : "free") << ": mean angle error " << straightError
+              << " -> " << estimatedError << " deg; pressures off by at most " << off / spread
               << " of the relaxed network's spread\n";
     // The junctions of the straightened network are the equilibrium's, and so are the pressures
     // and arcs that follow from them.
-    EXPECT_GT(straightError * 180 / Pi, 5.0);
-    EXPECT_LT(estimatedError * 180 / Pi, 1e-6);
+    EXPECT_GT(straightError, 5.0);
+    EXPECT_LT(estimatedError, 1e-6);
     EXPECT_LT(off / spread, 1e-9);
   }
 }
