@@ -6,6 +6,7 @@
 #include "FoamText.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -54,6 +55,21 @@ bool TraceNewton()
   return on;
 }
 
+/** With the trace: the seconds of the linear solver's calls, printed when a system ends. */
+struct LinearTimes
+{
+  double analyse = 0.0, factorize = 0.0, solve = 0.0;
+  int solves = 0;
+};
+template <typename F>
+auto Timed(double& total, F&& f)
+{
+  const auto t0 = std::chrono::steady_clock::now();
+  auto result = f();
+  total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
 /**
  * Unknowns: junction v's x and y at 2v, 2v + 1; film e's bulge at 2 V + e (y, ny in all); then
  * one multiplier per constrained cell (the real cells but, on a torus, the reference cell, whose
@@ -91,6 +107,23 @@ public:
       this->AfterFlips = true;
     }
   }
+
+  ~SaddlePointSystem() override
+  {
+    if (TraceNewton())
+    {
+      // The linear solver's share of the solve: analyses, factorizations (and the factor's
+      // predicted operations and bytes), solves.
+      std::fprintf(stderr,
+        "newton %s n=%d: %d analyses %.3f s, %d factorizations %.3f s (%.3g flops, %.3g bytes), "
+        "%d solves %.3f s\n",
+        this->IsPatch ? "patch" : "whole", this->N, this->Analyses, this->Times.analyse,
+        this->Factorizations, this->Times.factorize, this->Solver.PredictedFlops(),
+        this->Solver.PredictedBytes(), this->Times.solves, this->Times.solve);
+    }
+  }
+  SaddlePointSystem(const SaddlePointSystem&) = delete;
+  SaddlePointSystem& operator=(const SaddlePointSystem&) = delete;
 
   bool Rebuild(IterationResult& out) override;
   IterationResult Iterate() override;
@@ -175,7 +208,8 @@ private:
     this->Step.resize(this->N);
     this->Step.head(this->Ny) = -this->G;
     this->Step.tail(this->N - this->Ny) = -this->C;
-    return this->Solver.Solve(this->Step);
+    ++this->Times.solves;
+    return Timed(this->Times.solve, [&]() { return this->Solver.Solve(this->Step); });
   }
 
   Mesh& M;
@@ -208,6 +242,7 @@ private:
   StateCopy Saved;
   std::vector<char> Simple;
   std::vector<double> Local; ///< per junction: the share of the step it takes (empty: all of it)
+  LinearTimes Times; ///< with the trace
 };
 
 void SaddlePointSystem::Number()
@@ -436,7 +471,8 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
   const bool same = this->Analyses > 1 && this->N == this->LastN;
   this->LastN = this->N;
   this->Solver.SetSaddlePointBlocks(this->Ny);
-  const LinearStatus status = this->Solver.Analyse(this->K, this->O.maxFactorBytes, same);
+  const LinearStatus status = Timed(this->Times.analyse,
+    [&]() { return this->Solver.Analyse(this->K, this->O.maxFactorBytes, same); });
   if (status == LinearStatus::TooLarge)
   {
     out.failure = Cat("the factorization of ", this->N, " unknowns would need ",
@@ -549,7 +585,7 @@ LinearStatus SaddlePointSystem::FactorizeShifted(double delta)
     value[this->DiagonalSlot[i]] = -ConstraintShift;
   }
   ++this->Factorizations;
-  return this->Solver.Factorize(this->K);
+  return Timed(this->Times.factorize, [&]() { return this->Solver.Factorize(this->K); });
 }
 
 void SaddlePointSystem::ConstraintProduct(const Eigen::VectorXd& dy, Eigen::VectorXd& out) const
@@ -848,7 +884,8 @@ IterationResult SaddlePointSystem::Iterate()
         Eigen::VectorXd correction(this->N);
         correction.head(this->Ny).setZero();
         correction.tail(this->N - this->Ny) = -this->C;
-        if (this->Solver.Solve(correction))
+        ++this->Times.solves;
+        if (Timed(this->Times.solve, [&]() { return this->Solver.Solve(correction); }))
         {
           this->Step += correction;
           this->SetTrial(1.0);
