@@ -111,6 +111,13 @@ struct SaddlePointInertia
 SaddlePointInertia InertiaOf(const Mesh& mesh, double gamma);
 
 /**
+ * For tests: the change of every face's pressure in one saddle-point step from the current state
+ * with H shifted by delta (times its diagonal), as Newton's iteration makes it (above a shift of
+ * 10 the multipliers come from the gradient alone). False if the system could not be factorized.
+ */
+bool SaddlePointStepPressures(const Mesh& mesh, double gamma, double delta, std::vector<double>& change);
+
+/**
  * The saddle-point system's pieces at the current state, dense, for tests: the Lagrangian's
  * gradient g (positions then bulges), the lower triangle of K (without shift), the constraint
  * residuals c, and the Lagrangian's value L / gamma.

@@ -38,6 +38,14 @@ constexpr double PenaltyCap = 1e3;
  *  leaves at most ChordRatio of the residual again. */
 constexpr double ChordShift = 1e-6;
 constexpr double ChordRatio = 0.1;
+/** Above this shift a step's multipliers come from the gradient alone (SplitMultipliers): with
+ *  H stiffened to H + delta D, the step still restores the areas (B dy = -c), and the part of
+ *  the multipliers' change that does so grows like delta times the area errors,
+ *  delta (B D^-1 B^T)^-1 c: no estimate of the pressures. Kept, it made them explode on raw
+ *  starts (10,000 cells: residuals of 9e7 at shifts of 26-105; 100,000 cells: 1.5e6 and no
+ *  recovery). Measured on raw 10,000-cell starts, seeds 1-3 (iterations): free 95 / 70 / 60 ->
+ *  71 / 63 / 64, periodic 80 / 86 / 78 -> 80 / 86 / 67; with 1 instead of 10, free 82 / 64 / 77. */
+constexpr double MultiplierSplitShift = 10.0;
 /** A step that leaves more than this fraction of the residual counts as stalled. */
 constexpr double StalledRatio = 0.9;
 /** A step may not leave a cell less than this fraction of its target area. */
@@ -155,6 +163,18 @@ public:
     return this->M.IsPeriodic() ? this->M.cells[this->M.NumberOfFaces() - 1].pressure
                                 : this->M.cells[this->M.ghost].pressure;
   }
+  /** For tests: the step at the last factorization (shift delta) with SplitMultipliers' rule. */
+  bool SolveAndSplit(double delta, const Eigen::VectorXd& gradient)
+  {
+    this->Saved.Save(this->M);
+    return this->SolveStep() && this->SplitMultipliers(delta, gradient);
+  }
+  /** For tests: the state moved by the whole step. */
+  void SetFullStep()
+  {
+    this->Local.clear();
+    this->SetTrial(1.0);
+  }
   /** Patch: whether the moving junctions meet the angles, and the constrained cells their areas,
    *  to a tenth of the tolerances. */
   bool Converged() const;
@@ -202,6 +222,27 @@ private:
   bool ReversedFilms(bool all, std::vector<char>* mark = nullptr) const;
   /** A step with the last factorization (see Iterate); false if it was not taken. */
   bool ChordStep(IterationResult& out);
+  /** With the step solved at shift delta: above MultiplierSplitShift, its multipliers are
+   *  replaced by those of the right-hand side (-g, 0) (one more solve; the primal part stays).
+   *  As delta grows they tend to the D-weighted least-squares change, -(B D^-1 B^T)^-1 B D^-1 g,
+   *  whatever delta is. False if that solve failed (the step is left as it was). */
+  bool SplitMultipliers(double delta, const Eigen::VectorXd& gradient)
+  {
+    if (!(delta > MultiplierSplitShift))
+    {
+      return true;
+    }
+    Eigen::VectorXd part(this->N);
+    part.head(this->Ny) = -gradient;
+    part.tail(this->N - this->Ny).setZero();
+    ++this->Times.solves;
+    if (!Timed(this->Times.solve, [&]() { return this->Solver.Solve(part); }))
+    {
+      return false;
+    }
+    this->Step.tail(this->N - this->Ny) = part.tail(this->N - this->Ny);
+    return true;
+  }
   /** Step = the solution for the right-hand side (-g, -c) with the current factorization. */
   bool SolveStep()
   {
@@ -739,6 +780,10 @@ IterationResult SaddlePointSystem::Iterate()
     this->ConstraintProduct(dy, this->Bdy);
     const double slopeE = energyGradient.dot(dy);
     const double curvature = -gradient0.dot(dy) - w.dot(this->Bdy);
+    if (!this->SplitMultipliers(delta, gradient0))
+    {
+      continue;
+    }
     double slopeC = 0.0, muPlusMax = 0.0;
     for (int i = 0; i < this->Bdy.size(); ++i)
     {
@@ -1273,6 +1318,42 @@ SaddlePointInertia InertiaOf(const Mesh& mesh, double gamma)
   out.constraints = s.Constraints();
   out.negative = s.FactorizeShifted(DeltaMin) == LinearStatus::Ok ? solver->NegativeEigenvalues() : -1;
   return out;
+}
+
+bool SaddlePointStepPressures(const Mesh& mesh, double gamma, double delta, std::vector<double>& change)
+{
+  Mesh m = mesh;
+  NewtonOptions o;
+  o.gamma = gamma;
+  std::unique_ptr<LinearSolver> solver = MakeLinearSolver(MatrixKind::Indefinite);
+  if (!solver)
+  {
+    return false;
+  }
+  SaddlePointSystem s(m, o, *solver);
+  IterationResult r;
+  if (!s.Rebuild(r))
+  {
+    return false;
+  }
+  s.Assemble(true);
+  const Eigen::VectorXd gradient = s.Gradient();
+  if (s.FactorizeShifted(delta) != LinearStatus::Ok || !s.SolveAndSplit(delta, gradient))
+  {
+    return false;
+  }
+  std::vector<double> before(m.NumberOfFaces());
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    before[f] = m.cells[f].pressure;
+  }
+  s.SetFullStep();
+  change.resize(m.NumberOfFaces());
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    change[f] = m.cells[f].pressure - before[f];
+  }
+  return true;
 }
 
 void SaddlePointPieces(const Mesh& mesh, double gamma, Eigen::VectorXd& gradient,

@@ -545,14 +545,15 @@ TEST(FoamApp, SimulateWritesAParaViewSeries)
 
 TEST(FoamApp, SimulateFramesSayHowTheirEquilibriumWasReached)
 {
-  // A 100-cell torus with log-normal targets (CV 0.5, seed 1): its first equilibrium is reached
-  // only in stages of the targets, and its first step of dt 120 (72 cells go) only in parts of
-  // dt. The frames say so: FoamRelaxStages and FoamStepParts, as the progress line does. (Steps
-  // of dt 30 and then 60 needed parts too, until cells that loop at every trial were repaired at
-  // once and small cells that the solve's flips leave three-sided vanished in it.)
+  // A 100-cell torus with log-normal targets (CV 1, seed 1): its first equilibrium is reached
+  // only in stages of the targets, and its first step of dt 120 only in parts of dt. The frames
+  // say so: FoamRelaxStages and FoamStepParts, as the progress line does. (Steps of dt 30 and
+  // then 60 needed parts too, until cells that loop at every trial were repaired at once and
+  // small cells that the solve's flips leave three-sided vanished in it; CV 0.5 and dt 120 were
+  // enough until stiff steps changed the pressures by the gradient alone.)
   const std::string dir = Temp("sim-stages-parts");
   ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
-  const Result r = Foam("simulate --cells 100 --seed 1 --boundary periodic --polydispersity 0.5 "
+  const Result r = Foam("simulate --cells 100 --seed 1 --boundary periodic --polydispersity 1 "
                         "--gas diffusion --dt 120 --steps 1 -o '" + dir + "'");
   ASSERT_EQ(r.code, 0) << r.err << r.out;
   EXPECT_NE(r.err.find("parts of dt)"), std::string::npos) << r.err;

@@ -236,15 +236,16 @@ TEST(FoamCoarsening, GasModelsAndTheirVonNeumannSlope)
 
 TEST(FoamCoarsening, AStepTooLongIsMadeInParts)
 {
-  // Gas diffusion on a 100-cell torus with dt 60: the small cells lose most of their area in one
-  // step and the whole step reaches no equilibrium; it is made in parts of dt instead, and the
-  // result is exactly that of the shorter steps run one by one. (dt 30 was enough to fail until
-  // cells that loop at every trial were repaired at once, dt 40 until small cells that the
-  // solve's flips leave three-sided vanished in it; dt 50 fails too.)
+  // Gas diffusion on a 100-cell torus with dt 240: the small cells lose most of their area in
+  // one step (83 cells go) and the whole step reaches no equilibrium; it is made in parts of dt
+  // instead, and the result is exactly that of the shorter steps run one by one. (dt 30 was
+  // enough to fail until cells that loop at every trial were repaired at once, dt 40 until small
+  // cells that the solve's flips leave three-sided vanished in it, dt 60 until stiff steps
+  // changed the pressures by the gradient alone; dt 90-180 now pass whole.)
   Mesh start = RelaxedFoam(Boundary::Periodic, 100, 1);
   CoarseningOptions o;
   o.gas.model = GasModel::Diffusion;
-  o.dt = 60.0;
+  o.dt = 240.0;
   Mesh whole = start;
   const StepReport r = CoarseningStep(whole, o);
   ASSERT_TRUE(r.equilibrium.converged) << r.equilibrium.ToString();

@@ -326,6 +326,59 @@ TEST(SaddlePoint, PetscBackEndReachesTheSameEquilibria)
   EXPECT_TRUE(InertiaOf(twelve, Gamma).Stable());
 }
 
+TEST(SaddlePoint, StiffStepsChangeThePressuresByTheGradientAlone)
+{
+  // With H shifted by delta D, a step still restores the areas (B dy = -c), and the part of the
+  // multipliers' change that does so grows like delta |c|: kept, it makes the pressures explode
+  // in stiff steps. Above the split's shift the change comes from the gradient alone, which
+  // tends to the D-weighted least-squares change whatever delta is: the same for shifts of 1e3,
+  // 1e5 and 1e7 (with the whole KKT solution it grows a hundredfold from one to the next), and
+  // on the scale of the pressures' own spread.
+  for (Boundary b : { Boundary::Periodic, Boundary::Free })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = WarmFrame(b, 200, 3, 0.0, 0);
+    double low = 1e300, high = -1e300;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      low = std::min(low, m.cells[f].pressure);
+      high = std::max(high, m.cells[f].pressure);
+    }
+    // Area errors of 20%, and films and junctions off their equilibrium (a gradient too).
+    ApplyPolydispersity(m, 0.2, 7);
+    std::mt19937_64 random(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const double size = std::sqrt(CellArea(m, 0));
+    for (auto& j : m.junctions)
+    {
+      j.pos.x += 0.01 * size * u(random);
+      j.pos.y += 0.01 * size * u(random);
+    }
+    for (double& t : m.bulges)
+    {
+      t += 0.02 * u(random);
+    }
+    std::vector<double> norms;
+    for (double delta : { 1e3, 1e5, 1e7 })
+    {
+      std::vector<double> change;
+      ASSERT_TRUE(SaddlePointStepPressures(m, Gamma, delta, change));
+      double squares = 0.0, largest = 0.0;
+      for (double x : change)
+      {
+        squares += x * x;
+        largest = std::max(largest, std::abs(x));
+      }
+      norms.push_back(std::sqrt(squares));
+      std::cout << BoundaryName(b) << " shift " << delta << ": pressure change " << norms.back()
+                << " (largest " << largest << ", spread " << high - low << ")\n";
+      EXPECT_LT(largest, 10.0 * (high - low));
+    }
+    EXPECT_NEAR(norms[1] / norms[0], 1.0, 0.05);
+    EXPECT_NEAR(norms[2] / norms[1], 1.0, 0.01);
+  }
+}
+
 TEST(SaddlePoint, InertiaTellsAStableFoamFromASaddle)
 {
   // Stable: equilibria of the honeycomb, the 6-flower, a relaxed random foam. A known saddle: the
@@ -752,10 +805,12 @@ int StagesOnTorus(std::uint64_t seed, double spread)
 
 TEST(SaddlePoint, FarTargetsAreReachedInStages)
 {
-  // Polydisperse targets (spread 0.5) on a Poisson-Voronoi torus: the saddle point alone fails
-  // from the raw start; with the default recovery it reaches the targets in stages from the
-  // start's own areas, without Levenberg-Marquardt, to the tolerances.
-  const Mesh start = Voronoi(Boundary::Periodic, 300, 1, 0, 0.5);
+  // Polydisperse targets (spread 1, seed 2) on a Poisson-Voronoi torus: the saddle point alone
+  // fails from the raw start; with the default recovery it reaches the targets in stages from the
+  // start's own areas, without Levenberg-Marquardt, to the tolerances. (Spread 0.5, seed 1 was
+  // the case until stiff steps changed the pressures by the gradient alone: the saddle point
+  // alone then reaches its targets in 47 iterations.)
+  const Mesh start = Voronoi(Boundary::Periodic, 300, 2, 0, 1.0);
   Mesh alone = start, staged = start;
   NewtonOptions o = foamtest::Newton(200, 0.05);
   o.fallback = false;
@@ -781,14 +836,15 @@ TEST(SaddlePoint, ACellThatLoopsAtEveryTrialIsRepairedAtOnce)
 
 TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
 {
-  // Log-normal targets of spread 1.6 on a 300-cell Poisson-Voronoi torus (seed 3): one of the four
-  // stages fails, is made again in half the step from the last stage's end, and the rest follow, on
-  // the geometric path, without Levenberg-Marquardt. Without the halving (stages of a quarter
-  // only), neither the stages nor Levenberg-Marquardt after them reach the targets (measured).
-  // (Spread 1, seed 1 was the case until cells that loop at every trial got repairs at once
-  // instead of ever larger shifts: its four stages then all converge, as they do for seeds 1-8
-  // at spreads 1 and 1.2, and 5 of seeds 1-6 at spread 1.6.)
-  EXPECT_GT(StagesOnTorus(3, 1.6), 4) << "no stage failed: the case no longer tests the halving";
+  // Log-normal targets of spread 2 on a 300-cell Poisson-Voronoi torus (seed 7): one of the four
+  // stages fails, is made again in half the step from the last stage's end, and the rest follow,
+  // on the geometric path, without Levenberg-Marquardt. (Spread 1, seed 1 was the case until
+  // cells that loop at every trial got repairs at once instead of ever larger shifts; spread 1.6,
+  // seed 3 until stiff steps changed the pressures by the gradient alone. Since then, with foam
+  // relax, the four stages converge for seeds 1-8 at spreads 1 and 1.6, for all of seeds 1-8 but
+  // 7 at spread 2 and of seeds 3-8 but 5 at spread 3. For spread 1.6, seed 3, without the halving
+  // neither the stages nor Levenberg-Marquardt after them reached the targets, measured then.)
+  EXPECT_GT(StagesOnTorus(7, 2.0), 4) << "no stage failed: the case no longer tests the halving";
 }
 
 TEST(SaddlePoint, SmallCellsThatFlipsLeaveThreeSidedVanishAtOnce)
