@@ -21,10 +21,10 @@ namespace
  *  equation unchanged, definite without changing any other step measurably. */
 constexpr double DeltaMin = 1e-10;
 /** The first shift when the inertia is wrong and no shift was needed before (IPOPT's delta_0),
- *  and the factors by which it grows and shrinks from one iteration to the next. */
+ *  the factor by which it grows while the inertia is wrong or no trial is taken, and the
+ *  largest. (After a step it falls by the step's own measure: see Iterate.) */
 constexpr double DeltaFirst = 1e-4;
 constexpr double DeltaGrow = 8.0;
-constexpr double DeltaShrink = 1.0 / 3.0;
 constexpr double DeltaMax = 1e12;
 /** The constraint block's diagonal: -this. Tiny, so that the matrix is quasi-definite for the
  *  back-ends without pivoting once H is shifted. */
