@@ -235,8 +235,7 @@ private:
     Eigen::VectorXd part(this->N);
     part.head(this->Ny) = -gradient;
     part.tail(this->N - this->Ny).setZero();
-    ++this->Times.solves;
-    if (!Timed(this->Times.solve, [&]() { return this->Solver.Solve(part); }))
+    if (!this->TimedSolve(part))
     {
       return false;
     }
@@ -249,8 +248,13 @@ private:
     this->Step.resize(this->N);
     this->Step.head(this->Ny) = -this->G;
     this->Step.tail(this->N - this->Ny) = -this->C;
+    return this->TimedSolve(this->Step);
+  }
+  /** A solve with the current factorization, counted and timed for the trace. */
+  bool TimedSolve(Eigen::VectorXd& x)
+  {
     ++this->Times.solves;
-    return Timed(this->Times.solve, [&]() { return this->Solver.Solve(this->Step); });
+    return Timed(this->Times.solve, [&]() { return this->Solver.Solve(x); });
   }
 
   Mesh& M;
@@ -929,8 +933,7 @@ IterationResult SaddlePointSystem::Iterate()
         Eigen::VectorXd correction(this->N);
         correction.head(this->Ny).setZero();
         correction.tail(this->N - this->Ny) = -this->C;
-        ++this->Times.solves;
-        if (Timed(this->Times.solve, [&]() { return this->Solver.Solve(correction); }))
+        if (this->TimedSolve(correction))
         {
           this->Step += correction;
           this->SetTrial(1.0);
