@@ -96,7 +96,7 @@ void JunctionAngles(const Mesh& m, Index v, double angles[3])
 double LaplaceResidual(const Mesh& m, Index h, double gamma)
 {
   const Vec2 c = m.Chord(h);
-  const double L = std::hypot(c.x, c.y);
+  const double L = Norm(c);
   const double dp = m.cells[m.Face(h)].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure;
   return std::sin(m.Bulge(h)) - L * dp / (4.0 * gamma);
 }

@@ -211,7 +211,7 @@ void LaplaceRowEntries(
   const int row = layout.FirstLaplace + e;
   const Index h = 2 * e;
   const Vec2 c = m.Chord(h);
-  const double L = std::hypot(c.x, c.y);
+  const double L = Norm(c);
   const Index left = m.Face(h), right = m.Face(h + 1);
   const double dP = (m.cells[left].pressure - m.cells[right].pressure) / gamma;
   emit(row, layout.FirstBulge + e, std::cos(m.bulges[e]));

@@ -125,7 +125,7 @@ Vec2 ArcPoint(Vec2 a, Vec2 b, double theta, double t)
   }
   // Start tangent: the chord turned clockwise by theta; the arc then turns counter-clockwise by
   // phi = 2 theta t about a centre on its left (for theta > 0; both signs flip for theta < 0).
-  const double L = std::hypot(c.x, c.y);
+  const double L = Norm(c);
   const Vec2 u = (1.0 / L) * c;
   const double ct = std::cos(theta), st = std::sin(theta);
   const Vec2 et{ u.x * ct + u.y * st, -u.x * st + u.y * ct }; // rotate by -theta
@@ -145,7 +145,7 @@ namespace
 Vec2 TurnedChord(const Mesh& m, Index h, double sign)
 {
   const Vec2 c = m.Chord(h);
-  const double L = std::hypot(c.x, c.y);
+  const double L = Norm(c);
   const Vec2 u = (1.0 / L) * c;
   const double a = sign * m.Bulge(h);
   const double ca = std::cos(a), sa = std::sin(a);
@@ -165,14 +165,28 @@ Vec2 EndTangent(const Mesh& m, Index h)
 
 double CellTurning(const Mesh& m, Index f)
 {
+  // Along film h the tangent turns by 2 Bulge(h); at the junction after it, from h's end
+  // tangent (its chord's direction plus its bulge) to the next film's start tangent (that
+  // chord's direction minus its bulge), by an angle in [-pi, pi]. One atan2 per film, for its
+  // chord's direction (turning both tangents of every junction instead was 10% of a raw
+  // 10,000-cell relax, in the step's test for broken cells).
   const Index start = m.cells[f].halfEdge;
+  const auto direction = [&m](Index h)
+  {
+    const Vec2 c = m.Chord(h);
+    return std::atan2(c.y, c.x);
+  };
+  const double first = direction(start);
+  double here = first;
   double turning = 0.0;
   Index h = start;
   do
   {
     const Index n = m.Next(h);
-    const Vec2 in = EndTangent(m, h), out = StartTangent(m, n);
-    turning += 2.0 * m.Bulge(h) + std::atan2(Cross(in, out), Dot(in, out));
+    const double next = n == start ? first : direction(n);
+    const double corner = (next - m.Bulge(n)) - (here + m.Bulge(h));
+    turning += 2.0 * m.Bulge(h) + std::remainder(corner, 2.0 * Pi);
+    here = next;
     h = n;
   } while (h != start);
   return turning;
@@ -224,7 +238,7 @@ double CellArea(const Mesh& m, Index f)
     const double theta = m.Bulge(h);
     if (theta != 0.0)
     {
-      segments += SegmentArea(theta, std::hypot(c.x, c.y));
+      segments += SegmentArea(theta, Norm(c));
     }
     p = q;
     h = m.Next(h);
@@ -240,7 +254,7 @@ double CellPerimeter(const Mesh& m, Index f)
   do
   {
     const Vec2 c = m.Chord(h);
-    len += ArcLength(m.Bulge(h), std::hypot(c.x, c.y));
+    len += ArcLength(m.Bulge(h), Norm(c));
     h = m.Next(h);
   } while (h != start);
   return len;

@@ -26,6 +26,7 @@
 #ifndef FoamMesh_h
 #define FoamMesh_h
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -47,6 +48,9 @@ inline Vec2 operator-(Vec2 a, Vec2 b) { return { a.x - b.x, a.y - b.y }; }
 inline Vec2 operator*(double s, Vec2 a) { return { s * a.x, s * a.y }; }
 inline double Dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 inline double Cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+/** |a|. Not std::hypot: that guards against overflow at a cost (glibc's was 5% of a raw
+ *  10,000-cell relax), and a network's lengths are nowhere near 1e154. */
+inline double Norm(Vec2 a) { return std::sqrt(a.x * a.x + a.y * a.y); }
 
 enum class Boundary
 {

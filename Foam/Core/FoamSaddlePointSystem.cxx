@@ -657,7 +657,7 @@ double SaddlePointSystem::Energy() const
   for (Index e : this->Films)
   {
     const Vec2 c = this->M.Chord(2 * e);
-    length += ArcLength(this->M.bulges[e], std::hypot(c.x, c.y));
+    length += ArcLength(this->M.bulges[e], Norm(c));
   }
   return 2.0 * length;
 }

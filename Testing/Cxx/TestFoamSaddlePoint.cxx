@@ -787,11 +787,11 @@ void ExpectStagedEquilibrium(const Mesh& start, const Mesh& m, const Equilibrium
 /** A 300-cell Poisson-Voronoi torus with log-normal targets of this spread, relaxed with flips
  *  (T_dist 0.05): checks that it reached its targets without Levenberg-Marquardt and returns
  *  how many target stages that took (-1: not converged). */
-int StagesOnTorus(std::uint64_t seed, double spread)
+int StagesOnTorus(std::uint64_t seed, double spread, int iterations = 200)
 {
   const Mesh start = Voronoi(Boundary::Periodic, 300, seed, 0, spread);
   Mesh m = start;
-  const NewtonOptions o = foamtest::Newton(200, 0.05);
+  const NewtonOptions o = foamtest::Newton(iterations, 0.05);
   const EquilibriumReport r = RelaxNewton(m, o);
   EXPECT_TRUE(r.converged) << r.ToString();
   if (!r.converged)
@@ -836,15 +836,14 @@ TEST(SaddlePoint, ACellThatLoopsAtEveryTrialIsRepairedAtOnce)
 
 TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
 {
-  // Log-normal targets of spread 2 on a 300-cell Poisson-Voronoi torus (seed 7): one of the four
-  // stages fails, is made again in half the step from the last stage's end, and the rest follow,
-  // on the geometric path, without Levenberg-Marquardt. (Spread 1, seed 1 was the case until
-  // cells that loop at every trial got repairs at once instead of ever larger shifts; spread 1.6,
-  // seed 3 until stiff steps changed the pressures by the gradient alone. Since then, with foam
-  // relax, the four stages converge for seeds 1-8 at spreads 1 and 1.6, for all of seeds 1-8 but
-  // 7 at spread 2 and of seeds 3-8 but 5 at spread 3. For spread 1.6, seed 3, without the halving
-  // neither the stages nor Levenberg-Marquardt after them reached the targets, measured then.)
-  EXPECT_GT(StagesOnTorus(7, 2.0), 4) << "no stage failed: the case no longer tests the halving";
+  // Log-normal targets of spread 1 on a 300-cell Poisson-Voronoi torus (seed 5), with 28 Newton
+  // iterations per solve: a stage of a quarter of the way does not converge within them, is made
+  // again in half the step from the last stage's end, and the rest follow, on the geometric path,
+  // without Levenberg-Marquardt. Measured: with 22 to 35 iterations per solve, 11 to 5 stages;
+  // with 200, the default four. (Until then the case was a stage that diverged:
+  // spread 1 seed 1, then spread 1.6 seed 3, then spread 2 seed 7, each of which the solver's
+  // later changes let converge. A stage that runs out of iterations takes the same way back.)
+  EXPECT_GT(StagesOnTorus(5, 1.0, 28), 4) << "no stage failed: the case no longer tests the halving";
 }
 
 TEST(SaddlePoint, SmallCellsThatFlipsLeaveThreeSidedVanishAtOnce)
