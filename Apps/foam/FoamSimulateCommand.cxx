@@ -24,6 +24,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -190,13 +191,32 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
   {
     throw UsageError{ writer ? error : std::string("rank 0 could not open the series") };
   }
-  auto write = [&]() {
-    const bool ok = !writer ||
-      series.WriteFrame(FramePolyData(run.State(), o, InfoOf(run)), run.Step(), run.Time(), &error,
-        films ? FilmsPolyData(run.State()) : nullptr);
-    if (!agree(ok))
+  // A frame is written in the background while the next step is solved: at 10,000 cells the
+  // frame and its films (arcs sampled, polygons triangulated, zlib) took a fifth of a coarsening
+  // step. One frame at a time, from a copy of the state; the next frame and the end of the run
+  // wait for it, and a frame that could not be written stops the run there (its error). The index
+  // lists a frame only once it is complete, as before.
+  std::future<std::string> writing; // the frame in flight: "" when it was written, else why not
+  auto finishWriting = [&]() {
+    const std::string failure = writing.valid() ? writing.get() : std::string();
+    if (!agree(failure.empty()))
     {
-      throw UsageError{ writer ? error : std::string("rank 0 could not write a frame") };
+      throw UsageError{ writer ? failure : std::string("rank 0 could not write a frame") };
+    }
+  };
+  auto write = [&]() {
+    finishWriting();
+    if (writer)
+    {
+      writing = std::async(std::launch::async,
+        [&series, o, films, state = run.State(), info = InfoOf(run), at = run.Step(),
+          time = run.Time()]() {
+          std::string failure;
+          const bool ok = series.WriteFrame(FramePolyData(state, o, info), at, time, &failure,
+            films ? FilmsPolyData(state) : nullptr);
+          return ok ? std::string()
+                    : (failure.empty() ? std::string("a frame could not be written") : failure);
+        });
     }
   };
   if (!resume)
@@ -288,6 +308,7 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
       break;
     }
   }
+  finishWriting();
   const std::string ended = run.Ended() && status == 0 ? run.Why() : std::string();
   step = run.Step();
   if (!quiet)

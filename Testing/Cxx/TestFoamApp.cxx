@@ -543,6 +543,28 @@ TEST(FoamApp, SimulateWritesAParaViewSeries)
   EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
 }
 
+TEST(FoamApp, SimulateStopsWhenAFrameCannotBeWritten)
+{
+  // Frames are written in the background while the next step is solved: a frame that cannot be
+  // written (here a folder in the way of frame 3's name) stops the run with its error and a
+  // non-zero exit, and the index lists exactly the frames before it, complete.
+  const std::string dir = Temp("sim-blocked");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "/foam_000003.vtp/x'").c_str()), 0);
+  const Result r = Foam("simulate -q --cells 80 --seed 4 --steps 8 -o '" + dir + "'");
+  EXPECT_NE(r.code, 0) << r.out;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("foam_000003.vtp"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err; // one line
+  ASSERT_EQ(std::system(("rm -r '" + dir + "/foam_000003.vtp'").c_str()), 0);
+  std::vector<int> steps;
+  for (const auto& f : CheckSeries(dir)) // and nothing else in the folder
+  {
+    steps.push_back(f.step);
+  }
+  EXPECT_EQ(steps, (std::vector<int>{ 0, 1, 2 }));
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
 TEST(FoamApp, SimulateFramesSayHowTheirEquilibriumWasReached)
 {
   // A 100-cell torus with log-normal targets (CV 1, seed 1): its first equilibrium is reached
