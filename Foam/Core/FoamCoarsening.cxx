@@ -58,7 +58,7 @@ std::string BlockedByTopology(const Mesh& m, double t1Distance)
   for (Index e = 0; e < m.NumberOfFilms(); ++e)
   {
     const Vec2 c = m.Chord(2 * e);
-    const double length = std::hypot(c.x, c.y);
+    const double length = Norm(c);
     if (length < t1Distance && CheckT1(m, e) == T1Refusal::SameCellAtBothEnds)
     {
       const Index end = m.Face(m.NextAround(m.NextAround(2 * e)));

@@ -190,7 +190,7 @@ EquilibriumReport Measure(const Mesh& m, const SolveOptions& o)
   for (Index e = 0; e < m.NumberOfFilms(); ++e)
   {
     const Vec2 c = m.Chord(2 * e);
-    const double s = ArcLength(m.bulges[e], std::hypot(c.x, c.y));
+    const double s = ArcLength(m.bulges[e], Norm(c));
     length += std::isfinite(s) ? s : 1e300;
     const double l = std::abs(LaplaceResidual(m, 2 * e, o.gamma));
     r.maxLaplaceError = std::max(r.maxLaplaceError, std::isfinite(l) ? l : 1e300);
@@ -217,7 +217,7 @@ int BulgesFromPressures(Mesh& m, double gamma)
   {
     const Index h = 2 * e;
     const Vec2 c = m.Chord(h);
-    const double L = std::hypot(c.x, c.y);
+    const double L = Norm(c);
     const double dp = m.cells[m.Face(h)].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure;
     double s = L * dp / (4.0 * gamma);
     if (std::abs(s) > 1.0)
@@ -260,7 +260,7 @@ bool TurningPressuresByNewton(Mesh& estimate, double gamma, const std::vector<in
   for (Index e = 0; e < estimate.NumberOfFilms(); ++e)
   {
     const Vec2 c = estimate.Chord(2 * e);
-    chord[e] = std::hypot(c.x, c.y);
+    chord[e] = Norm(c);
     major[e] = std::abs(estimate.bulges[e]) > Pi / 2;
   }
   // theta of half-edge h (face f on its left) and d theta / d (p_f - p_g). A major arc (the outer
@@ -443,7 +443,7 @@ double TurningResidual(const Mesh& m, Index f, double gamma)
   do
   {
     const Vec2 c = m.Chord(h);
-    const double s = ArcLength(m.Bulge(h), std::hypot(c.x, c.y));
+    const double s = ArcLength(m.Bulge(h), Norm(c));
     sum += (m.cells[f].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure) * s;
     ++n;
     h = m.Next(h);
@@ -524,7 +524,7 @@ public:
       for (int k = 0; k < 3; ++k)
       {
         const Vec2 c = this->M.Chord(this->H[k]);
-        shortest = std::min(shortest, std::hypot(c.x, c.y));
+        shortest = std::min(shortest, Norm(c));
       }
       return std::max(shortest, 1e-6);
     }

@@ -43,7 +43,7 @@ double GasFlux(const Mesh& m, Index f)
   do
   {
     const Vec2 c = m.Chord(h);
-    const double s = ArcLength(m.Bulge(h), std::hypot(c.x, c.y));
+    const double s = ArcLength(m.Bulge(h), Norm(c));
     flux += (m.cells[f].pressure - m.cells[m.Face(Mesh::Twin(h))].pressure) * s;
     h = m.Next(h);
   } while (h != start);

@@ -167,7 +167,7 @@ double CellTurning(const Mesh& m, Index f)
 {
   // Along film h the tangent turns by 2 Bulge(h); at the junction after it, from h's end
   // tangent (its chord's direction plus its bulge) to the next film's start tangent (that
-  // chord's direction minus its bulge), by an angle in [-pi, pi]. One atan2 per film, for its
+  // chord's direction minus its bulge), by an angle in [-pi, pi). One atan2 per film, for its
   // chord's direction (turning both tangents of every junction instead was 10% of a raw
   // 10,000-cell relax, in the step's test for broken cells).
   const Index start = m.cells[f].halfEdge;
@@ -184,8 +184,9 @@ double CellTurning(const Mesh& m, Index f)
   {
     const Index n = m.Next(h);
     const double next = n == start ? first : direction(n);
-    const double corner = (next - m.Bulge(n)) - (here + m.Bulge(h));
-    turning += 2.0 * m.Bulge(h) + std::remainder(corner, 2.0 * Pi);
+    double corner = (next - m.Bulge(n)) - (here + m.Bulge(h));
+    corner -= 2.0 * Pi * std::floor((corner + Pi) / (2.0 * Pi)); // into [-pi, pi) (NaN stays)
+    turning += 2.0 * m.Bulge(h) + corner;
     here = next;
     h = n;
   } while (h != start);

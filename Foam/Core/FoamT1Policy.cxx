@@ -52,7 +52,7 @@ T1Policy::T1Policy(const T1Options& options, const Mesh& m, double gamma)
 double T1Policy::Length(const Mesh& m, Index e) const
 {
   const Vec2 c = m.Chord(2 * e);
-  return std::hypot(c.x, c.y);
+  return Norm(c);
 }
 
 bool T1Policy::Due(Index e, double length) const
@@ -108,7 +108,7 @@ bool T1Policy::TryFlip(Mesh& m, Index e, int iteration)
       for (Index f : undo.film5)
       {
         const Vec2 c = m.Chord(2 * f);
-        const double L = std::hypot(c.x, c.y);
+        const double L = Norm(c);
         const double dp = m.cells[m.Face(2 * f)].pressure - m.cells[m.Face(2 * f + 1)].pressure;
         const double sine = std::max(-1.0, std::min(1.0, L * dp / (4.0 * this->Gamma)));
         const double minor = std::asin(sine);

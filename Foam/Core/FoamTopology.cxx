@@ -89,7 +89,7 @@ T1Refusal T1Flip(Mesh& m, Index film, double newLength, T1Undo* undo)
   const Vec2 farA1 = pa + m.Chord(ha1), farA2 = pa + m.Chord(ha2);
   const Vec2 farB1 = pb + m.Chord(tb1), farB2 = pb + m.Chord(tb2);
   const Vec2 mid = 0.5 * (pa + pb);
-  const double L = std::hypot(chord.x, chord.y);
+  const double L = Norm(chord);
   Vec2 normal{ -chord.y, chord.x }; // towards P
   if (L > 0.0)
   {
@@ -518,7 +518,7 @@ CollapseResult CollapseCell(Mesh& m, std::int64_t id, double newLength)
     {
       const Index e = Mesh::FilmOf(h);
       const Vec2 c = m.Chord(h);
-      const double L = std::hypot(c.x, c.y);
+      const double L = Norm(c);
       if (CheckT1(m, e) == T1Refusal::Done && (best == None || L < shortest))
       {
         best = e;

@@ -355,7 +355,7 @@ bool FreeVoronoiCluster(const std::vector<Vec2>& sites, std::size_t numInside,
       const Vec2 b = FreeCircumcentre(ring[endIndex].face, sites);
       stretch.push_back(b);
       const Vec2 chord = b - junctions[a];
-      const double L = std::hypot(chord.x, chord.y);
+      const double L = Norm(chord);
       double bulge = 0.0;
       if (stretch.size() > 2)
       {
