@@ -128,3 +128,52 @@ TEST(FoamGeometry, CellBoundariesTurnOnce)
   folded.bulges[0] = -folded.bulges[0];
   EXPECT_GT(std::abs(CellTurning(folded, 1) - 2 * Pi), Pi);
 }
+
+#include <random>
+
+TEST(FoamGeometry, CellTurningIsTheSumOfTheTangentsTurns)
+{
+  // CellTurning adds the chords' directions and bulges; the reference turns the tangents at
+  // every junction (StartTangent, EndTangent) and measures each corner with atan2. On tangled
+  // networks (random bulges up to nearly pi, junctions moved by up to a film's length) both give
+  // the same rotation, corner by corner in (-pi, pi], so the same multiple of 2 pi.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    GeneratorOptions g;
+    g.boundary = b;
+    g.cells = 200;
+    g.seed = 3;
+    Mesh m;
+    std::string err;
+    ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (double& theta : m.bulges)
+    {
+      theta = 3.1 * u(rng);
+    }
+    for (Junction& j : m.junctions)
+    {
+      j.pos.x += 0.8 * u(rng);
+      j.pos.y += 0.8 * u(rng);
+    }
+    int simple = 0, other = 0;
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      double reference = 0.0;
+      const Index start = m.cells[f].halfEdge;
+      Index h = start;
+      do
+      {
+        const Index n = m.Next(h);
+        const Vec2 in = EndTangent(m, h), out = StartTangent(m, n);
+        reference += 2.0 * m.Bulge(h) + std::atan2(Cross(in, out), Dot(in, out));
+        h = n;
+      } while (h != start);
+      EXPECT_NEAR(CellTurning(m, f), reference, 1e-9) << BoundaryName(b) << " cell " << f;
+      (std::abs(reference - 2 * Pi) < Pi ? simple : other)++;
+    }
+    EXPECT_GT(other, 10) << "the case should tangle many cells";
+    EXPECT_GT(simple, 10);
+  }
+}
