@@ -70,7 +70,7 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "largest relative area error of an equilibrium")
     ("angle-tolerance", po::value<double>()->default_value(1e-7)->value_name("T"),
      "largest angle error (radians) of an equilibrium")
-    ("max-iterations", po::value<int>()->default_value(relax ? 200 : 100)->value_name("N"),
+    ("max-iterations", po::value<int>()->default_value(relax ? 400 : 100)->value_name("N"),
      relax ? "Newton iterations, or Gauss-Seidel sweeps x 100" : "Newton iterations per step")
     ("t-dist", po::value<double>()->default_value(0.05)->value_name("D"),
      relax ? "T1: films shorter than D flip during relaxation (0: none; Newton only)"

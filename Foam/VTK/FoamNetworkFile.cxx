@@ -12,6 +12,7 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -21,7 +22,9 @@
 #include <iterator>
 #include <random>
 #include <string>
+#include <pthread.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 namespace foam
@@ -103,8 +106,23 @@ void ClearPending()
 char Unlisted[2][4096] = { { 0 }, { 0 } };
 volatile std::sig_atomic_t UnlistedCount = 0;
 
+// Write units in progress (WriteUnit), and whether a handler has begun: lock-free atomics, safe
+// in a signal handler; sequentially consistent, so that a unit that starts and a handler that
+// begins cannot both miss each other.
+std::atomic<int> WriteUnits{ 0 };
+std::atomic<int> Interrupted{ 0 };
+static_assert(std::atomic<int>::is_always_lock_free, "the handler needs lock-free atomics");
+
 extern "C" void RemovePendingAndExit(int sig)
 {
+  Interrupted.store(1);
+  // A unit of writes in progress ends first (e.g. a frame and the index that lists it): its
+  // thread has the signals blocked, so this is another thread.
+  for (int waited = 0; WriteUnits.load() > 0 && waited < 60000; ++waited)
+  {
+    const timespec ms{ 0, 1000000 };
+    ::nanosleep(&ms, nullptr);
+  }
   if (HavePending)
   {
     ::unlink(PendingTemporary);
@@ -140,6 +158,40 @@ void AddUnlistedFile(const std::string& path)
 void ClearUnlistedFiles()
 {
   UnlistedCount = 0;
+}
+
+namespace
+{
+thread_local int UnitDepth = 0; // this thread's nested WriteUnits
+}
+
+WriteUnit::WriteUnit()
+{
+  static_assert(sizeof(sigset_t) <= sizeof(Saved), "sigset_t is larger than its room");
+  sigset_t block;
+  sigemptyset(&block);
+  for (int sig : { SIGINT, SIGTERM, SIGHUP })
+  {
+    sigaddset(&block, sig);
+  }
+  pthread_sigmask(SIG_BLOCK, &block, reinterpret_cast<sigset_t*>(this->Saved));
+  WriteUnits.fetch_add(1);
+  if (UnitDepth++ == 0 && Interrupted.load())
+  {
+    // A handler is removing the files and ending the program: nothing more is written.
+    WriteUnits.fetch_sub(1);
+    for (;;)
+    {
+      ::pause();
+    }
+  }
+}
+
+WriteUnit::~WriteUnit()
+{
+  --UnitDepth;
+  WriteUnits.fetch_sub(1);
+  pthread_sigmask(SIG_SETMASK, reinterpret_cast<const sigset_t*>(this->Saved), nullptr);
 }
 
 void RemoveTemporaryFilesOnInterrupt()

@@ -38,6 +38,27 @@ void RemoveTemporaryFilesOnInterrupt();
 void AddUnlistedFile(const std::string& path);
 void ClearUnlistedFiles();
 
+/**
+ * A unit of writes (a frame, its films and the index that lists them; or the index's rename
+ * together with ClearUnlistedFiles) that the interrupt handlers let finish. While a unit is alive
+ * its thread does not take SIGINT, SIGTERM or SIGHUP; a handler that runs in another thread
+ * meanwhile waits for the unit to end (at most 60 s) before it removes the temporary and unlisted
+ * files and ends the program, so that no file appears, and no listed file goes, after its
+ * clean-up. A unit that would start once a handler has begun does not start: its thread waits
+ * for the end of the program. Units nest (only the outermost one counts).
+ */
+class WriteUnit
+{
+public:
+  WriteUnit();
+  ~WriteUnit();
+  WriteUnit(const WriteUnit&) = delete;
+  WriteUnit& operator=(const WriteUnit&) = delete;
+
+private:
+  unsigned char Saved[128]; ///< the thread's signal mask before the unit (a sigset_t)
+};
+
 /** Creates a folder and any missing parents (like mkdir -p); false with a one-line reason. */
 bool MakeFolders(const std::string& path, std::string* error);
 

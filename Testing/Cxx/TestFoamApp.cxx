@@ -866,6 +866,31 @@ TEST(FoamApp, EnsembleFromSeparateProcessesAndItsRefusals)
   EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
 }
 
+TEST(FoamApp, SimulateKilledAtAnyMomentListsExactlyItsCompleteFrames)
+{
+  // Kills at 40 moments of a run (after 1-4 frames are listed, then 0-49 ms more): every time the
+  // index lists exactly the complete frames on disk and nothing else is left. Before the index's
+  // rename and the clearing of the unlisted files were one step for the interrupt handler, 3 of
+  // 60 such kills left an index that listed a frame whose files the handler had just removed
+  // (and, with frames written in the background, stray temporary files); that binary failed this
+  // test in one of two runs (a race: the test can miss it).
+  const std::string dir = Temp("sim-kills");
+  for (int i = 0; i < 40; ++i)
+  {
+    SCOPED_TRACE(foam::Cat("kill ", i));
+    ASSERT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+    const std::string cmd = std::string("'") + FOAM_EXECUTABLE +
+      "' simulate -q --cells 150 --seed 2 --gas diffusion --kappa 60 --steps 40 -o '" + dir +
+      "' & pid=$!; while kill -0 $pid 2>/dev/null; do n=$(grep -c 'part=\"0\"' '" + dir +
+      "/foam.pvd' 2>/dev/null); [ \"${n:-0}\" -ge " + std::to_string(1 + i % 4) +
+      " ] && break; sleep 0.01; done; sleep 0.0" + std::to_string((i * 37) % 46 / 10) +
+      std::to_string((i * 37) % 10) + "; kill -TERM $pid; wait $pid; exit 0";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    CheckSeries(dir); // the listed frames are complete, and nothing else is in the folder
+  }
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
 TEST(FoamApp, SimulateResumeRefusesAForeignIndexAndCleansStaleTemporaryFiles)
 {
   const std::string dir = Temp("sim-resume-index");
