@@ -167,14 +167,13 @@ thread_local int UnitDepth = 0; // this thread's nested WriteUnits
 
 WriteUnit::WriteUnit()
 {
-  static_assert(sizeof(sigset_t) <= sizeof(Saved), "sigset_t is larger than its room");
   sigset_t block;
   sigemptyset(&block);
   for (int sig : { SIGINT, SIGTERM, SIGHUP })
   {
     sigaddset(&block, sig);
   }
-  pthread_sigmask(SIG_BLOCK, &block, reinterpret_cast<sigset_t*>(this->Saved));
+  pthread_sigmask(SIG_BLOCK, &block, &this->Saved);
   WriteUnits.fetch_add(1);
   if (UnitDepth++ == 0 && Interrupted.load())
   {
@@ -191,7 +190,7 @@ WriteUnit::~WriteUnit()
 {
   --UnitDepth;
   WriteUnits.fetch_sub(1);
-  pthread_sigmask(SIG_SETMASK, reinterpret_cast<const sigset_t*>(this->Saved), nullptr);
+  pthread_sigmask(SIG_SETMASK, &this->Saved, nullptr);
 }
 
 void RemoveTemporaryFilesOnInterrupt()

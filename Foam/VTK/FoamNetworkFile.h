@@ -15,6 +15,7 @@
 #include <vtkSmartPointer.h>
 
 #include <functional>
+#include <signal.h>
 #include <string>
 
 class vtkPolyData;
@@ -56,7 +57,7 @@ public:
   WriteUnit& operator=(const WriteUnit&) = delete;
 
 private:
-  unsigned char Saved[128]; ///< the thread's signal mask before the unit (a sigset_t)
+  sigset_t Saved; ///< the thread's signal mask before the unit
 };
 
 /** Creates a folder and any missing parents (like mkdir -p); false with a one-line reason. */
