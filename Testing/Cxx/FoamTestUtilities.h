@@ -2,6 +2,7 @@
 #ifndef FoamTestUtilities_h
 #define FoamTestUtilities_h
 
+#include "FoamGenerators.h"
 #include "FoamGeometry.h"
 #include "FoamMesh.h"
 #include "FoamNewton.h"
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -29,6 +31,19 @@ constexpr bool Sanitized = false;
 inline long long Scaled(long long n, long long sanitized)
 {
   return Sanitized ? sanitized : n;
+}
+
+/** A random Voronoi network (GenerateNetwork; a failure is a test failure, and the mesh empty). */
+inline foam::Mesh RandomNetwork(foam::Boundary boundary, long long cells, std::uint64_t seed)
+{
+  foam::GeneratorOptions g;
+  g.boundary = boundary;
+  g.cells = cells;
+  g.seed = seed;
+  foam::Mesh m;
+  std::string err;
+  EXPECT_TRUE(foam::GenerateNetwork(g, m, &err)) << err;
+  return m;
 }
 
 /** Newton options (the default saddle-point method unless given) with an iteration limit and

@@ -1,6 +1,7 @@
 // Arc geometry against closed forms: segments, lengths, points, and their inverse.
 #include "FoamGeometry.h"
 #include "FoamMesh.h"
+#include "FoamTestUtilities.h"
 
 #include <gtest/gtest.h>
 
@@ -136,16 +137,11 @@ TEST(FoamGeometry, CellTurningIsTheSumOfTheTangentsTurns)
   // CellTurning adds the chords' directions and bulges; the reference turns the tangents at
   // every junction (StartTangent, EndTangent) and measures each corner with atan2. On tangled
   // networks (random bulges up to nearly pi, junctions moved by up to a film's length) both give
-  // the same rotation, corner by corner in (-pi, pi], so the same multiple of 2 pi.
+  // the same rotation, corner by corner in [-pi, pi], so the same multiple of 2 pi.
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
-    GeneratorOptions g;
-    g.boundary = b;
-    g.cells = 200;
-    g.seed = 3;
-    Mesh m;
-    std::string err;
-    ASSERT_TRUE(GenerateNetwork(g, m, &err)) << err;
+    Mesh m = foamtest::RandomNetwork(b, 200, 3);
+    ASSERT_GT(m.NumberOfCells(), 0);
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (double& theta : m.bulges)
