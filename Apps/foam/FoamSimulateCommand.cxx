@@ -208,12 +208,11 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
     finishWriting();
     if (writer)
     {
-      // The frame, its films and the index are one unit for the interrupt handlers: a signal
-      // waits for the frame in flight, which is then complete and listed.
+      // WriteFrame is one unit for the interrupt handlers: a signal waits for the frame in
+      // flight, which is then complete and listed.
       writing = std::async(std::launch::async,
         [&series, o, films, state = run.State(), info = InfoOf(run), at = run.Step(),
           time = run.Time()]() {
-          const WriteUnit unit;
           std::string failure;
           const bool ok = series.WriteFrame(FramePolyData(state, o, info), at, time, &failure,
             films ? FilmsPolyData(state) : nullptr);

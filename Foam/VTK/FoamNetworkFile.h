@@ -40,8 +40,9 @@ void AddUnlistedFile(const std::string& path);
 void ClearUnlistedFiles();
 
 /**
- * A unit of writes (a frame, its films and the index that lists them; or the index's rename
- * together with ClearUnlistedFiles) that the interrupt handlers let finish. While a unit is alive
+ * A unit of writes (TimeSeriesWriter's frame with its films and the index that lists them; its
+ * removal of frames with the index that no longer lists them) that the interrupt handlers let
+ * finish. While a unit is alive
  * its thread does not take SIGINT, SIGTERM or SIGHUP; a handler that runs in another thread
  * meanwhile waits for the unit to end (at most 60 s) before it removes the temporary and unlisted
  * files and ends the program, so that no file appears, and no listed file goes, after its

@@ -228,6 +228,9 @@ bool TimeSeriesWriter::Open(
     return Fail(error, Cat("the folder ", this->Folder, " is not writable"));
   }
   const std::string pvd = this->IndexPath();
+  // Removing old frames and rewriting the index are one unit for the interrupt handlers: a kill
+  // between them would leave an index that lists removed files.
+  const WriteUnit unit;
   RemoveStaleTemporaryFiles(this->Folder, this->Name);
   std::vector<Frame> old;
   if (Exists(pvd) && !ReadIndex(pvd, old, error))
@@ -288,6 +291,12 @@ bool TimeSeriesWriter::WriteFrame(
   std::ostringstream number;
   number << std::setw(6) << std::setfill('0') << step << ".vtp";
   Frame f{ step, time, this->Name + "_" + number.str(), std::string() };
+  // The frame, its films and the index that lists them are one unit for the interrupt handlers:
+  // a signal waits for the frame, which is then complete and listed (a kill between the index's
+  // rename and the end of the files' being unlisted, measured before: 3 of 60 runs killed at
+  // random listed a frame whose files the handler had removed). The unlisted files below are
+  // for a handler that gives up waiting.
+  const WriteUnit unit;
   // Files of a new step are unlisted until the index is written: an interrupt removes them. (A
   // step written again keeps its files: the old index still lists them.)
   const bool fresh = std::none_of(
@@ -323,11 +332,6 @@ bool TimeSeriesWriter::WriteFrame(
     this->List.pop_back();
   }
   this->List.push_back(f);
-  // The index's rename and the end of the files' being unlisted are one step for the interrupt
-  // handlers (which remove unlisted files): a signal comes before them (the old index, the new
-  // files removed) or after (the new index, nothing removed), never between (measured before:
-  // 3 of 60 runs killed at random listed a frame whose files the handler had removed).
-  const WriteUnit unit;
   const bool listed = this->WriteIndex(error);
   ClearUnlistedFiles();
   return listed;
@@ -335,6 +339,7 @@ bool TimeSeriesWriter::WriteFrame(
 
 bool TimeSeriesWriter::TruncateAfter(int step, std::string* error)
 {
+  const WriteUnit unit; // the removals and the index that no longer lists them, as in Open
   while (!this->List.empty() && this->List.back().step > step)
   {
     std::remove(this->Path(this->List.back()).c_str());

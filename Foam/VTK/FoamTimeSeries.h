@@ -38,7 +38,9 @@ public:
   /**
    * Opens NAME.pvd in folder (created if missing). resume = false: a new series (frames of an old
    * series of that name are removed). resume = true: the frames the old index lists and that are
-   * on disk are kept (an error if there is no such series).
+   * on disk are kept (an error if there is no such series). Each of Open, WriteFrame and
+   * TruncateAfter is one WriteUnit: an interrupt waits for it, so that the index on disk lists
+   * exactly the complete frames.
    */
   bool Open(const std::string& folder, const std::string& name, bool resume, std::string* error);
 
