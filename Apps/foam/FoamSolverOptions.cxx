@@ -82,7 +82,8 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "newton: the due films of a converged network flip in chunks, and the cells within R rings of "
      "a chunk's flips are relaxed first, the rest held (0: not; all in one batch)")
     ("linear-solver", po::value<std::string>()->default_value("auto")->value_name("L"),
-     "Newton's factorization: auto (MUMPS for newton, CHOLMOD for levenberg-marquardt) | mumps | "
+     "Newton's factorization: auto (newton: Eigen's LDL^T for light factors, MUMPS for heavy ones "
+     "and wherever pivoting is needed; CHOLMOD for levenberg-marquardt) | mumps | "
      "cholmod | eigen | petsc (PETSc's solvers: by default its Cholesky with MUMPS; any KSP and "
      "PC through PETSC_OPTIONS with the prefix foam_, e.g. \"-foam_ksp_type gmres -foam_pc_type "
      "asm\")")

@@ -46,6 +46,12 @@ if(FOAMVTK_CHOLMOD_INCLUDE AND FOAMVTK_CHOLMOD_LIBRARY)
   target_link_libraries(FoamCore PRIVATE ${FOAMVTK_CHOLMOD_LIBRARY})
   message(STATUS "FoamVTK: using CHOLMOD (${FOAMVTK_CHOLMOD_LIBRARY})")
 endif()
+# SuiteSparse's AMD (with CHOLMOD) orders Eigen's simplicial LDL^T.
+find_library(FOAMVTK_AMD_LIBRARY amd)
+if(FOAMVTK_CHOLMOD_INCLUDE AND FOAMVTK_AMD_LIBRARY)
+  target_compile_definitions(FoamCore PRIVATE FOAMVTK_HAVE_AMD)
+  target_link_libraries(FoamCore PRIVATE ${FOAMVTK_AMD_LIBRARY})
+endif()
 # Sequential MUMPS goes into a shared library of its own, libfoamvtk_mumps.so, linked with the
 # static archives of Debian's libmumps-seq-dev and exporting none of their symbols: the sequential
 # library's stub of MPI (MPI_Init, mpi_allreduce_, ...) and its dmumps_c would otherwise clash with

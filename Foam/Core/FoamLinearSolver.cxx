@@ -1,8 +1,13 @@
 #include "FoamLinearSolver.h"
 
 #include <Eigen/SparseCholesky>
+#ifdef FOAMVTK_HAVE_AMD
+#include <amd.h>
+#endif
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace foam
 {
@@ -62,6 +67,10 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
   {
     case LinearBackend::Auto:
       s = kind == MatrixKind::Indefinite ? MakeMumpsSolver(kind) : MakeCholmodSolver(kind);
+      if (s && kind == MatrixKind::Indefinite)
+      {
+        s = MakeSizedSolver(std::move(s)); // Eigen where light, MUMPS (which pivots) else
+      }
       if (!s && kind == MatrixKind::Indefinite)
       {
         s = MakeCholmodSolver(kind);
@@ -94,6 +103,34 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
 
 namespace
 {
+#ifdef FOAMVTK_HAVE_AMD
+/** SuiteSparse's AMD as an ordering for Eigen's simplicial factorizations (Eigen's own port of
+ *  AMD took most of the analysis). */
+struct SuiteSparseAmd
+{
+  template <typename MatrixType>
+  void operator()(const MatrixType& a,
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, typename MatrixType::StorageIndex>& perm)
+  {
+    const int n = static_cast<int>(a.cols());
+    std::vector<int> p(n);
+    perm.resize(n);
+    if (amd_order(n, a.outerIndexPtr(), a.innerIndexPtr(), p.data(), nullptr, nullptr) < AMD_OK)
+    {
+      perm.setIdentity(n);
+      return;
+    }
+    for (int k = 0; k < n; ++k)
+    {
+      perm.indices()[k] = p[k];
+    }
+  }
+};
+using EigenOrdering = SuiteSparseAmd;
+#else
+using EigenOrdering = Eigen::AMDOrdering<int>;
+#endif
+
 /** Eigen's simplicial LDL^T: positive definite or quasi-definite matrices (no pivoting). */
 class EigenSolver final : public LinearSolver
 {
@@ -109,6 +146,14 @@ public:
     // The simplicial factor's column counts are known after the analysis: 12 bytes an entry.
     const auto& counts = this->Ldlt.matrixL().nestedExpression().outerIndexPtr();
     this->Bytes = counts ? 12.0 * static_cast<double>(counts[a.cols()]) + 16.0 * a.cols() : 0.0;
+    // The up-looking factorization's multiply-adds: a column of c entries below the diagonal
+    // costs about c^2 of them.
+    this->Flops = 0.0;
+    for (Eigen::Index j = 0; counts && j < a.cols(); ++j)
+    {
+      const double c = static_cast<double>(counts[j + 1] - counts[j]);
+      this->Flops += c * c;
+    }
     if (maxBytes > 0.0 && this->Bytes > maxBytes)
     {
       this->Why = "the factor would exceed the memory limit";
@@ -117,6 +162,7 @@ public:
     return LinearStatus::Ok;
   }
   double PredictedBytes() const override { return this->Bytes; }
+  double PredictedFlops() const override { return this->Flops; }
   LinearStatus Factorize(const SymmetricMatrix& a) override
   {
     this->Ldlt.factorize(a);
@@ -131,6 +177,7 @@ public:
     {
       this->Negative += d[i] < 0.0;
     }
+    this->PivotRatio = d.size() > 0 ? d.cwiseAbs().minCoeff() / d.cwiseAbs().maxCoeff() : 1.0;
     if (this->Kind == MatrixKind::PositiveDefinite && this->Negative > 0)
     {
       this->Why = "the matrix is not positive definite";
@@ -139,6 +186,8 @@ public:
     return LinearStatus::Ok;
   }
   int NegativeEigenvalues() const override { return this->Negative; }
+  /** The smallest pivot's magnitude over the largest's, at the last factorization. */
+  double SmallestPivotRatio() const { return this->PivotRatio; }
   bool Solve(Eigen::VectorXd& x) override
   {
     x = this->Ldlt.solve(x);
@@ -147,15 +196,211 @@ public:
 
 private:
   MatrixKind Kind;
-  Eigen::SimplicialLDLT<SymmetricMatrix, Eigen::Lower> Ldlt;
+  Eigen::SimplicialLDLT<SymmetricMatrix, Eigen::Lower, EigenOrdering> Ldlt;
   double Bytes = 0.0;
+  double Flops = 0.0;
+  double PivotRatio = 1.0;
   int Negative = 0;
+};
+
+/**
+ * Auto for indefinite matrices: Eigen's simplicial LDL^T where its factor is light, the
+ * multifrontal back-end (MUMPS) where it is not. MUMPS's cost per factorization has a part that
+ * grows with the unknowns whatever the fill (assembly and the index sorting of its many small
+ * fronts) and a fast part for the operations; the simplicial factorization is all operations,
+ * at a slower rate. Measured on 10,000-cell networks (80,000 unknowns, one core): free ones, of
+ * 3.0e8 operations, factorize in 0.103 s with Eigen against 0.118 s with MUMPS and solve in 5
+ * against 21 ms; periodic ones, of 8.1e8, in 0.25 s against 0.145 s. Eigen is chosen while its
+ * predicted operations stay below LightFlopsPerUnknown per unknown (free 10,000-cell networks:
+ * 3,700; periodic: 10,000). A choice of the multifrontal back-end holds for the next
+ * FreshChoices analyses of about as many unknowns; Eigen's own analysis tells its operations at
+ * every analysis.
+ *
+ * Eigen does not pivot, and near a singular matrix its inertia can be wrong (measured: a stable
+ * 12-cell flower at the smallest shift, 9 negative eigenvalues too many). So MUMPS, which
+ * pivots, makes again every factorization that fails, whose inertia is not a stable foam's (one
+ * negative eigenvalue per constraint of SetSaddlePointBlocks) while a pivot is near zero
+ * (TrustedPivotRatio), or whose solve has a normwise backward error above BackwardError; its
+ * inertia is then the answer. A step is only ever taken with the inertia of a stable foam from
+ * a factorization whose solve is accurate.
+ */
+class SizedSolver final : public LinearSolver
+{
+public:
+  explicit SizedSolver(std::unique_ptr<LinearSolver> heavy)
+    : Light(std::make_unique<EigenSolver>(MatrixKind::Indefinite))
+    , Heavy(std::move(heavy))
+  {
+  }
+  std::string Name() const override
+  {
+    return "auto: " + this->Light->Name() + " for light factors, else " + this->Heavy->Name();
+  }
+  void SetSaddlePointBlocks(int primal) override
+  {
+    this->Primal = primal;
+    this->Heavy->SetSaddlePointBlocks(primal);
+  }
+  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering) override
+  {
+    const double n = static_cast<double>(a.cols());
+    const bool similar = std::abs(n - this->LastUnknowns) <= 0.1 * n;
+    this->LastUnknowns = n;
+    this->MaxBytes = maxBytes;
+    this->HeavyReady = false;
+    this->Active = this->Light.get();
+    if (!(this->HeavyChosen && similar && this->Since < FreshChoices))
+    {
+      const LinearStatus light = this->Light->Analyse(a, maxBytes, reuseOrdering);
+      this->HeavyChosen =
+        light != LinearStatus::Ok || this->Light->PredictedFlops() > LightFlopsPerUnknown * n;
+      this->Since = 0;
+      if (!this->HeavyChosen)
+      {
+        return LinearStatus::Ok;
+      }
+    }
+    ++this->Since;
+    this->Active = this->Heavy.get();
+    this->HeavyReady = true;
+    return this->Forward(this->Heavy->Analyse(a, maxBytes, reuseOrdering));
+  }
+  double PredictedBytes() const override { return this->Active->PredictedBytes(); }
+  double PredictedFlops() const override { return this->Active->PredictedFlops(); }
+  LinearStatus Factorize(const SymmetricMatrix& a) override
+  {
+    if (this->HeavyChosen)
+    {
+      this->Active = this->Heavy.get();
+      return this->Forward(this->Heavy->Factorize(a));
+    }
+    this->Active = this->Light.get();
+    this->Copy = a; // for the solves' check (the caller may change a's values afterwards)
+    this->CopyNorm = InfinityNorm(a);
+    // A wrong inertia is Eigen's to tell where no pivot is near zero (the shift keeps H's own
+    // pivots away from it); with a pivot that small, only a pivoting factorization can.
+    if (this->Light->Factorize(a) == LinearStatus::Ok &&
+      (this->Stable(*this->Light) || this->Light->SmallestPivotRatio() > TrustedPivotRatio))
+    {
+      return LinearStatus::Ok;
+    }
+    return this->FactorizeHeavy(a);
+  }
+  int NegativeEigenvalues() const override { return this->Active->NegativeEigenvalues(); }
+  bool Solve(Eigen::VectorXd& x) override
+  {
+    if (this->Active != this->Light.get())
+    {
+      return this->Forward(this->Heavy->Solve(x));
+    }
+    const Eigen::VectorXd b = x;
+    if (this->Light->Solve(x) && this->Accurate(b, x))
+    {
+      return true;
+    }
+    x = b;
+    if (this->FactorizeHeavy(this->Copy) != LinearStatus::Ok)
+    {
+      return false;
+    }
+    if (!this->Stable(*this->Heavy))
+    {
+      // The inertia the caller read was Eigen's: with pivoting it is not a stable foam's.
+      this->Why = "the pivoting factorization has the inertia of a saddle";
+      return false;
+    }
+    return this->Forward(this->Heavy->Solve(x));
+  }
+
+private:
+  /** Operations per unknown below which Eigen's factor counts as light. */
+  static constexpr double LightFlopsPerUnknown = 5000.0;
+  static constexpr int FreshChoices = 16;
+  /** The largest normwise backward error |b - A x| / (|A| |x| + |b|) (infinity norms) of a
+   *  solve without pivoting. Measured on 10,000-cell networks: 3e-17 to 1e-13. */
+  static constexpr double BackwardError = 1e-10;
+  /** Eigen's count of negative pivots is trusted when it is a saddle's if its smallest pivot is
+   *  above this fraction of the largest. Measured: the stable 12-cell flower that Eigen counted
+   *  9 too many at the smallest shift had 6e-21; Figure-6 steps 6e-13 to 1e-3, the smallest
+   *  at the smallest shift (the rigid motions), 1e-5 and above at shifts of 1e-4 and more. */
+  static constexpr double TrustedPivotRatio = 1e-9;
+
+  /** The same matrix with the pivoting back-end (analysed once per pattern). */
+  LinearStatus FactorizeHeavy(const SymmetricMatrix& a)
+  {
+    this->Active = this->Heavy.get();
+    if (!this->HeavyReady)
+    {
+      const LinearStatus analysed = this->Forward(this->Heavy->Analyse(a, this->MaxBytes, false));
+      if (analysed != LinearStatus::Ok)
+      {
+        return analysed;
+      }
+      this->HeavyReady = true;
+    }
+    return this->Forward(this->Heavy->Factorize(a));
+  }
+  /** The inertia of a stable foam (or no saddle point's blocks were given). */
+  bool Stable(const LinearSolver& s) const
+  {
+    return this->Primal < 0 || s.NegativeEigenvalues() == static_cast<int>(this->Copy.cols()) - this->Primal;
+  }
+  template <typename T>
+  T Forward(T result)
+  {
+    this->Why = this->Active->Message();
+    return result;
+  }
+  /** |A|_inf: the largest row sum of the symmetric matrix, from its lower triangle. */
+  static double InfinityNorm(const SymmetricMatrix& a)
+  {
+    std::vector<double> rows(a.cols(), 0.0);
+    for (Eigen::Index c = 0; c < a.outerSize(); ++c)
+    {
+      for (SymmetricMatrix::InnerIterator it(a, c); it; ++it)
+      {
+        rows[it.row()] += std::abs(it.value());
+        if (it.row() != c)
+        {
+          rows[c] += std::abs(it.value());
+        }
+      }
+    }
+    return rows.empty() ? 0.0 : *std::max_element(rows.begin(), rows.end());
+  }
+  bool Accurate(const Eigen::VectorXd& b, const Eigen::VectorXd& x) const
+  {
+    if (!x.allFinite())
+    {
+      return false;
+    }
+    const Eigen::VectorXd r = b - this->Copy.selfadjointView<Eigen::Lower>() * x;
+    const double scale = this->CopyNorm * x.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>();
+    return r.lpNorm<Eigen::Infinity>() <= BackwardError * scale;
+  }
+
+  std::unique_ptr<EigenSolver> Light;
+  std::unique_ptr<LinearSolver> Heavy;
+  LinearSolver* Active = nullptr;
+  SymmetricMatrix Copy; ///< the matrix of Eigen's factorization
+  double CopyNorm = 0.0;
+  double MaxBytes = 0.0;
+  int Primal = -1;
+  bool HeavyChosen = false; ///< for this analysis: the pivoting back-end alone
+  bool HeavyReady = false;  ///< the pivoting back-end has analysed this pattern
+  int Since = 0;
+  double LastUnknowns = 0.0;
 };
 } // namespace
 
 std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind)
 {
   return std::make_unique<EigenSolver>(kind);
+}
+
+std::unique_ptr<LinearSolver> MakeSizedSolver(std::unique_ptr<LinearSolver> heavy)
+{
+  return std::make_unique<SizedSolver>(std::move(heavy));
 }
 
 } // namespace foam

@@ -16,7 +16,12 @@
  *  - CHOLMOD (SuiteSparse): supernodal or simplicial Cholesky of positive definite matrices (the
  *    normal equations of Levenberg-Marquardt); its simplicial LDL^T for symmetric quasi-definite
  *    matrices when MUMPS is missing (no pivoting: the inertia is read from D).
- *  - Eigen's SimplicialLDLT: always there; the fallback of both kinds.
+ *  - Eigen's SimplicialLDLT: always there; the fallback of both kinds. Ordered by SuiteSparse's
+ *    AMD when it is there.
+ *  - Auto for indefinite matrices (MakeSizedSolver): Eigen's LDL^T where its factor is light
+ *    (few operations per unknown: free 10,000-cell networks), MUMPS where it is heavy
+ *    (periodic ones, 10^5 cells), and MUMPS again wherever Eigen's factorization fails, its
+ *    inertia is in doubt or its solve is inaccurate.
  *  - PETSc (Debian petsc-dev, Open MPI): any of PETSc's solvers through its options database
  *    (prefix foam_, e.g. PETSC_OPTIONS="-foam_ksp_type gmres -foam_pc_type asm"); by default
  *    its Cholesky (LDL^T) with MUMPS, which gives the inertia (NegativeEigenvalues is -1 for a
@@ -108,8 +113,8 @@ protected:
 };
 
 /**
- * A solver for the kind from the back-end (Auto: indefinite MUMPS, else CHOLMOD's LDL^T, else
- * Eigen; positive definite CHOLMOD, else Eigen). Null, with the reason, when the back-end is not
+ * A solver for the kind from the back-end (Auto: indefinite MakeSizedSolver over MUMPS, else
+ * CHOLMOD's LDL^T, else Eigen; positive definite CHOLMOD, else Eigen). Null, with the reason, when the back-end is not
  * built in or cannot handle the kind.
  */
 std::unique_ptr<LinearSolver> MakeLinearSolver(
@@ -119,6 +124,9 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeCholmodSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind);
+/** Auto's indefinite solver: Eigen's simplicial LDL^T for light factors, `heavy` (MUMPS) for the
+ *  others and wherever the simplicial one fails or is inaccurate (see FoamLinearSolver.cxx). */
+std::unique_ptr<LinearSolver> MakeSizedSolver(std::unique_ptr<LinearSolver> heavy);
 std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind);
 /** Whether the PETSc back-end was built in (without starting PETSc). */
 bool PetscBuilt();

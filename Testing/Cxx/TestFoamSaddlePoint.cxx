@@ -247,6 +247,36 @@ std::vector<std::pair<std::string, Mesh>> ReferenceCases()
   return cases;
 }
 
+TEST(LinearSolver, AutoPivotsWhereEigenAloneIsInaccurate)
+{
+  // [[e, 1], [1, e]]: both diagonal entries tiny, so Eigen's LDL^T (no pivoting, any order)
+  // takes e as its first pivot and loses the solution; its count of negative pivots is still
+  // right (eigenvalues e - 1 and e + 1). Auto checks each solve's backward error and makes the
+  // factorization again with pivoting (MUMPS).
+  if (!LinearBackendAvailable(LinearBackend::Mumps))
+  {
+    GTEST_SKIP() << "MUMPS is not built in";
+  }
+  const double e = 1e-20;
+  SymmetricMatrix a(2, 2);
+  std::vector<Eigen::Triplet<double>> t = { { 0, 0, e }, { 1, 0, 1.0 }, { 1, 1, e } };
+  a.setFromTriplets(t.begin(), t.end());
+  const Eigen::Vector2d b(1.0, 1.0);
+  const Eigen::Matrix2d dense = Eigen::MatrixXd(a).selfadjointView<Eigen::Lower>();
+  auto error = [&](LinearBackend backend) {
+    std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, backend);
+    s->SetSaddlePointBlocks(1);
+    EXPECT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+    EXPECT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+    EXPECT_EQ(s->NegativeEigenvalues(), 1) << s->Name();
+    Eigen::VectorXd x = b;
+    EXPECT_TRUE(s->Solve(x)) << s->Message();
+    return (dense * x - b).norm();
+  };
+  EXPECT_GT(error(LinearBackend::Eigen), 0.1); // the case is one where pivoting matters
+  EXPECT_LT(error(LinearBackend::Auto), 1e-12);
+}
+
 TEST(SaddlePoint, SameEquilibriumAsLevenbergMarquardt)
 {
   // The reference cases: energy to 1e-10, pressures to 1e-8 gamma, junctions to 1e-8 (up to a
@@ -475,8 +505,8 @@ TEST(LinearSolver, BackEndsSolveAndCountTheInertia)
   t = { { 0, 0, 4.0 }, { 1, 0, 1.0 }, { 1, 1, 3.0 }, { 2, 1, 1.0 }, { 2, 2, 2.0 } };
   spd.setFromTriplets(t.begin(), t.end());
   const Eigen::Vector3d b(1.0, 2.0, 3.0);
-  for (LinearBackend backend :
-    { LinearBackend::Mumps, LinearBackend::Cholmod, LinearBackend::Eigen, LinearBackend::Petsc })
+  for (LinearBackend backend : { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Cholmod,
+         LinearBackend::Eigen, LinearBackend::Petsc })
   {
     if (!LinearBackendAvailable(backend))
     {
