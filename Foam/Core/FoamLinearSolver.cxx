@@ -59,48 +59,6 @@ bool LinearBackendAvailable(LinearBackend b)
   }
 }
 
-std::unique_ptr<LinearSolver> MakeLinearSolver(
-  MatrixKind kind, LinearBackend backend, std::string* why)
-{
-  std::unique_ptr<LinearSolver> s;
-  switch (backend)
-  {
-    case LinearBackend::Auto:
-      s = kind == MatrixKind::Indefinite ? MakeMumpsSolver(kind) : MakeCholmodSolver(kind);
-      if (s && kind == MatrixKind::Indefinite)
-      {
-        s = MakeSizedSolver(std::move(s)); // Eigen where light, MUMPS (which pivots) else
-      }
-      if (!s && kind == MatrixKind::Indefinite)
-      {
-        s = MakeCholmodSolver(kind);
-      }
-      if (!s)
-      {
-        s = MakeEigenSolver(kind);
-      }
-      break;
-    case LinearBackend::Mumps:
-      s = MakeMumpsSolver(kind);
-      break;
-    case LinearBackend::Cholmod:
-      s = MakeCholmodSolver(kind);
-      break;
-    case LinearBackend::Eigen:
-      s = MakeEigenSolver(kind);
-      break;
-    case LinearBackend::Petsc:
-      s = MakePetscSolver(kind);
-      break;
-  }
-  if (!s && why)
-  {
-    *why = std::string("the linear solver '") + LinearBackendName(backend) +
-      "' is not built into this FoamVTK";
-  }
-  return s;
-}
-
 namespace
 {
 #ifdef FOAMVTK_HAVE_AMD
@@ -398,9 +356,46 @@ std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind)
   return std::make_unique<EigenSolver>(kind);
 }
 
-std::unique_ptr<LinearSolver> MakeSizedSolver(std::unique_ptr<LinearSolver> heavy)
+std::unique_ptr<LinearSolver> MakeLinearSolver(
+  MatrixKind kind, LinearBackend backend, std::string* why)
 {
-  return std::make_unique<SizedSolver>(std::move(heavy));
+  std::unique_ptr<LinearSolver> s;
+  switch (backend)
+  {
+    case LinearBackend::Auto:
+      s = kind == MatrixKind::Indefinite ? MakeMumpsSolver(kind) : MakeCholmodSolver(kind);
+      if (s && kind == MatrixKind::Indefinite)
+      {
+        s = std::make_unique<SizedSolver>(std::move(s)); // Eigen where light, else MUMPS
+      }
+      if (!s && kind == MatrixKind::Indefinite)
+      {
+        s = MakeCholmodSolver(kind);
+      }
+      if (!s)
+      {
+        s = MakeEigenSolver(kind);
+      }
+      break;
+    case LinearBackend::Mumps:
+      s = MakeMumpsSolver(kind);
+      break;
+    case LinearBackend::Cholmod:
+      s = MakeCholmodSolver(kind);
+      break;
+    case LinearBackend::Eigen:
+      s = MakeEigenSolver(kind);
+      break;
+    case LinearBackend::Petsc:
+      s = MakePetscSolver(kind);
+      break;
+  }
+  if (!s && why)
+  {
+    *why = std::string("the linear solver '") + LinearBackendName(backend) +
+      "' is not built into this FoamVTK";
+  }
+  return s;
 }
 
 } // namespace foam

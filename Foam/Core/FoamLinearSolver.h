@@ -18,7 +18,7 @@
  *    matrices when MUMPS is missing (no pivoting: the inertia is read from D).
  *  - Eigen's SimplicialLDLT: always there; the fallback of both kinds. Ordered by SuiteSparse's
  *    AMD when it is there.
- *  - Auto for indefinite matrices (MakeSizedSolver): Eigen's LDL^T where its factor is light
+ *  - Auto for indefinite matrices (SizedSolver in FoamLinearSolver.cxx): Eigen's LDL^T where its factor is light
  *    (few operations per unknown: free 10,000-cell networks), MUMPS where it is heavy
  *    (periodic ones, 10^5 cells), and MUMPS again wherever Eigen's factorization fails, its
  *    inertia is in doubt or its solve is inaccurate.
@@ -113,9 +113,9 @@ protected:
 };
 
 /**
- * A solver for the kind from the back-end (Auto: indefinite MakeSizedSolver over MUMPS, else
- * CHOLMOD's LDL^T, else Eigen; positive definite CHOLMOD, else Eigen). Null, with the reason, when the back-end is not
- * built in or cannot handle the kind.
+ * A solver for the kind from the back-end (Auto: indefinite, Eigen's LDL^T for light factors and
+ * MUMPS for the rest, else CHOLMOD's LDL^T, else Eigen; positive definite CHOLMOD, else Eigen).
+ * Null, with the reason, when the back-end is not built in or cannot handle the kind.
  */
 std::unique_ptr<LinearSolver> MakeLinearSolver(
   MatrixKind kind, LinearBackend backend = LinearBackend::Auto, std::string* why = nullptr);
@@ -124,9 +124,6 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeCholmodSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind);
-/** Auto's indefinite solver: Eigen's simplicial LDL^T for light factors, `heavy` (MUMPS) for the
- *  others and wherever the simplicial one fails or is inaccurate (see FoamLinearSolver.cxx). */
-std::unique_ptr<LinearSolver> MakeSizedSolver(std::unique_ptr<LinearSolver> heavy);
 std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind);
 /** Whether the PETSc back-end was built in (without starting PETSc). */
 bool PetscBuilt();

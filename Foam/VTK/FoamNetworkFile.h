@@ -42,8 +42,8 @@ void ClearUnlistedFiles();
 /**
  * A unit of writes (TimeSeriesWriter's frame with its films and the index that lists them; its
  * removal of frames with the index that no longer lists them) that the interrupt handlers let
- * finish. While a unit is alive
- * its thread does not take SIGINT, SIGTERM or SIGHUP; a handler that runs in another thread
+ * finish. While a unit is alive its thread does not take SIGINT, SIGTERM or SIGHUP; a handler that
+ * runs in another thread
  * meanwhile waits for the unit to end (at most 60 s) before it removes the temporary and unlisted
  * files and ends the program, so that no file appears, and no listed file goes, after its
  * clean-up. A unit that would start once a handler has begun does not start: its thread waits
