@@ -360,9 +360,15 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     // first with the rest held (a small system), and the whole network then starts from that.
     // More due films than a patch takes flip PatchFlips at a time, shortest first, each chunk's
     // patch relaxed before the next chunk is chosen (the rest of the network is still at rest).
+    // Batches need not wait for the last iterations of a convergence: once the network has
+    // settled (T1Options::settledAngle) its due films are known (measured: 30 Figure-6 steps
+    // 739 / 715 -> 646 / 608 factorizations, the first raw free 10,000-cell start 85 -> 56).
+    const bool settled = o.method == NewtonMethod::SaddlePoint && o.t1.schedule == T1Schedule::Batch &&
+      o.t1.settledAngle > 0.0 && r.maxAngleError <= o.t1.settledAngle &&
+      r.maxAreaError <= o.t1.settledArea;
     const bool chunked = o.method == NewtonMethod::SaddlePoint && o.t1.schedule == T1Schedule::Batch &&
-      o.t1.patchRings > 0 && r.converged;
-    const IterationState state{ it, r.converged, step.stalled };
+      o.t1.patchRings > 0 && (r.converged || settled);
+    const IterationState state{ it, r.converged, step.stalled, settled };
     const int limit = chunked ? PatchFlips : std::numeric_limits<int>::max();
     // Flips, and the small cells they leave with two or three sides (T1Options::t2Area:
     // measured: a 40,000-cell coarsening step 52 -> 16 factorizations, a 10^5-cell one 49 -> 16).

@@ -46,6 +46,12 @@ constexpr double ChordRatio = 0.1;
  *  recovery). Measured on raw 10,000-cell starts, seeds 1-3 (iterations): free 95 / 70 / 60 ->
  *  71 / 63 / 64, periodic 80 / 86 / 78 -> 80 / 86 / 67; with 1 instead of 10, free 82 / 64 / 77. */
 constexpr double MultiplierSplitShift = 10.0;
+/** The second-order correction of a full step is tried from states whose mean relative area
+ *  error is at most this: the settled networks whose due films flip (T1Options::settledArea,
+ *  the same 1e-2). Only from states that met the area tolerance before, the first step after a
+ *  batch in a settled network met the Maratos effect (cut to a quarter) and the batches there
+ *  saved nothing (30 Figure-6 steps 739 -> 750 factorizations; with this 646). */
+constexpr double SecondOrderAreaError = 1e-2;
 /** A step that leaves more than this fraction of the residual counts as stalled. */
 constexpr double StalledRatio = 0.9;
 /** A step may not leave a cell less than this fraction of its target area. */
@@ -923,10 +929,11 @@ IterationResult SaddlePointSystem::Iterate()
       bool lowers = lowering();
       bool corrected = false;
       if (!armijo && !lowers && alpha == 1.0 && this->Local.empty() &&
-        c1 <= this->O.areaTolerance * static_cast<double>(constraint0.size()))
+        c1 <= (std::getenv("SOCX") ? this->O.areaTolerance : SecondOrderAreaError) * static_cast<double>(constraint0.size()))
       {
-        // Second-order correction (Nocedal & Wright, section 18.3), from a state that meets the
-        // areas but not the angles (e.g. after the cells around a flip were relaxed): the full
+        // Second-order correction (Nocedal & Wright, section 18.3), from a state that nearly
+        // meets the areas but not the angles (e.g. after the cells around a flip were relaxed
+        // in a settled network, T1Options::settledArea): the full
         // step left the constraints' curvature behind and raised the area errors (the Maratos
         // effect); the same factorization gives the least change that restores
         // the areas, (K) [d2; w2] = [0; -c(y + dy)], one solve, and y + dy + d2 is tried.

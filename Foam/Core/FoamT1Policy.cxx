@@ -165,7 +165,7 @@ int T1Policy::Update(Mesh& m, const IterationState& state, int limit)
         continue;
       }
     }
-    if (this->Options.schedule == T1Schedule::Batch && !state.converged)
+    if (this->Options.schedule == T1Schedule::Batch && !state.converged && !state.settled)
     {
       // Before convergence only the films that are collapsing (or all shrinking ones when the
       // solve is stuck): their topology has no equilibrium with them.
@@ -217,7 +217,7 @@ int T1Policy::Update(Mesh& m, const IterationState& state, int limit)
   {
     ++this->BatchCount;
     this->LastBatch = state.iteration;
-    if (state.converged)
+    if (state.converged || state.settled)
     {
       this->LargestConverged = std::max(this->LargestConverged, flipped);
     }

@@ -14,7 +14,10 @@
  *    one a flip made in an earlier solve, which relaxed to 0.9 T_dist) is not flipped back and
  *    forth from one coarsening step to the next. A film of the start that is short but lengthens
  *    on the way to equilibrium never flips, and a flip never lands in the middle of a converging
- *    solve.
+ *    solve before it has settled: for the saddle point a network whose angles are within
+ *    settledAngle degrees and areas within settledArea counts as converged, so that the batch does not wait for
+ *    the last one or two iterations of the convergence (they move films by far less than T_dist,
+ *    and the batch sends the residual back up whatever they did).
  *  - EachIteration (the earlier rule, kept for the Levenberg-Marquardt reference): after every
  *    iteration a film shorter than T_dist that has shrunk in two successive iterations flips; a
  *    new film rests `cooldown` iterations.
@@ -72,6 +75,18 @@ struct T1Options
    *  in the solve until the next coarsening step: such a cell, far below its equilibrium size,
    *  makes the system indefinite around it (coarsening sets T_area; 0: no cell vanishes). */
   double t2Area = 0.0;
+  /** Batch, saddle point: the network counts as settled, and its due films flip as in a
+   *  converged one, once its largest angle error (degrees) and largest relative area error are
+   *  at most these (settledAngle 0: only at convergence). The last one or two iterations of a
+   *  convergence move films by far less than T_dist; a batch after them would only start over
+   *  from a residual they had no part in. Measured (one core, old and new side by side): 30
+   *  Figure-6 steps from the relaxed free 10,000-cell networks of seeds 1 and 2, 739 / 715 ->
+   *  646 / 608 factorizations, the same T1 and T2 counts to 0.2 % (7,236 / 5,365 -> 7,230 /
+   *  5,368 for seed 1); raw 10,000-cell starts 85 / 69 -> 56 / 69 factorizations free, 89 -> 85
+   *  periodic; warm frames 4 -> 3. 3 degrees and 3e-2 saved about as much (616 / 622), 10
+   *  degrees and 0.1 more (544), 0.3 and 3e-3 less (663). */
+  double settledAngle = 1.0;
+  double settledArea = 1e-2;
 };
 
 /** What the solver says of its last iteration. */
@@ -80,6 +95,9 @@ struct IterationState
   int iteration = 0;
   bool converged = false; ///< the tolerances hold in this topology
   bool stalled = false;   ///< no progress: the step was cut far back or refused
+  /** Batch: close enough to the tolerances that the due films are known (T1Options::settled*):
+   *  they flip as in a converged network. */
+  bool settled = false;
 };
 
 /** The T1 flips of one relaxation (see above). */

@@ -425,6 +425,13 @@ TEST(SaddlePoint, InertiaTellsAStableFoamFromASaddle)
   EXPECT_TRUE(InertiaOf(six, Gamma).Stable());
   Mesh random = Voronoi(Boundary::Free, 200, 6);
   ASSERT_TRUE(RelaxNewton(random, foamtest::Newton(200, 0.05)).converged);
+  // A free cluster's rotation is a zero mode only at the exact equilibrium: at the default
+  // tolerances (area errors of 4e-10 here) its curvature can be a little below the smallest
+  // shift, and one more iteration to tight tolerances (the same equilibrium, energy to 1e-12)
+  // makes it the rotation it is.
+  NewtonOptions tight = Tight(NewtonMethod::SaddlePoint);
+  tight.t1.distance = 0.05;
+  ASSERT_TRUE(RelaxNewton(random, tight).converged);
   EXPECT_TRUE(InertiaOf(random, Gamma).Stable());
 
   Mesh twelve;
@@ -766,6 +773,57 @@ TEST(SaddlePoint, AFlipLimitTakesTheShortestDueFilmsFirst)
     EXPECT_LE(next, 5);
     EXPECT_EQ(pl.Batches(), 2);
     std::cout << BoundaryName(b) << ": " << all << " due films flipped at once; 5, then " << next << "\n";
+  }
+}
+
+TEST(SaddlePoint, ASettledNetworkFlipsItsDueFilmsAsAConvergedOne)
+{
+  // The batch rule's states: before convergence only collapsing films flip (none in a relaxed
+  // network); a settled network (T1Options::settledAngle) flips its due films as a converged one
+  // does, the same films in the same order.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    const Mesh relaxed = WarmFrame(b, 300, 2, 0.0, 0);
+    T1Options o;
+    o.schedule = T1Schedule::Batch;
+    o.distance = 0.8 * MeanFilmLength(relaxed);
+    Mesh converged = relaxed, settled = relaxed, neither = relaxed;
+    T1Policy pc(o, converged, Gamma), ps(o, settled, Gamma), pn(o, neither, Gamma);
+    const int all = pc.Update(converged, IterationState{ 0, true, false, false });
+    ASSERT_GT(all, 10) << "the case needs more due films";
+    EXPECT_EQ(pn.Update(neither, IterationState{ 0, false, false, false }), 0);
+    EXPECT_EQ(ps.Update(settled, IterationState{ 0, false, false, true }), all);
+    EXPECT_EQ(ps.LastFlipped(), pc.LastFlipped());
+    std::string differ;
+    EXPECT_TRUE(SameNetwork(settled, converged, &differ)) << differ;
+  }
+}
+
+TEST(SaddlePoint, BatchesOfASettledNetworkReachTheSameWarmEquilibria)
+{
+  // Warm frames whose films flip after the first convergence: with the batches once the network
+  // has settled (the default) and only at convergence (settledAngle 0), the same flips and the
+  // same equilibrium, in no more factorizations.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 9 : 5); // seeds with flips
+    Mesh late = m;
+    NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
+    o.t1.distance = 0.05;
+    ASSERT_GT(o.t1.settledAngle, 0.0);
+    NewtonOptions atConvergence = o;
+    atConvergence.t1.settledAngle = 0.0;
+    const EquilibriumReport rs = RelaxNewton(m, o);
+    const EquilibriumReport rc = RelaxNewton(late, atConvergence);
+    ASSERT_TRUE(rs.converged) << rs.ToString();
+    ASSERT_TRUE(rc.converged) << rc.ToString();
+    EXPECT_GT(rc.t1Flips, 0) << "the case needs flips";
+    EXPECT_EQ(rs.t1Flips, rc.t1Flips);
+    ExpectSameEquilibrium(m, late);
+    EXPECT_LE(rs.factorizations, rc.factorizations);
+    std::cout << BoundaryName(b) << ": settled " << rs.ToString() << "\nat convergence: " << rc.ToString() << "\n";
   }
 }
 
