@@ -929,7 +929,7 @@ IterationResult SaddlePointSystem::Iterate()
       bool lowers = lowering();
       bool corrected = false;
       if (!armijo && !lowers && alpha == 1.0 && this->Local.empty() &&
-        c1 <= (std::getenv("SOCX") ? this->O.areaTolerance : SecondOrderAreaError) * static_cast<double>(constraint0.size()))
+        c1 <= SecondOrderAreaError * static_cast<double>(constraint0.size()))
       {
         // Second-order correction (Nocedal & Wright, section 18.3), from a state that nearly
         // meets the areas but not the angles (e.g. after the cells around a flip were relaxed
