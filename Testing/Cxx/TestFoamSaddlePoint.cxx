@@ -744,6 +744,16 @@ double MeanFilmLength(const Mesh& m)
   return mean;
 }
 
+/** The batch schedule with T_dist 0.8 of the mean film length: in a relaxed network the films
+ *  below 0.4 of the mean length are due at rest. */
+T1Options BatchWithManyDueFilms(const Mesh& relaxed)
+{
+  T1Options o;
+  o.schedule = T1Schedule::Batch;
+  o.distance = 0.8 * MeanFilmLength(relaxed);
+  return o;
+}
+
 TEST(SaddlePoint, AFlipLimitTakesTheShortestDueFilmsFirst)
 {
   // A converged network with many due films (T_dist large enough): a limit of 5 flips exactly the
@@ -752,9 +762,7 @@ TEST(SaddlePoint, AFlipLimitTakesTheShortestDueFilmsFirst)
   {
     SCOPED_TRACE(BoundaryName(b));
     const Mesh relaxed = WarmFrame(b, 300, 2, 0.0, 0);
-    T1Options o;
-    o.schedule = T1Schedule::Batch;
-    o.distance = 0.8 * MeanFilmLength(relaxed); // films below 0.4 of the mean length are due at rest
+    const T1Options o = BatchWithManyDueFilms(relaxed);
     Mesh limited = relaxed, unlimited = relaxed;
     T1Policy pl(o, limited, Gamma), pu(o, unlimited, Gamma);
     const IterationState converged{ 0, true, false };
@@ -785,9 +793,7 @@ TEST(SaddlePoint, ASettledNetworkFlipsItsDueFilmsAsAConvergedOne)
   {
     SCOPED_TRACE(BoundaryName(b));
     const Mesh relaxed = WarmFrame(b, 300, 2, 0.0, 0);
-    T1Options o;
-    o.schedule = T1Schedule::Batch;
-    o.distance = 0.8 * MeanFilmLength(relaxed);
+    const T1Options o = BatchWithManyDueFilms(relaxed);
     Mesh converged = relaxed, settled = relaxed, neither = relaxed;
     T1Policy pc(o, converged, Gamma), ps(o, settled, Gamma), pn(o, neither, Gamma);
     const int all = pc.Update(converged, IterationState{ 0, true, false, false });
