@@ -363,11 +363,10 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     // Batches need not wait for the last iterations of a convergence: once the network has
     // settled (T1Options::settledAngle) its due films are known (measured: 30 Figure-6 steps
     // 739 / 715 -> 646 / 608 factorizations, the first raw free 10,000-cell start 85 -> 56).
-    const bool settled = o.method == NewtonMethod::SaddlePoint && o.t1.schedule == T1Schedule::Batch &&
-      o.t1.settledAngle > 0.0 && r.maxAngleError <= o.t1.settledAngle &&
+    const bool batches = o.method == NewtonMethod::SaddlePoint && o.t1.schedule == T1Schedule::Batch;
+    const bool settled = batches && o.t1.settledAngle > 0.0 && r.maxAngleError <= o.t1.settledAngle &&
       r.maxAreaError <= o.t1.settledArea;
-    const bool chunked = o.method == NewtonMethod::SaddlePoint && o.t1.schedule == T1Schedule::Batch &&
-      o.t1.patchRings > 0 && (r.converged || settled);
+    const bool chunked = batches && o.t1.patchRings > 0 && (r.converged || settled);
     const IterationState state{ it, r.converged, step.stalled, settled };
     const int limit = chunked ? PatchFlips : std::numeric_limits<int>::max();
     // Flips, and the small cells they leave with two or three sides (T1Options::t2Area:

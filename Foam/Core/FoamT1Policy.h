@@ -15,9 +15,9 @@
  *    forth from one coarsening step to the next. A film of the start that is short but lengthens
  *    on the way to equilibrium never flips, and a flip never lands in the middle of a converging
  *    solve before it has settled: for the saddle point a network whose angles are within
- *    settledAngle degrees and areas within settledArea counts as converged, so that the batch does not wait for
- *    the last one or two iterations of the convergence (they move films by far less than T_dist,
- *    and the batch sends the residual back up whatever they did).
+ *    settledAngle degrees and areas within settledArea counts as converged, so that the batch
+ *    does not wait for the last one or two iterations of the convergence (they move films by far
+ *    less than T_dist, and the batch sends the residual back up whatever they did).
  *  - EachIteration (the earlier rule, kept for the Levenberg-Marquardt reference): after every
  *    iteration a film shorter than T_dist that has shrunk in two successive iterations flips; a
  *    new film rests `cooldown` iterations.
