@@ -1,5 +1,6 @@
 #include "FoamLinearSolver.h"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #ifdef FOAMVTK_HAVE_AMD
 #include <amd.h>
@@ -7,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace foam
@@ -350,6 +352,87 @@ private:
   double LastUnknowns = 0.0;
 };
 } // namespace
+
+KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& preconditioner,
+  const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int maxIterations)
+{
+  KrylovResult out;
+  x.setZero(b.size());
+  const double beta = b.norm();
+  if (!(beta > 0.0) || !std::isfinite(beta) || maxIterations < 1)
+  {
+    out.solved = beta == 0.0;
+    out.residual = 0.0;
+    return out;
+  }
+  // Arnoldi with modified Gram-Schmidt on A M^-1; the least-squares problem by Givens rotations
+  // (Saad, Iterative Methods for Sparse Linear Systems, 2nd ed., algorithm 9.5).
+  const int m = maxIterations;
+  std::vector<Eigen::VectorXd> v;
+  v.reserve(m + 1);
+  v.push_back(b / beta);
+  Eigen::MatrixXd hessenberg = Eigen::MatrixXd::Zero(m + 1, m);
+  Eigen::MatrixXd r = Eigen::MatrixXd::Zero(m + 1, m); // the rotated Hessenberg matrix
+  Eigen::VectorXd cosine(m), sine(m), g = Eigen::VectorXd::Zero(m + 1);
+  g[0] = beta;
+  int k = 0;
+  while (k < m)
+  {
+    Eigen::VectorXd w = v[k];
+    if (!preconditioner.Solve(w))
+    {
+      return out;
+    }
+    w = a.selfadjointView<Eigen::Lower>() * w;
+    for (int i = 0; i <= k; ++i)
+    {
+      hessenberg(i, k) = v[i].dot(w);
+      w -= hessenberg(i, k) * v[i];
+    }
+    hessenberg(k + 1, k) = w.norm();
+    r.col(k).head(k + 2) = hessenberg.col(k).head(k + 2);
+    for (int i = 0; i < k; ++i)
+    {
+      const double t = cosine[i] * r(i, k) + sine[i] * r(i + 1, k);
+      r(i + 1, k) = -sine[i] * r(i, k) + cosine[i] * r(i + 1, k);
+      r(i, k) = t;
+    }
+    const double h = std::hypot(r(k, k), r(k + 1, k));
+    if (!(h > 0.0))
+    {
+      return out; // A M^-1 maps the space to nothing new: singular
+    }
+    cosine[k] = r(k, k) / h;
+    sine[k] = r(k + 1, k) / h;
+    r(k, k) = h;
+    r(k + 1, k) = 0.0;
+    g[k + 1] = -sine[k] * g[k];
+    g[k] = cosine[k] * g[k];
+    ++k;
+    out.residual = std::abs(g[k]) / beta;
+    const double next = hessenberg(k, k - 1);
+    if (out.residual <= tolerance || !(next > 0.0) || k == m)
+    {
+      break;
+    }
+    v.push_back(w / next);
+  }
+  out.iterations = k;
+  const Eigen::VectorXd y = r.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(g.head(k));
+  for (int i = 0; i < k; ++i)
+  {
+    x += y[i] * v[i];
+  }
+  if (!preconditioner.Solve(x))
+  {
+    return out;
+  }
+  const Eigen::EigenSolver<Eigen::MatrixXd> ritz(hessenberg.topLeftCorner(k, k), false);
+  out.smallestRitz = ritz.info() == Eigen::Success ? ritz.eigenvalues().real().minCoeff()
+                                                    : -std::numeric_limits<double>::infinity();
+  out.solved = x.allFinite();
+  return out;
+}
 
 std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind)
 {

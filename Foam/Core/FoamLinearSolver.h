@@ -143,6 +143,28 @@ void SetPetscDistributed(bool distributed);
 template <typename F>
 void WithoutLeakChecks(F&& f);
 
+/** What PreconditionedGmres did. */
+struct KrylovResult
+{
+  bool solved = false;     ///< x is finite (whether or not the tolerance was reached)
+  int iterations = 0;      ///< Arnoldi steps (each one solve with the preconditioner and one product)
+  double residual = 1.0;   ///< |b - A x| / |b| at the end
+  /** The smallest real part of the Ritz values of A M^-1 (the eigenvalues of the Arnoldi
+   *  Hessenberg matrix). With M a factorization of A + S, S positive semidefinite, and M of the
+   *  inertia A should have, a real part at or below zero says A has lost that inertia. */
+  double smallestRitz = 0.0;
+};
+
+/**
+ * GMRES on A x = b (A given by its lower triangle), preconditioned on the right by the
+ * factorization that `preconditioner` holds (its Solve), from x = 0, until the residual is
+ * `tolerance` |b| or after maxIterations steps; no restart. Written here rather than taken from
+ * Eigen's unsupported GMRES for the Ritz values, which tell whether A lost the factorization's
+ * inertia (see KrylovResult). Keeps maxIterations + 1 vectors of b's size.
+ */
+KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& preconditioner,
+  const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int maxIterations);
+
 /** Finalizes PETSc if a PETSc solver started it (programs: at the end, after every solver is
  *  gone, before MPI is finalized). */
 void StopPetsc();

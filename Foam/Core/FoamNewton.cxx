@@ -323,6 +323,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.lensRemovals = t1.Lenses();
     r.factorizations = system->Factorizations;
     r.analyses = system->Analyses;
+    r.chordSteps = system->ChordSteps;
     r.patches = patches;
     r.patchFactorizations = patchFactorizations;
     r.startEstimated = estimated;

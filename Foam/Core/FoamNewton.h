@@ -84,6 +84,10 @@ struct NewtonOptions : SolveOptions
   /** With fallback: false leaves out the last of the two, Levenberg-Marquardt (a coarsening
    *  step tries shorter steps first; CoarseningStep). */
   bool levenbergMarquardtFallback = true;
+  /** Saddle point: near an equilibrium, a step may reuse the last factorization as GMRES's
+   *  preconditioner instead of making its own (a chord step; FoamSaddlePointSystem.cxx);
+   *  false: every step factorizes (the reference). */
+  bool chordSteps = true;
   /** Saddle point: a start whose real cells all have the same pressure gets its pressures and
    *  arcs from EstimateStartPressures (FoamEquilibrium.h) first, where they fit. */
   bool startEstimate = true;

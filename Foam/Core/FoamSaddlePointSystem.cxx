@@ -35,9 +35,28 @@ constexpr double PenaltyRho = 0.1;
 constexpr double PenaltyCap = 1e3;
 /** Chord steps (FoamNewton.h): after a Newton step of at most this shift that left at most
  *  ChordRatio of the residual, the next step reuses its factorization while each such step
- *  leaves at most ChordRatio of the residual again. */
-constexpr double ChordShift = 1e-6;
+ *  leaves at most ChordRatio of the residual again. Such a step solves the current Newton
+ *  system by GMRES, preconditioned by the last (shifted) factorization, to ChordForcing of the
+ *  residual in at most ChordKrylov iterations. The last factorization alone left the modes
+ *  softer than the shift unsolved (measured on the warm 10,000-cell frame after its flip, at
+ *  the shift 1e-4: ratios 0.05, 0.09, 0.27, then a new factorization; with GMRES 3-5
+ *  iterations a step and ratios of 1e-3 to 4e-3), so chord steps followed only steps of shift
+ *  1e-6 or less before. Now they follow the steps at 1e-4 too, the first ones after flips
+ *  (measured: 30 Figure-6 steps 646 / 608 -> 596 / 578 factorizations, the warm frame 3 -> 2;
+ *  1e-3: 588 for seed 1, 1e-2: 624). */
+constexpr double ChordShift = 1e-4;
 constexpr double ChordRatio = 0.1;
+constexpr double ChordForcing = 1e-3;
+constexpr double ChordForcingMin = 1e-4;
+constexpr int ChordKrylov = 8;
+/** A chord step is refused if a Ritz value of the preconditioned Newton matrix has a real part
+ *  below minus this (see KrylovResult): the matrix has lost the inertia of a stable foam that
+ *  the factorization had, and the step might make for a saddle. A mode softer than the shift
+ *  has a Ritz value between 0 and 1 (lambda / (lambda + delta d)); the rigid motions, which
+ *  change no equation, one near 0 of either sign (a free cluster's rotation: K r is of the
+ *  order of the residual). Measured on the warm 10,000-cell frames: 0.57 and above, and 0.037
+ *  when GMRES went deep enough for the rotation. */
+constexpr double ChordRitz = 0.01;
 /** Above this shift a step's multipliers come from the gradient alone (SplitMultipliers): with
  *  H stiffened to H + delta D, the step still restores the areas (B dy = -c), and the part of
  *  the multipliers' change that does so grows like delta times the area errors,
@@ -248,6 +267,31 @@ private:
     this->Step.tail(this->N - this->Ny) = part.tail(this->N - this->Ny);
     return true;
   }
+  /** Step = the solution of the Newton system at the current state (K as assembled, without
+   *  the shift) for (-g, -c), by GMRES with the current factorization (see ChordKrylov). False
+   *  if it failed, did not reach ChordRatio, or K has lost the inertia (ChordRitz). */
+  bool KrylovStep()
+  {
+    Eigen::VectorXd b(this->N);
+    b.head(this->Ny) = -this->G;
+    b.tail(this->N - this->Ny) = -this->C;
+    // Eisenstat and Walker's second forcing term (SIAM J. Sci. Comput. 17, 1996), 0.9 times the
+    // square of the last step's ratio: the linear solve as accurate as the quadratic
+    // convergence can use, between ChordForcingMin and ChordForcing.
+    const double forcing =
+      std::clamp(0.9 * this->LastRatio * this->LastRatio, ChordForcingMin, ChordForcing);
+    const KrylovResult k = Timed(this->Times.solve, [&]() {
+      return PreconditionedGmres(this->K, this->Solver, b, this->Step, forcing, ChordKrylov);
+    });
+    this->Times.solves += k.iterations + 1;
+    if (TraceNewton())
+    {
+      std::fprintf(stderr, "chord %s n=%d r0=%.3g: gmres %d residual %.3g ritz %.3g\n",
+        this->IsPatch ? "patch" : "whole", this->N, b.norm(), k.iterations, k.residual,
+        k.smallestRitz);
+    }
+    return k.solved && k.residual <= ChordRatio && k.smallestRitz >= -ChordRitz;
+  }
   /** Step = the solution for the right-hand side (-g, -c) with the current factorization. */
   bool SolveStep()
   {
@@ -288,6 +332,7 @@ private:
   double PenaltyFloor = 0.0; ///< 2 x the mean perimeter of the cells at the start of the solve
   double LastDelta = 0.0; ///< the last shift that gave the right inertia (0: DeltaMin was enough)
   bool ChordReady = false; ///< the last factorization may serve the next step (see Iterate)
+  double LastRatio = 1.0;  ///< the residual the last accepted step left, over the one before
   double StartMeanPressure = 0.0;
   int LastN = 0; ///< the size of the last analysed system
   StateCopy Saved;
@@ -999,7 +1044,9 @@ IterationResult SaddlePointSystem::Iterate()
             static_cast<int>(!this->Local.empty()), ratio, armijo ? "armijo" : "lowers",
             corrected ? " soc" : "");
         }
-        this->ChordReady = alpha == 1.0 && delta <= ChordShift && ratio <= ChordRatio;
+        this->ChordReady =
+          this->O.chordSteps && alpha == 1.0 && delta <= ChordShift && ratio <= ChordRatio;
+        this->LastRatio = ratio;
         return out;
       }
     }
@@ -1125,16 +1172,17 @@ bool SaddlePointSystem::ReversedFilms(bool all, std::vector<char>* mark) const
 
 bool SaddlePointSystem::ChordStep(IterationResult& out)
 {
-  // Near an equilibrium (the last step was a full, unshifted Newton step that cut the residual
-  // well): a step with the last factorization costs a solve, not a factorization. Taken if it
-  // cuts the residual by ChordRatio again; otherwise a fresh Newton step follows.
+  // Near an equilibrium (the last step was a full Newton step of a small shift that cut the
+  // residual well): a step with the last factorization as GMRES's preconditioner costs a few
+  // solves, not a factorization. Taken if it cuts the residual by ChordRatio again; otherwise a
+  // fresh Newton step follows.
   Mesh& m = this->M;
   this->ChordReady = false;
-  this->Assemble(false);
+  this->Assemble(true);
   const double before = this->ResidualNorm();
   this->Saved.Save(m);
   this->MarkSimple();
-  if (!std::isfinite(before) || !this->SolveStep())
+  if (!std::isfinite(before) || !this->KrylovStep())
   {
     return false;
   }
@@ -1144,6 +1192,7 @@ bool SaddlePointSystem::ChordStep(IterationResult& out)
     this->Assemble(false);
     if (this->ResidualNorm() <= ChordRatio * before)
     {
+      this->LastRatio = this->ResidualNorm() / before;
       out.accepted = true;
       out.step = 1.0;
       this->ChordReady = true;

@@ -806,6 +806,113 @@ TEST(SaddlePoint, ASettledNetworkFlipsItsDueFilmsAsAConvergedOne)
   }
 }
 
+namespace
+{
+/** A 1-D chain of n springs with a soft end, as a symmetric tridiagonal matrix (lower triangle):
+ *  diagonal d[i], off-diagonals -1. */
+SymmetricMatrix Chain(const std::vector<double>& d)
+{
+  const int n = static_cast<int>(d.size());
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < n; ++i)
+  {
+    t.emplace_back(i, i, d[i]);
+    if (i + 1 < n)
+    {
+      t.emplace_back(i + 1, i, -1.0);
+    }
+  }
+  SymmetricMatrix a(n, n);
+  a.setFromTriplets(t.begin(), t.end());
+  return a;
+}
+} // namespace
+
+TEST(LinearSolver, GmresWithAShiftedFactorizationSolvesAndSeesALostInertia)
+{
+  // A = the chain with diagonal 2 (positive definite, its smallest eigenvalue about 1e-3 for 100
+  // unknowns); M = A + 0.1 I factorized. GMRES on A with M^-1 on the right reaches 1e-10 of the
+  // residual in a few iterations (the soft modes are few), with the direct solution, and every
+  // Ritz value of A M^-1 in (0, 1]. A - 0.01 I has lost a positive eigenvalue that M still has:
+  // a Ritz value with a negative real part says so. The exact factorization as preconditioner:
+  // one iteration, Ritz value 1.
+  const int n = 100;
+  const SymmetricMatrix a = Chain(std::vector<double>(n, 2.0));
+  const SymmetricMatrix shifted = Chain(std::vector<double>(n, 2.1));
+  const SymmetricMatrix lost = Chain(std::vector<double>(n, 1.99));
+  std::unique_ptr<LinearSolver> m = MakeLinearSolver(MatrixKind::Indefinite);
+  ASSERT_EQ(m->Analyse(shifted, 0.0), LinearStatus::Ok);
+  ASSERT_EQ(m->Factorize(shifted), LinearStatus::Ok) << m->Message();
+  Eigen::VectorXd b(n);
+  for (int i = 0; i < n; ++i)
+  {
+    b[i] = std::sin(0.37 * i) + 0.5;
+  }
+  const Eigen::MatrixXd dense = Eigen::MatrixXd(a).selfadjointView<Eigen::Lower>();
+  const Eigen::VectorXd direct = dense.ldlt().solve(b);
+  Eigen::VectorXd x;
+  const KrylovResult k = PreconditionedGmres(a, *m, b, x, 1e-10, 60);
+  ASSERT_TRUE(k.solved);
+  EXPECT_LE(k.residual, 1e-10);
+  EXPECT_LT(k.iterations, 40) << "the shifted factorization did not precondition";
+  EXPECT_GT(k.iterations, 1);
+  EXPECT_LT((dense * x - b).norm(), 1e-9 * b.norm());
+  EXPECT_LT((x - direct).norm(), 1e-6 * direct.norm());
+  EXPECT_GT(k.smallestRitz, 0.0);
+
+  Eigen::VectorXd y;
+  const KrylovResult saddle = PreconditionedGmres(lost, *m, b, y, 1e-10, 60);
+  ASSERT_TRUE(saddle.solved);
+  EXPECT_LT(saddle.smallestRitz, 0.0) << "A - 0.01 I has a negative eigenvalue M has not";
+  std::cout << "shifted: " << k.iterations << " iterations, smallest Ritz value " << k.smallestRitz
+            << "; lost inertia: " << saddle.iterations << ", " << saddle.smallestRitz << "\n";
+
+  std::unique_ptr<LinearSolver> exact = MakeLinearSolver(MatrixKind::Indefinite);
+  ASSERT_EQ(exact->Analyse(a, 0.0), LinearStatus::Ok);
+  ASSERT_EQ(exact->Factorize(a), LinearStatus::Ok);
+  Eigen::VectorXd z;
+  const KrylovResult one = PreconditionedGmres(a, *exact, b, z, 1e-10, 60);
+  EXPECT_EQ(one.iterations, 1);
+  EXPECT_NEAR(one.smallestRitz, 1.0, 1e-8);
+  EXPECT_LT((z - direct).norm(), 1e-8 * direct.norm());
+  // A zero right-hand side: x = 0 at once.
+  const KrylovResult none = PreconditionedGmres(a, *m, Eigen::VectorXd::Zero(n), z, 1e-10, 60);
+  EXPECT_TRUE(none.solved);
+  EXPECT_EQ(none.iterations, 0);
+  EXPECT_EQ(z.norm(), 0.0);
+}
+
+TEST(SaddlePoint, ChordStepsReachTheSameEquilibriaWithFewerFactorizations)
+{
+  // Warm frames with flips, free and periodic: with chord steps (GMRES preconditioned by the
+  // last factorization; the default) and without (every step factorizes), the same flips and
+  // the same equilibrium, and fewer factorizations with them (measured on the 10,000-cell warm
+  // frame: 3 -> 2).
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 9 : 5);
+    Mesh reference = m;
+    NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
+    o.t1.distance = 0.05;
+    ASSERT_TRUE(o.chordSteps);
+    NewtonOptions without = o;
+    without.chordSteps = false;
+    const EquilibriumReport rk = RelaxNewton(m, o);
+    const EquilibriumReport rf = RelaxNewton(reference, without);
+    ASSERT_TRUE(rk.converged) << rk.ToString();
+    ASSERT_TRUE(rf.converged) << rf.ToString();
+    EXPECT_GT(rf.t1Flips, 0) << "the case needs flips";
+    EXPECT_EQ(rk.t1Flips, rf.t1Flips);
+    ExpectSameEquilibrium(m, reference);
+    EXPECT_GT(rk.chordSteps, 0);
+    EXPECT_EQ(rf.chordSteps, 0);
+    EXPECT_LT(rk.factorizations, rf.factorizations);
+    std::cout << BoundaryName(b) << ": chord steps " << rk.ToString() << " (" << rk.chordSteps
+              << " chord steps)\nwithout: " << rf.ToString() << "\n";
+  }
+}
+
 TEST(SaddlePoint, BatchesOfASettledNetworkReachTheSameWarmEquilibria)
 {
   // Warm frames whose films flip after the first convergence: with the batches once the network
@@ -930,14 +1037,16 @@ TEST(SaddlePoint, ACellThatLoopsAtEveryTrialIsRepairedAtOnce)
 
 TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
 {
-  // Log-normal targets of spread 1 on a 300-cell Poisson-Voronoi torus (seed 5), with 28 Newton
+  // Log-normal targets of spread 1 on a 300-cell Poisson-Voronoi torus (seed 5), with 24 Newton
   // iterations per solve: a stage of a quarter of the way does not converge within them, is made
   // again in half the step from the last stage's end, and the rest follow, on the geometric path,
-  // without Levenberg-Marquardt. Measured: with 22 to 35 iterations per solve, 11 to 5 stages;
-  // with 200, the default four. (Until then the case was a stage that diverged:
-  // spread 1 seed 1, then spread 1.6 seed 3, then spread 2 seed 7, each of which the solver's
-  // later changes let converge. A stage that runs out of iterations takes the same way back.)
-  EXPECT_GT(StagesOnTorus(5, 1.0, 28), 4) << "no stage failed: the case no longer tests the halving";
+  // without Levenberg-Marquardt. Measured: with 18 to 26 iterations per solve, 9 to 5 stages
+  // (16: no convergence); with 28 and more, the default four. (28 iterations were the case until
+  // chord steps solved by GMRES; with 22 to 35 then, 11 to 5 stages. Until then the case was a
+  // stage that diverged: spread 1 seed 1, then spread 1.6 seed 3, then spread 2 seed 7, each of
+  // which the solver's later changes let converge. A stage that runs out of iterations takes the
+  // same way back.)
+  EXPECT_GT(StagesOnTorus(5, 1.0, 24), 4) << "no stage failed: the case no longer tests the halving";
 }
 
 TEST(SaddlePoint, SmallCellsThatFlipsLeaveThreeSidedVanishAtOnce)
