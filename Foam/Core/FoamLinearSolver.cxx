@@ -63,33 +63,37 @@ bool LinearBackendAvailable(LinearBackend b)
 
 namespace
 {
-#ifdef FOAMVTK_HAVE_AMD
-/** SuiteSparse's AMD as an ordering for Eigen's simplicial factorizations (Eigen's own port of
- *  AMD took most of the analysis). */
-struct SuiteSparseAmd
+using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
+
+/** The fill-reducing ordering of a symmetric pattern given by one triangle: SuiteSparse's AMD
+ *  where it is there (Eigen's own port of AMD took most of the analysis), else Eigen's. pinv
+ *  in Eigen's sense: its k-th index is the unknown eliminated k-th. */
+void FillReducingOrdering(const SymmetricMatrix& a, Permutation& pinv)
 {
-  template <typename MatrixType>
-  void operator()(const MatrixType& a,
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, typename MatrixType::StorageIndex>& perm)
+  const int n = static_cast<int>(a.cols());
+#ifdef FOAMVTK_HAVE_AMD
+  // AMD orders the pattern of A + A^T: one triangle is enough.
+  pinv.resize(n);
+  if (amd_order(n, a.outerIndexPtr(), a.innerIndexPtr(), pinv.indices().data(), nullptr, nullptr) < AMD_OK)
   {
-    const int n = static_cast<int>(a.cols());
-    std::vector<int> p(n);
-    perm.resize(n);
-    if (amd_order(n, a.outerIndexPtr(), a.innerIndexPtr(), p.data(), nullptr, nullptr) < AMD_OK)
-    {
-      perm.setIdentity(n);
-      return;
-    }
-    for (int k = 0; k < n; ++k)
-    {
-      perm.indices()[k] = p[k];
-    }
+    pinv.setIdentity(n);
   }
-};
-using EigenOrdering = SuiteSparseAmd;
 #else
-using EigenOrdering = Eigen::AMDOrdering<int>;
+  Eigen::AMDOrdering<int>()(a, pinv);
+  if (pinv.size() != n)
+  {
+    pinv.setIdentity(n);
+  }
 #endif
+}
+
+/** Eigen's simplicial LDL^T of a matrix already ordered, given by its upper triangle: it is
+ *  factorized as it is, without Eigen's copies (analyzePattern copies the matrix whole before
+ *  any ordering, and the triangle again). */
+struct PreorderedLdlt : Eigen::SimplicialLDLT<SymmetricMatrix, Eigen::Upper, Eigen::NaturalOrdering<int>>
+{
+  void AnalysePreordered(const SymmetricMatrix& upper) { this->analyzePattern_preordered(upper, true); }
+};
 
 /** Eigen's simplicial LDL^T: positive definite or quasi-definite matrices (no pivoting). */
 class EigenSolver final : public LinearSolver
@@ -102,7 +106,10 @@ public:
   std::string Name() const override { return "Eigen SimplicialLDLT (AMD ordering)"; }
   LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool) override
   {
-    this->Ldlt.analyzePattern(a);
+    FillReducingOrdering(a, this->Pinv);
+    this->P = this->Pinv.inverse();
+    this->Permute(a);
+    this->Ldlt.AnalysePreordered(this->Permuted);
     // The simplicial factor's column counts are known after the analysis: 12 bytes an entry.
     const auto& counts = this->Ldlt.matrixL().nestedExpression().outerIndexPtr();
     this->Bytes = counts ? 12.0 * static_cast<double>(counts[a.cols()]) + 16.0 * a.cols() : 0.0;
@@ -125,7 +132,8 @@ public:
   double PredictedFlops() const override { return this->Flops; }
   LinearStatus Factorize(const SymmetricMatrix& a) override
   {
-    this->Ldlt.factorize(a);
+    this->Permute(a);
+    this->Ldlt.factorize(this->Permuted);
     if (this->Ldlt.info() != Eigen::Success)
     {
       this->Why = "Eigen's LDL^T met a zero pivot";
@@ -150,13 +158,24 @@ public:
   double SmallestPivotRatio() const { return this->PivotRatio; }
   bool Solve(Eigen::VectorXd& x) override
   {
-    x = this->Ldlt.solve(x);
+    Eigen::VectorXd y = this->P * x;
+    y = this->Ldlt.solve(y);
+    x = this->Pinv * y;
     return x.allFinite();
   }
 
 private:
+  /** Permuted = the upper triangle of P A P^T, from A's lower triangle. */
+  void Permute(const SymmetricMatrix& a)
+  {
+    this->Permuted.resize(a.rows(), a.cols());
+    this->Permuted.selfadjointView<Eigen::Upper>() = a.selfadjointView<Eigen::Lower>().twistedBy(this->P);
+  }
+
   MatrixKind Kind;
-  Eigen::SimplicialLDLT<SymmetricMatrix, Eigen::Lower, EigenOrdering> Ldlt;
+  Permutation P, Pinv;
+  SymmetricMatrix Permuted;
+  PreorderedLdlt Ldlt;
   double Bytes = 0.0;
   double Flops = 0.0;
   double PivotRatio = 1.0;
