@@ -387,8 +387,9 @@ KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& precond
   // Arnoldi with modified Gram-Schmidt on A M^-1; the least-squares problem by Givens rotations
   // (Saad, Iterative Methods for Sparse Linear Systems, 2nd ed., algorithm 9.5).
   const int m = maxIterations;
-  std::vector<Eigen::VectorXd> v;
+  std::vector<Eigen::VectorXd> v, z; // the basis, and M^-1 of it (x = Z y: no solve at the end)
   v.reserve(m + 1);
+  z.reserve(m);
   v.push_back(b / beta);
   Eigen::MatrixXd hessenberg = Eigen::MatrixXd::Zero(m + 1, m);
   Eigen::MatrixXd r = Eigen::MatrixXd::Zero(m + 1, m); // the rotated Hessenberg matrix
@@ -397,12 +398,12 @@ KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& precond
   int k = 0;
   while (k < m)
   {
-    Eigen::VectorXd w = v[k];
-    if (!preconditioner.Solve(w))
+    z.push_back(v[k]);
+    if (!preconditioner.Solve(z.back()))
     {
       return out;
     }
-    w = a.selfadjointView<Eigen::Lower>() * w;
+    Eigen::VectorXd w = a.selfadjointView<Eigen::Lower>() * z.back();
     for (int i = 0; i <= k; ++i)
     {
       hessenberg(i, k) = v[i].dot(w);
@@ -440,11 +441,7 @@ KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& precond
   const Eigen::VectorXd y = r.topLeftCorner(k, k).triangularView<Eigen::Upper>().solve(g.head(k));
   for (int i = 0; i < k; ++i)
   {
-    x += y[i] * v[i];
-  }
-  if (!preconditioner.Solve(x))
-  {
-    return out;
+    x += y[i] * z[i];
   }
   const Eigen::EigenSolver<Eigen::MatrixXd> ritz(hessenberg.topLeftCorner(k, k), false);
   out.smallestRitz = ritz.info() == Eigen::Success ? ritz.eigenvalues().real().minCoeff()

@@ -160,7 +160,8 @@ struct KrylovResult
  * factorization that `preconditioner` holds (its Solve), from x = 0, until the residual is
  * `tolerance` |b| or after maxIterations steps; no restart. Written here rather than taken from
  * Eigen's unsupported GMRES for the Ritz values, which tell whether A lost the factorization's
- * inertia (see KrylovResult). Keeps maxIterations + 1 vectors of b's size.
+ * inertia (see KrylovResult). Keeps 2 maxIterations + 1 vectors of b's size (the basis and its
+ * preconditioned images, so that x needs no solve of its own).
  */
 KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& preconditioner,
   const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int maxIterations);

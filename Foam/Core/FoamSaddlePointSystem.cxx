@@ -33,18 +33,28 @@ constexpr double ConstraintShift = 1e-14;
 constexpr double Armijo = 1e-4;
 constexpr double PenaltyRho = 0.1;
 constexpr double PenaltyCap = 1e3;
-/** Chord steps (FoamNewton.h): after a Newton step of at most this shift that left at most
- *  ChordRatio of the residual, the next step reuses its factorization while each such step
- *  leaves at most ChordRatio of the residual again. Such a step solves the current Newton
- *  system by GMRES, preconditioned by the last (shifted) factorization, to ChordForcing of the
- *  residual in at most ChordKrylov iterations. The last factorization alone left the modes
- *  softer than the shift unsolved (measured on the warm 10,000-cell frame after its flip, at
- *  the shift 1e-4: ratios 0.05, 0.09, 0.27, then a new factorization; with GMRES 3-5
- *  iterations a step and ratios of 1e-3 to 4e-3), so chord steps followed only steps of shift
- *  1e-6 or less before. Now they follow the steps at 1e-4 too, the first ones after flips
- *  (measured: 30 Figure-6 steps 646 / 608 -> 596 / 578 factorizations, the warm frame 3 -> 2;
- *  1e-3: 588 for seed 1, 1e-2: 624). */
-constexpr double ChordShift = 1e-4;
+/** Chord steps (FoamNewton.h): after a full Newton step that left at most ChordRatio of the
+ *  residual, at a shift of at most ChordShift, the next step reuses its factorization while each
+ *  such step leaves at most ChordRatio of the residual again. Such a step solves the current
+ *  Newton system by GMRES, preconditioned by the last (shifted) factorization, to a forcing
+ *  between ChordForcingMin and ChordForcing of the residual in at most ChordKrylov iterations.
+ *  The last factorization alone left the modes softer than the shift unsolved (measured on the
+ *  warm 10,000-cell frame after its flip, at the shift 1e-4: ratios 0.05, 0.09, 0.27, then a
+ *  new factorization; with GMRES 3-5 iterations a step and ratios of 1e-3 to 4e-3), so chord
+ *  steps followed only steps of shift 1e-6 or less before. GMRES resolves those modes about one
+ *  per iteration, and a network of n unknowns has about n times the shift of them (its softest
+ *  modes are about 1/n as stiff as its films), so the shift may be up to ChordModes / n, within
+ *  [ChordShiftMin, ChordShiftMax]. Measured: 30 Figure-6 steps 646 / 608 -> 596 / 578
+ *  factorizations and the warm 10,000-cell frame 3 -> 2 with 1e-4 (1e-3: 588 for seed 1, 1e-2:
+ *  624); the warm tiled 100,000-cell frame (800,000 unknowns) with 1e-4 took GMRES 8 iterations
+ *  a step without reaching the forcing, 15.9 -> 19.2 s, where 1e-6 leaves it as it was. */
+constexpr double ChordShiftMin = 1e-6;
+constexpr double ChordShiftMax = 1e-4;
+constexpr double ChordModes = 10.0;
+double ChordShift(int unknowns)
+{
+  return std::clamp(ChordModes / std::max(unknowns, 1), ChordShiftMin, ChordShiftMax);
+}
 constexpr double ChordRatio = 0.1;
 constexpr double ChordForcing = 1e-3;
 constexpr double ChordForcingMin = 1e-4;
@@ -283,7 +293,7 @@ private:
     const KrylovResult k = Timed(this->Times.solve, [&]() {
       return PreconditionedGmres(this->K, this->Solver, b, this->Step, forcing, ChordKrylov);
     });
-    this->Times.solves += k.iterations + 1;
+    this->Times.solves += k.iterations;
     if (TraceNewton())
     {
       std::fprintf(stderr, "chord %s n=%d r0=%.3g: gmres %d residual %.3g ritz %.3g\n",
@@ -1045,7 +1055,7 @@ IterationResult SaddlePointSystem::Iterate()
             corrected ? " soc" : "");
         }
         this->ChordReady =
-          this->O.chordSteps && alpha == 1.0 && delta <= ChordShift && ratio <= ChordRatio;
+          this->O.chordSteps && alpha == 1.0 && delta <= ChordShift(this->N) && ratio <= ChordRatio;
         this->LastRatio = ratio;
         return out;
       }
