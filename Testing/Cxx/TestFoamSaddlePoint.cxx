@@ -882,62 +882,68 @@ TEST(LinearSolver, GmresWithAShiftedFactorizationSolvesAndSeesALostInertia)
   EXPECT_EQ(z.norm(), 0.0);
 }
 
-TEST(SaddlePoint, ChordStepsReachTheSameEquilibriaWithFewerFactorizations)
+namespace
 {
-  // Warm frames with flips, free and periodic: with chord steps (GMRES preconditioned by the
-  // last factorization; the default) and without (every step factorizes), the same flips and
-  // the same equilibrium, and fewer factorizations with them (measured on the 10,000-cell warm
-  // frame: 3 -> 2).
+/** Warm 600-cell frames whose films flip, free and periodic, relaxed with `o` and with `other`:
+ *  both converge with flips, the same ones, to the same equilibrium; check(boundary, report
+ *  with o, report with other) adds a test's own assertions. */
+template <class Check>
+void SameWarmEquilibria(const NewtonOptions& o, const NewtonOptions& other, Check&& check)
+{
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
     SCOPED_TRACE(BoundaryName(b));
-    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 9 : 5);
+    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 9 : 5); // seeds with flips
     Mesh reference = m;
-    NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
-    o.t1.distance = 0.05;
-    ASSERT_TRUE(o.chordSteps);
-    NewtonOptions without = o;
-    without.chordSteps = false;
-    const EquilibriumReport rk = RelaxNewton(m, o);
-    const EquilibriumReport rf = RelaxNewton(reference, without);
-    ASSERT_TRUE(rk.converged) << rk.ToString();
-    ASSERT_TRUE(rf.converged) << rf.ToString();
-    EXPECT_GT(rf.t1Flips, 0) << "the case needs flips";
-    EXPECT_EQ(rk.t1Flips, rf.t1Flips);
+    const EquilibriumReport r = RelaxNewton(m, o);
+    const EquilibriumReport ro = RelaxNewton(reference, other);
+    ASSERT_TRUE(r.converged) << r.ToString();
+    ASSERT_TRUE(ro.converged) << ro.ToString();
+    EXPECT_GT(ro.t1Flips, 0) << "the case needs flips";
+    EXPECT_EQ(r.t1Flips, ro.t1Flips);
     ExpectSameEquilibrium(m, reference);
-    EXPECT_GT(rk.chordSteps, 0);
-    EXPECT_EQ(rf.chordSteps, 0);
-    EXPECT_LT(rk.factorizations, rf.factorizations);
-    std::cout << BoundaryName(b) << ": chord steps " << rk.ToString() << " (" << rk.chordSteps
-              << " chord steps)\nwithout: " << rf.ToString() << "\n";
+    check(b, r, ro);
+    std::cout << BoundaryName(b) << ": " << r.ToString() << " (" << r.chordSteps
+              << " chord steps)\nthe other: " << ro.ToString() << " (" << ro.chordSteps
+              << " chord steps)\n";
   }
+}
+NewtonOptions WarmOptions()
+{
+  NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
+  o.t1.distance = 0.05;
+  return o;
+}
+} // namespace
+
+TEST(SaddlePoint, ChordStepsReachTheSameEquilibriaWithFewerFactorizations)
+{
+  // With chord steps (GMRES preconditioned by the last factorization; the default) and without
+  // (every step factorizes): fewer factorizations with them (measured on the 10,000-cell warm
+  // frame: 3 -> 2).
+  const NewtonOptions o = WarmOptions();
+  ASSERT_TRUE(o.chordSteps);
+  NewtonOptions without = o;
+  without.chordSteps = false;
+  SameWarmEquilibria(o, without, [](Boundary, const EquilibriumReport& r, const EquilibriumReport& ro) {
+    EXPECT_GT(r.chordSteps, 0);
+    EXPECT_EQ(ro.chordSteps, 0);
+    EXPECT_LT(r.factorizations, ro.factorizations);
+  });
 }
 
 TEST(SaddlePoint, BatchesOfASettledNetworkReachTheSameWarmEquilibria)
 {
   // Warm frames whose films flip after the first convergence: with the batches once the network
-  // has settled (the default) and only at convergence (settledAngle 0), the same flips and the
-  // same equilibrium, in no more factorizations.
-  for (Boundary b : { Boundary::Free, Boundary::Periodic })
-  {
-    SCOPED_TRACE(BoundaryName(b));
-    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 9 : 5); // seeds with flips
-    Mesh late = m;
-    NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
-    o.t1.distance = 0.05;
-    ASSERT_GT(o.t1.settledAngle, 0.0);
-    NewtonOptions atConvergence = o;
-    atConvergence.t1.settledAngle = 0.0;
-    const EquilibriumReport rs = RelaxNewton(m, o);
-    const EquilibriumReport rc = RelaxNewton(late, atConvergence);
-    ASSERT_TRUE(rs.converged) << rs.ToString();
-    ASSERT_TRUE(rc.converged) << rc.ToString();
-    EXPECT_GT(rc.t1Flips, 0) << "the case needs flips";
-    EXPECT_EQ(rs.t1Flips, rc.t1Flips);
-    ExpectSameEquilibrium(m, late);
-    EXPECT_LE(rs.factorizations, rc.factorizations);
-    std::cout << BoundaryName(b) << ": settled " << rs.ToString() << "\nat convergence: " << rc.ToString() << "\n";
-  }
+  // has settled (the default) and only at convergence (settledAngle 0), in no more
+  // factorizations.
+  const NewtonOptions o = WarmOptions();
+  ASSERT_GT(o.t1.settledAngle, 0.0);
+  NewtonOptions atConvergence = o;
+  atConvergence.t1.settledAngle = 0.0;
+  SameWarmEquilibria(o, atConvergence, [](Boundary, const EquilibriumReport& r, const EquilibriumReport& ro) {
+    EXPECT_LE(r.factorizations, ro.factorizations);
+  });
 }
 
 TEST(SaddlePoint, LargeFlipBatchesAreFlippedInPatchedChunks)
