@@ -399,6 +399,7 @@ KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& precond
   while (k < m)
   {
     z.push_back(v[k]);
+    out.iterations = k + 1;
     if (!preconditioner.Solve(z.back()))
     {
       return out;

@@ -56,6 +56,9 @@ double ChordShift(int unknowns)
   return std::clamp(ChordModes / std::max(unknowns, 1), ChordShiftMin, ChordShiftMax);
 }
 constexpr double ChordRatio = 0.1;
+/** A forcing of 1e-3 throughout was as good on the warm free frame and 10 % slower on the
+ *  periodic one (its MUMPS solves cost 22 ms); down to 1e-6, GMRES on the free one ran its 8
+ *  iterations without reaching it (the rotation showed: a Ritz value of 0.037). */
 constexpr double ChordForcing = 1e-3;
 constexpr double ChordForcingMin = 1e-4;
 constexpr int ChordKrylov = 8;
