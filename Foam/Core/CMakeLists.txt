@@ -26,6 +26,15 @@ add_library(FoamCore
   FoamValidate.cxx
   FoamVoronoi.cxx)
 add_library(FoamVTK::Core ALIAS FoamCore)
+# Eigen's simplicial LDL^T, instantiated in FoamLinearSolver.cxx, factorized the same
+# 80,000-unknown system in 0.12 or 0.09 s depending on where its inner loop fell (two builds that
+# differed in unrelated lines; measured on the warm 10,000-cell frame); with its loops aligned to
+# 64 bytes it took 0.09 s in each layout tried.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-falign-loops=64 FOAMVTK_HAVE_ALIGN_LOOPS)
+if(FOAMVTK_HAVE_ALIGN_LOOPS)
+  set_source_files_properties(FoamLinearSolver.cxx PROPERTIES COMPILE_OPTIONS -falign-loops=64)
+endif()
 set_target_properties(FoamCore PROPERTIES EXPORT_NAME Core OUTPUT_NAME foamvtk_core)
 target_include_directories(FoamCore PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
