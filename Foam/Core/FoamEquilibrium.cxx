@@ -21,6 +21,7 @@ void EquilibriumReport::AddWork(const EquilibriumReport& part)
   this->factorizations += part.factorizations;
   this->analyses += part.analyses;
   this->chordSteps += part.chordSteps;
+  this->chordStepsAfterFlips += part.chordStepsAfterFlips;
   this->patches += part.patches;
   this->patchFactorizations += part.patchFactorizations;
 }
@@ -39,6 +40,7 @@ void EquilibriumReport::AddFlips(const EquilibriumReport& part)
 void EquilibriumReport::ClearWorkAndFlips()
 {
   this->sweeps = this->factorizations = this->analyses = this->patches = this->chordSteps = 0;
+  this->chordStepsAfterFlips = 0;
   this->patchFactorizations = 0;
   this->seconds = 0.0;
   this->t1Flips = this->t1Refused = this->t1FlipBacks = this->t1Batches = 0;

@@ -73,6 +73,7 @@ struct EquilibriumReport
   int factorizations = 0; ///< Newton: numerical factorizations
   int analyses = 0;       ///< Newton: symbolic analyses (one per topology)
   int chordSteps = 0;     ///< Newton: steps made without a factorization of their own (chord steps)
+  int chordStepsAfterFlips = 0; ///< ... of them, with a factorization made before flips
   int patches = 0;        ///< Newton: chunks of flips whose cells were relaxed first (FoamT1Policy.h)
   int patchFactorizations = 0; ///< ... the factorizations of their (small) systems
   /** The saddle-point solve failed and Levenberg-Marquardt solved from its start (FoamNewton.h). */

@@ -375,6 +375,14 @@ private:
 KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& preconditioner,
   const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int maxIterations)
 {
+  return PreconditionedGmres(
+    a, [&](Eigen::VectorXd& r) { return preconditioner.Solve(r); }, b, x, tolerance, maxIterations);
+}
+
+KrylovResult PreconditionedGmres(const SymmetricMatrix& a,
+  const std::function<bool(Eigen::VectorXd&)>& apply, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+  double tolerance, int maxIterations, double stopBelowRitz)
+{
   KrylovResult out;
   x.setZero(b.size());
   const double beta = b.norm();
@@ -400,7 +408,7 @@ KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& precond
   {
     z.push_back(v[k]);
     out.iterations = k + 1;
-    if (!preconditioner.Solve(z.back()))
+    if (!apply(z.back()))
     {
       return out;
     }
@@ -435,6 +443,14 @@ KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& precond
     if (out.residual <= tolerance || !(next > 0.0) || k == m)
     {
       break;
+    }
+    if (k >= 3 && stopBelowRitz > -std::numeric_limits<double>::infinity())
+    {
+      const Eigen::EigenSolver<Eigen::MatrixXd> early(hessenberg.topLeftCorner(k, k), false);
+      if (early.info() == Eigen::Success && early.eigenvalues().real().minCoeff() < stopBelowRitz)
+      {
+        break;
+      }
     }
     v.push_back(w / next);
   }

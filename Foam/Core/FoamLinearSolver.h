@@ -35,6 +35,8 @@
 
 #include <Eigen/SparseCore>
 
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -165,6 +167,13 @@ struct KrylovResult
  */
 KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& preconditioner,
   const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int maxIterations);
+/** The same with any preconditioner: `apply` replaces its argument r by M^-1 r (false: failed).
+ *  With stopBelowRitz, it stops as soon as a Ritz value's real part falls below it (from the
+ *  third iteration on; KrylovResult::smallestRitz says so). */
+KrylovResult PreconditionedGmres(const SymmetricMatrix& a,
+  const std::function<bool(Eigen::VectorXd&)>& apply, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+  double tolerance, int maxIterations,
+  double stopBelowRitz = -std::numeric_limits<double>::infinity());
 
 /** Finalizes PETSc if a PETSc solver started it (programs: at the end, after every solver is
  *  gone, before MPI is finalized). */

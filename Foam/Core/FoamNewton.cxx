@@ -324,6 +324,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.factorizations = system->Factorizations;
     r.analyses = system->Analyses;
     r.chordSteps = system->ChordSteps;
+    r.chordStepsAfterFlips = system->ChordStepsAfterFlips;
     r.patches = patches;
     r.patchFactorizations = patchFactorizations;
     r.startEstimated = estimated;

@@ -88,6 +88,11 @@ struct NewtonOptions : SolveOptions
    *  preconditioner instead of making its own (a chord step; FoamSaddlePointSystem.cxx);
    *  false: every step factorizes (the reference). */
   bool chordSteps = true;
+  /** With chordSteps: after a batch of flips that keeps the number of unknowns (no cell
+   *  removed), the factorization from before the flips may serve the chord steps, corrected
+   *  exactly on the unknowns the flips changed (FoamSaddlePointSystem.cxx, ChangedRings); false:
+   *  the first step after flips factorizes. */
+  bool chordAcrossFlips = true;
   /** Saddle point: a start whose real cells all have the same pressure gets its pressures and
    *  arcs from EstimateStartPressures (FoamEquilibrium.h) first, where they fit. */
   bool startEstimate = true;

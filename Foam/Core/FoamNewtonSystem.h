@@ -56,6 +56,7 @@ public:
   int Factorizations = 0;
   int Analyses = 0;
   int ChordSteps = 0; ///< steps made with an earlier factorization
+  int ChordStepsAfterFlips = 0; ///< ... with one made before flips
 };
 
 /** The cells whose boundary is one simple counter-clockwise loop now (1), per face. */

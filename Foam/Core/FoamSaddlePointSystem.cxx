@@ -62,6 +62,19 @@ constexpr double ChordRatio = 0.1;
 constexpr double ChordForcing = 1e-3;
 constexpr double ChordForcingMin = 1e-4;
 constexpr int ChordKrylov = 8;
+/** Chord steps across flips (NewtonOptions::chordAcrossFlips): a flip keeps every unknown's
+ *  index, so a factorization made before a batch of flips (after a step a chord step could
+ *  have followed) still has the system's size. Alone it preconditions the system after the
+ *  flips badly (the warm 10,000-cell frame after its one flip: GMRES 12-14 iterations a step,
+ *  smallest Ritz values 0.1). So each preconditioning solve is followed by an exact solve on
+ *  the unknowns whose rows the flips changed and ChangedRings rings of unknowns around them
+ *  (K's graph), with K's entries there shifted as that factorization was (a multiplicative
+ *  two-level correction): 4-6 iterations a step, Ritz values 0.56-0.96 (1 ring: 5-6, 3 rings
+ *  and 5: 4-6). The analysis of the new pattern waits until a step factorizes. Measured (one
+ *  core, the old way beside): the warm 10,000-cell frame 2 -> 1 factorizations, 0.53 -> 0.42 s;
+ *  30 Figure-6 steps of seed 2 578 -> 549 factorizations; 10 periodic diffusion steps 182 ->
+ *  177; the first three 10^5-cell steps 13 / 30 / 14 -> 11 / 28 / 14. */
+constexpr int ChangedRings = 2;
 /** A chord step is refused if a Ritz value of the preconditioned Newton matrix has a real part
  *  below minus this (see KrylovResult): the matrix has lost the inertia of a stable foam that
  *  the factorization had, and the step might make for a saddle. A mode softer than the shift
@@ -172,6 +185,12 @@ public:
   SaddlePointSystem& operator=(const SaddlePointSystem&) = delete;
 
   bool Rebuild(IterationResult& out) override;
+  /** The solver's analysis of K's pattern. */
+  bool AnalyseNow(IterationResult& out);
+  /** Changed = the unknowns whose rows differ between Before and K, and ChangedRings rings. */
+  void MarkChanged();
+  /** ChangedSolver = K on Changed (shifted as the solver's factorization was), ChangedRows. */
+  bool FactorizeChanged();
   IterationResult Iterate() override;
   std::string Worst() const override;
   void Finish() override;
@@ -293,15 +312,49 @@ private:
     // convergence can use, between ChordForcingMin and ChordForcing.
     const double forcing =
       std::clamp(0.9 * this->LastRatio * this->LastRatio, ChordForcingMin, ChordForcing);
+    if (this->Stale && !this->FactorizeChanged())
+    {
+      return false;
+    }
+    auto corrected = [&](Eigen::VectorXd& r) {
+      // The factorization of the system before the flips, then the changed unknowns' residual
+      // solved exactly on them (a multiplicative two-level correction).
+      Eigen::VectorXd z = r;
+      if (!this->Solver.Solve(z))
+      {
+        return false;
+      }
+      Eigen::VectorXd t(this->Changed.size());
+      for (std::size_t i = 0; i < this->Changed.size(); ++i)
+      {
+        t[i] = r[this->Changed[i]];
+      }
+      t -= this->ChangedRows * z;
+      if (!this->ChangedSolver->Solve(t))
+      {
+        return false;
+      }
+      for (std::size_t i = 0; i < this->Changed.size(); ++i)
+      {
+        z[this->Changed[i]] += t[i];
+      }
+      r = z;
+      return true;
+    };
     const KrylovResult k = Timed(this->Times.solve, [&]() {
+      if (this->Stale)
+      {
+        return PreconditionedGmres(
+          this->K, corrected, b, this->Step, forcing, ChordKrylov, -ChordRitz);
+      }
       return PreconditionedGmres(this->K, this->Solver, b, this->Step, forcing, ChordKrylov);
     });
     this->Times.solves += k.iterations;
     if (TraceNewton())
     {
-      std::fprintf(stderr, "chord %s n=%d r0=%.3g: gmres %d residual %.3g ritz %.3g\n",
+      std::fprintf(stderr, "chord %s n=%d r0=%.3g: gmres %d residual %.3g ritz %.3g%s\n",
         this->IsPatch ? "patch" : "whole", this->N, b.norm(), k.iterations, k.residual,
-        k.smallestRitz);
+        k.smallestRitz, this->Stale ? Cat(" stale ", this->Changed.size()).c_str() : "");
     }
     return k.solved && k.residual <= ChordRatio && k.smallestRitz >= -ChordRitz;
   }
@@ -345,6 +398,14 @@ private:
   double PenaltyFloor = 0.0; ///< 2 x the mean perimeter of the cells at the start of the solve
   double LastDelta = 0.0; ///< the last shift that gave the right inertia (0: DeltaMin was enough)
   bool ChordReady = false; ///< the last factorization may serve the next step (see Iterate)
+  bool HaveFactor = false; ///< the solver holds a factorization of a system of N unknowns
+  bool AnalysisPending = false; ///< K's pattern changed since the solver's analysis
+  bool Stale = false; ///< the factorization is of K's pattern before flips (see Rebuild)
+  double FactorDelta = 0.0; ///< the shift of the solver's factorization
+  SymmetricMatrix Before; ///< the pattern of the solver's factorization (when Stale)
+  std::vector<int> Changed; ///< Stale: the unknowns near the rows the flips changed, ascending
+  Eigen::SparseMatrix<double, Eigen::RowMajor> ChangedRows; ///< K's rows of Changed
+  std::unique_ptr<LinearSolver> ChangedSolver; ///< factorization of K on Changed
   double LastRatio = 1.0;  ///< the residual the last accepted step left, over the one before
   double StartMeanPressure = 0.0;
   int LastN = 0; ///< the size of the last analysed system
@@ -463,6 +524,13 @@ void SaddlePointSystem::Number()
 bool SaddlePointSystem::Rebuild(IterationResult& out)
 {
   Mesh& m = this->M;
+  // The flips came after a step that a chord step could have followed: the factorization may
+  // serve after them too (see below).
+  const bool reuse = this->ChordReady && this->HaveFactor;
+  if (reuse && !this->Stale)
+  {
+    this->Before.swap(this->K); // the pattern of the solver's factorization
+  }
   this->Number();
   this->ChordReady = false;
   if (this->PenaltyFloor == 0.0)
@@ -575,6 +643,133 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
     this->DiagonalSlot[i] = outer[i]; // rows ascend from the diagonal
   }
   this->Diagonal.assign(this->N, 0.0);
+  if (this->O.chordSteps && this->O.chordAcrossFlips && !this->IsPatch && reuse &&
+    this->N == this->LastN && this->Before.cols() == this->N)
+  {
+    // See ChangedRings: the next step may be a chord step with the last factorization.
+    this->AnalysisPending = true;
+    this->ChordReady = true;
+    this->Stale = true;
+    this->MarkChanged();
+    return true;
+  }
+  return this->AnalyseNow(out);
+}
+
+void SaddlePointSystem::MarkChanged()
+{
+  std::vector<char> mark(this->N, 0);
+  const int* bo = this->Before.outerIndexPtr();
+  const int* bi = this->Before.innerIndexPtr();
+  const int* ko = this->K.outerIndexPtr();
+  const int* ki = this->K.innerIndexPtr();
+  for (int c = 0; c < this->N; ++c)
+  {
+    int p = bo[c], q = ko[c];
+    while (p < bo[c + 1] || q < ko[c + 1])
+    {
+      if (q == ko[c + 1] || (p < bo[c + 1] && bi[p] < ki[q]))
+      {
+        mark[bi[p++]] = mark[c] = 1;
+      }
+      else if (p == bo[c + 1] || ki[q] < bi[p])
+      {
+        mark[ki[q++]] = mark[c] = 1;
+      }
+      else
+      {
+        ++p;
+        ++q;
+      }
+    }
+  }
+  for (int ring = 0; ring < ChangedRings; ++ring)
+  {
+    std::vector<char> next = mark;
+    for (int c = 0; c < this->N; ++c)
+    {
+      for (int q = ko[c]; q < ko[c + 1]; ++q)
+      {
+        if (mark[ki[q]] || mark[c])
+        {
+          next[ki[q]] = next[c] = 1;
+        }
+      }
+    }
+    mark.swap(next);
+  }
+  this->Changed.clear();
+  for (int i = 0; i < this->N; ++i)
+  {
+    if (mark[i])
+    {
+      this->Changed.push_back(i);
+    }
+  }
+}
+
+bool SaddlePointSystem::FactorizeChanged()
+{
+  const int n = static_cast<int>(this->Changed.size());
+  std::vector<int> position(this->N, -1);
+  for (int i = 0; i < n; ++i)
+  {
+    position[this->Changed[i]] = i;
+  }
+  double mean = 0.0;
+  for (int i = 0; i < this->Ny; ++i)
+  {
+    mean += std::abs(this->Diagonal[i]) / std::max(this->Ny, 1);
+  }
+  const double delta = this->FactorDelta;
+  std::vector<Eigen::Triplet<double>> local, rows;
+  const int* ko = this->K.outerIndexPtr();
+  const int* ki = this->K.innerIndexPtr();
+  const double* kv = this->K.valuePtr();
+  for (int c = 0; c < this->N; ++c)
+  {
+    for (int q = ko[c]; q < ko[c + 1]; ++q)
+    {
+      const int r = ki[q];
+      double v = kv[q];
+      if (position[r] >= 0)
+      {
+        rows.emplace_back(position[r], c, v);
+      }
+      if (position[c] >= 0 && r != c)
+      {
+        rows.emplace_back(position[c], r, v);
+      }
+      if (position[r] >= 0 && position[c] >= 0)
+      {
+        if (r == c)
+        {
+          v = r < this->Ny
+            ? this->Diagonal[r] + delta * std::max(std::abs(this->Diagonal[r]), 1e-3 * mean)
+            : -ConstraintShift;
+        }
+        local.emplace_back(position[r], position[c], v);
+      }
+    }
+  }
+  SymmetricMatrix a(n, n);
+  a.setFromTriplets(local.begin(), local.end());
+  this->ChangedRows.resize(n, this->N);
+  this->ChangedRows.setFromTriplets(rows.begin(), rows.end());
+  if (!this->ChangedSolver)
+  {
+    this->ChangedSolver = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Eigen);
+  }
+  return this->ChangedSolver && this->ChangedSolver->Analyse(a, 0.0) == LinearStatus::Ok &&
+    this->ChangedSolver->Factorize(a) == LinearStatus::Ok;
+}
+
+bool SaddlePointSystem::AnalyseNow(IterationResult& out)
+{
+  this->AnalysisPending = false;
+  this->Stale = false;
+  this->HaveFactor = false;
+  this->Before = SymmetricMatrix();
   ++this->Analyses;
   // The unknowns are the same after T1 flips (a flip keeps every index): the ordering may stay.
   const bool same = this->Analyses > 1 && this->N == this->LastN;
@@ -694,7 +889,11 @@ LinearStatus SaddlePointSystem::FactorizeShifted(double delta)
     value[this->DiagonalSlot[i]] = -ConstraintShift;
   }
   ++this->Factorizations;
-  return Timed(this->Times.factorize, [&]() { return this->Solver.Factorize(this->K); });
+  const LinearStatus status =
+    Timed(this->Times.factorize, [&]() { return this->Solver.Factorize(this->K); });
+  this->HaveFactor = status == LinearStatus::Ok;
+  this->FactorDelta = delta;
+  return status;
 }
 
 void SaddlePointSystem::ConstraintProduct(const Eigen::VectorXd& dy, Eigen::VectorXd& out) const
@@ -786,6 +985,10 @@ IterationResult SaddlePointSystem::Iterate()
   IterationResult out;
   Mesh& m = this->M;
   if (this->ChordReady && this->ChordStep(out))
+  {
+    return out;
+  }
+  if (this->AnalysisPending && !this->AnalyseNow(out))
   {
     return out;
   }
@@ -1209,7 +1412,9 @@ bool SaddlePointSystem::ChordStep(IterationResult& out)
       out.accepted = true;
       out.step = 1.0;
       this->ChordReady = true;
+      this->AfterFlips = false;
       ++this->ChordSteps;
+      this->ChordStepsAfterFlips += this->Stale ? 1 : 0;
       return true;
     }
   }

@@ -866,6 +866,17 @@ TEST(LinearSolver, GmresWithAShiftedFactorizationSolvesAndSeesALostInertia)
   EXPECT_LT(saddle.smallestRitz, 0.0) << "A - 0.01 I has a negative eigenvalue M has not";
   std::cout << "shifted: " << k.iterations << " iterations, smallest Ritz value " << k.smallestRitz
             << "; lost inertia: " << saddle.iterations << ", " << saddle.smallestRitz << "\n";
+  // Asked to stop at a Ritz value below -0.01: the lost inertia is seen sooner, and the
+  // positive definite A goes on as before.
+  auto apply = [&](Eigen::VectorXd& r) { return m->Solve(r); };
+  const KrylovResult early = PreconditionedGmres(lost, apply, b, y, 1e-10, 60, -0.01);
+  EXPECT_LT(early.iterations, saddle.iterations);
+  EXPECT_LT(early.smallestRitz, -0.01);
+  const KrylovResult same = PreconditionedGmres(a, apply, b, y, 1e-10, 60, -0.01);
+  EXPECT_EQ(same.iterations, k.iterations);
+  EXPECT_LT((y - x).norm(), 1e-12 * x.norm());
+  std::cout << "stopped at a Ritz value below -0.01: " << early.iterations << " iterations, "
+            << early.smallestRitz << "\n";
 
   std::unique_ptr<LinearSolver> exact = MakeLinearSolver(MatrixKind::Indefinite);
   ASSERT_EQ(exact->Analyse(a, 0.0), LinearStatus::Ok);
@@ -929,6 +940,24 @@ TEST(SaddlePoint, ChordStepsReachTheSameEquilibriaWithFewerFactorizations)
     EXPECT_GT(r.chordSteps, 0);
     EXPECT_EQ(ro.chordSteps, 0);
     EXPECT_LT(r.factorizations, ro.factorizations);
+  });
+}
+
+TEST(SaddlePoint, AFactorizationFromBeforeFlipsServesTheChordStepsAfterThem)
+{
+  // With chord steps across flips (the default) and without (the first step after a batch of
+  // flips factorizes): the same flips and equilibrium, some chord steps made with a
+  // factorization from before the flips, and fewer factorizations (measured on the 10,000-cell
+  // warm frame: 2 -> 1).
+  const NewtonOptions o = WarmOptions();
+  ASSERT_TRUE(o.chordAcrossFlips);
+  NewtonOptions without = o;
+  without.chordAcrossFlips = false;
+  SameWarmEquilibria(o, without, [](Boundary, const EquilibriumReport& r, const EquilibriumReport& ro) {
+    EXPECT_GT(r.chordStepsAfterFlips, 0);
+    EXPECT_EQ(ro.chordStepsAfterFlips, 0);
+    EXPECT_LT(r.factorizations, ro.factorizations);
+    EXPECT_LT(r.analyses, ro.analyses);
   });
 }
 
