@@ -187,7 +187,8 @@ public:
   bool Rebuild(IterationResult& out) override;
   /** The solver's analysis of K's pattern. */
   bool AnalyseNow(IterationResult& out);
-  /** Changed = the unknowns whose rows differ between Before and K, and ChangedRings rings. */
+  /** Changed = the unknowns whose rows differ between the factorization's pattern and K's,
+   *  and ChangedRings rings. */
   void MarkChanged();
   /** ChangedSolver = K on Changed (shifted as the solver's factorization was), ChangedRows. */
   bool FactorizeChanged();
@@ -402,7 +403,8 @@ private:
   bool AnalysisPending = false; ///< K's pattern changed since the solver's analysis
   bool Stale = false; ///< the factorization is of K's pattern before flips (see Rebuild)
   double FactorDelta = 0.0; ///< the shift of the solver's factorization
-  SymmetricMatrix Before; ///< the pattern of the solver's factorization (when Stale)
+  /** The pattern of the solver's factorization (when Stale; its values are not kept). */
+  std::vector<int> BeforeOuter, BeforeInner;
   std::vector<int> Changed; ///< Stale: the unknowns near the rows the flips changed, ascending
   Eigen::SparseMatrix<double, Eigen::RowMajor> ChangedRows; ///< K's rows of Changed
   std::unique_ptr<LinearSolver> ChangedSolver; ///< factorization of K on Changed
@@ -529,7 +531,10 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
   const bool reuse = this->ChordReady && this->HaveFactor;
   if (reuse && !this->Stale)
   {
-    this->Before.swap(this->K); // the pattern of the solver's factorization
+    // The pattern of the solver's factorization.
+    const int* outer = this->K.outerIndexPtr();
+    this->BeforeOuter.assign(outer, outer + this->K.cols() + 1);
+    this->BeforeInner.assign(this->K.innerIndexPtr(), this->K.innerIndexPtr() + outer[this->K.cols()]);
   }
   this->Number();
   this->ChordReady = false;
@@ -644,7 +649,7 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
   }
   this->Diagonal.assign(this->N, 0.0);
   if (this->O.chordSteps && this->O.chordAcrossFlips && !this->IsPatch && reuse &&
-    this->N == this->LastN && this->Before.cols() == this->N)
+    this->N == this->LastN && this->BeforeOuter.size() == static_cast<std::size_t>(this->N) + 1)
   {
     // See ChangedRings: the next step may be a chord step with the last factorization.
     this->AnalysisPending = true;
@@ -659,8 +664,8 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
 void SaddlePointSystem::MarkChanged()
 {
   std::vector<char> mark(this->N, 0);
-  const int* bo = this->Before.outerIndexPtr();
-  const int* bi = this->Before.innerIndexPtr();
+  const int* bo = this->BeforeOuter.data();
+  const int* bi = this->BeforeInner.data();
   const int* ko = this->K.outerIndexPtr();
   const int* ki = this->K.innerIndexPtr();
   for (int c = 0; c < this->N; ++c)
@@ -769,7 +774,8 @@ bool SaddlePointSystem::AnalyseNow(IterationResult& out)
   this->AnalysisPending = false;
   this->Stale = false;
   this->HaveFactor = false;
-  this->Before = SymmetricMatrix();
+  this->BeforeOuter = std::vector<int>();
+  this->BeforeInner = std::vector<int>();
   ++this->Analyses;
   // The unknowns are the same after T1 flips (a flip keeps every index): the ordering may stay.
   const bool same = this->Analyses > 1 && this->N == this->LastN;
