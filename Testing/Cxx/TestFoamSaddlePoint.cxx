@@ -927,38 +927,46 @@ NewtonOptions WarmOptions()
 }
 } // namespace
 
+namespace
+{
+/** SameWarmEquilibria with a default-on option of the chord steps and without it: steps of the
+ *  kind `steps` counts happen only with it, with fewer factorizations, and no more analyses
+ *  (fewer if `fewerAnalyses`). */
+void ChordWithAndWithout(bool NewtonOptions::*option, int EquilibriumReport::*steps, bool fewerAnalyses)
+{
+  const NewtonOptions o = WarmOptions();
+  ASSERT_TRUE(o.*option);
+  NewtonOptions without = o;
+  without.*option = false;
+  SameWarmEquilibria(o, without, [&](Boundary, const EquilibriumReport& r, const EquilibriumReport& ro) {
+    EXPECT_GT(r.*steps, 0);
+    EXPECT_EQ(ro.*steps, 0);
+    EXPECT_LT(r.factorizations, ro.factorizations);
+    EXPECT_LE(r.analyses, ro.analyses);
+    if (fewerAnalyses)
+    {
+      EXPECT_LT(r.analyses, ro.analyses) << "the analysis after the flips was not saved";
+    }
+  });
+}
+} // namespace
+
 TEST(SaddlePoint, ChordStepsReachTheSameEquilibriaWithFewerFactorizations)
 {
   // With chord steps (GMRES preconditioned by the last factorization; the default) and without
   // (every step factorizes): fewer factorizations with them (measured on the 10,000-cell warm
   // frame: 3 -> 2).
-  const NewtonOptions o = WarmOptions();
-  ASSERT_TRUE(o.chordSteps);
-  NewtonOptions without = o;
-  without.chordSteps = false;
-  SameWarmEquilibria(o, without, [](Boundary, const EquilibriumReport& r, const EquilibriumReport& ro) {
-    EXPECT_GT(r.chordSteps, 0);
-    EXPECT_EQ(ro.chordSteps, 0);
-    EXPECT_LT(r.factorizations, ro.factorizations);
-  });
+  ChordWithAndWithout(&NewtonOptions::chordSteps, &EquilibriumReport::chordSteps, false);
 }
 
 TEST(SaddlePoint, AFactorizationFromBeforeFlipsServesTheChordStepsAfterThem)
 {
   // With chord steps across flips (the default) and without (the first step after a batch of
   // flips factorizes): the same flips and equilibrium, some chord steps made with a
-  // factorization from before the flips, and fewer factorizations (measured on the 10,000-cell
-  // warm frame: 2 -> 1).
-  const NewtonOptions o = WarmOptions();
-  ASSERT_TRUE(o.chordAcrossFlips);
-  NewtonOptions without = o;
-  without.chordAcrossFlips = false;
-  SameWarmEquilibria(o, without, [](Boundary, const EquilibriumReport& r, const EquilibriumReport& ro) {
-    EXPECT_GT(r.chordStepsAfterFlips, 0);
-    EXPECT_EQ(ro.chordStepsAfterFlips, 0);
-    EXPECT_LT(r.factorizations, ro.factorizations);
-    EXPECT_LT(r.analyses, ro.analyses);
-  });
+  // factorization from before the flips, fewer factorizations and fewer analyses (measured on
+  // the 10,000-cell warm frame: 2 -> 1 each).
+  ChordWithAndWithout(
+    &NewtonOptions::chordAcrossFlips, &EquilibriumReport::chordStepsAfterFlips, true);
 }
 
 TEST(SaddlePoint, BatchesOfASettledNetworkReachTheSameWarmEquilibria)
