@@ -75,6 +75,12 @@ constexpr int ChordKrylov = 8;
  *  30 Figure-6 steps of seed 2 578 -> 549 factorizations; 10 periodic diffusion steps 182 ->
  *  177; the first three 10^5-cell steps 13 / 30 / 14 -> 11 / 28 / 14. */
 constexpr int ChangedRings = 2;
+/* When the first chord step after a batch of flips is refused (its GMRES did not reach the ratio,
+ * or showed a lost inertia), no later batch of the solve tries again: on the tiled 10^5- and
+ * 10^6-cell frames, whose first steps factorize at the smallest shift, the corrected
+ * factorization showed Ritz values of -285 and -293 after the first batch (3 GMRES iterations
+ * of 0.35 and 3.2 s each, wasted), where on the warm 10,000-cell frames (shifts 1e-10 and 1e-4)
+ * and in coarsening steps (2.6e-6 to 1e-4) it served with 0.56-0.97. */
 /** A chord step is refused if a Ritz value of the preconditioned Newton matrix has a real part
  *  below minus this (see KrylovResult): the matrix has lost the inertia of a stable foam that
  *  the factorization had, and the step might make for a saddle. A mode softer than the shift
@@ -402,6 +408,8 @@ private:
   bool HaveFactor = false; ///< the solver holds a factorization of a system of N unknowns
   bool AnalysisPending = false; ///< K's pattern changed since the solver's analysis
   bool Stale = false; ///< the factorization is of K's pattern before flips (see Rebuild)
+  bool StaleRefused = false; ///< a first chord step across flips was refused in this solve
+  int StaleTaken = 0; ///< chord steps across the last batch of flips
   double FactorDelta = 0.0; ///< the shift of the solver's factorization
   /** The pattern of the solver's factorization (when Stale; its values are not kept). */
   std::vector<int> BeforeOuter, BeforeInner;
@@ -649,12 +657,14 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
   }
   this->Diagonal.assign(this->N, 0.0);
   if (this->O.chordSteps && this->O.chordAcrossFlips && !this->IsPatch && reuse &&
-    this->N == this->LastN && this->BeforeOuter.size() == static_cast<std::size_t>(this->N) + 1)
+    !this->StaleRefused && this->N == this->LastN &&
+    this->BeforeOuter.size() == static_cast<std::size_t>(this->N) + 1)
   {
     // See ChangedRings: the next step may be a chord step with the last factorization.
     this->AnalysisPending = true;
     this->ChordReady = true;
     this->Stale = true;
+    this->StaleTaken = 0;
     this->MarkChanged();
     return true;
   }
@@ -994,9 +1004,14 @@ IterationResult SaddlePointSystem::Iterate()
   {
     return out;
   }
-  if (this->AnalysisPending && !this->AnalyseNow(out))
+  if (this->AnalysisPending)
   {
-    return out;
+    // The flips' factorization made no step at all: not again in this solve.
+    this->StaleRefused = this->StaleRefused || this->StaleTaken == 0;
+    if (!this->AnalyseNow(out))
+    {
+      return out;
+    }
   }
   this->Assemble(true);
   const double residual0 = this->ResidualNorm();
@@ -1421,6 +1436,7 @@ bool SaddlePointSystem::ChordStep(IterationResult& out)
       this->AfterFlips = false;
       ++this->ChordSteps;
       this->ChordStepsAfterFlips += this->Stale ? 1 : 0;
+      this->StaleTaken += this->Stale ? 1 : 0;
       return true;
     }
   }
