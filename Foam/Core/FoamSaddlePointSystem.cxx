@@ -535,16 +535,17 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
 {
   Mesh& m = this->M;
   // The flips came after a step that a chord step could have followed: the factorization may
-  // serve after them too (see below).
-  const bool reuse = this->ChordReady && this->HaveFactor;
-  if (reuse && !this->Stale)
-  {
-    // The pattern of the solver's factorization.
-    const int* outer = this->K.outerIndexPtr();
-    this->BeforeOuter.assign(outer, outer + this->K.cols() + 1);
-    this->BeforeInner.assign(this->K.innerIndexPtr(), this->K.innerIndexPtr() + outer[this->K.cols()]);
-  }
+  // serve after them too (see ChangedRings and below).
+  const bool reuse = this->ChordReady && this->HaveFactor && this->O.chordSteps &&
+    this->O.chordAcrossFlips && !this->IsPatch && !this->StaleRefused;
   this->Number();
+  if (reuse && !this->Stale && this->N == this->LastN && this->K.cols() == this->N)
+  {
+    // The pattern of the solver's factorization (K's, before it is built anew below).
+    const int* outer = this->K.outerIndexPtr();
+    this->BeforeOuter.assign(outer, outer + this->N + 1);
+    this->BeforeInner.assign(this->K.innerIndexPtr(), this->K.innerIndexPtr() + outer[this->N]);
+  }
   this->ChordReady = false;
   if (this->PenaltyFloor == 0.0)
   {
@@ -656,8 +657,7 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
     this->DiagonalSlot[i] = outer[i]; // rows ascend from the diagonal
   }
   this->Diagonal.assign(this->N, 0.0);
-  if (this->O.chordSteps && this->O.chordAcrossFlips && !this->IsPatch && reuse &&
-    !this->StaleRefused && this->N == this->LastN &&
+  if (reuse && this->N == this->LastN &&
     this->BeforeOuter.size() == static_cast<std::size_t>(this->N) + 1)
   {
     // See ChangedRings: the next step may be a chord step with the last factorization.
