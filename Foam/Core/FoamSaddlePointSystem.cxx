@@ -194,9 +194,11 @@ public:
   /** The solver's analysis of K's pattern. */
   bool AnalyseNow(IterationResult& out);
   /** Changed = the unknowns whose rows differ between the factorization's pattern and K's,
-   *  and ChangedRings rings. */
+   *  and ChangedRings rings; the patterns of ChangedRows and ChangedBlock, and the block's
+   *  analysis. */
   void MarkChanged();
-  /** ChangedSolver = K on Changed (shifted as the solver's factorization was), ChangedRows. */
+  /** K's current values into ChangedRows and ChangedBlock (shifted as the solver's
+   *  factorization was), and the block factorized. */
   bool FactorizeChanged();
   IterationResult Iterate() override;
   std::string Worst() const override;
@@ -319,7 +321,7 @@ private:
     // convergence can use, between ChordForcingMin and ChordForcing.
     const double forcing =
       std::clamp(0.9 * this->LastRatio * this->LastRatio, ChordForcingMin, ChordForcing);
-    if (this->Stale && !this->FactorizeChanged())
+    if (this->Stale && !(this->ChangedAnalysed && this->FactorizeChanged()))
     {
       return false;
     }
@@ -415,7 +417,10 @@ private:
   std::vector<int> BeforeOuter, BeforeInner;
   std::vector<int> Changed; ///< Stale: the unknowns near the rows the flips changed, ascending
   Eigen::SparseMatrix<double, Eigen::RowMajor> ChangedRows; ///< K's rows of Changed
-  std::unique_ptr<LinearSolver> ChangedSolver; ///< factorization of K on Changed
+  SymmetricMatrix ChangedBlock; ///< K on Changed (lower triangle), shifted
+  std::vector<int> ChangedRowSlot, ChangedBlockSlot; ///< where their values are in K (see MarkChanged)
+  std::unique_ptr<LinearSolver> ChangedSolver; ///< factorization of ChangedBlock
+  bool ChangedAnalysed = false;
   double LastRatio = 1.0;  ///< the residual the last accepted step left, over the one before
   double StartMeanPressure = 0.0;
   int LastN = 0; ///< the size of the last analysed system
@@ -714,69 +719,90 @@ void SaddlePointSystem::MarkChanged()
     mark.swap(next);
   }
   this->Changed.clear();
+  std::vector<int> position(this->N, -1);
   for (int i = 0; i < this->N; ++i)
   {
     if (mark[i])
     {
+      position[i] = static_cast<int>(this->Changed.size());
       this->Changed.push_back(i);
     }
   }
-}
-
-bool SaddlePointSystem::FactorizeChanged()
-{
+  // The pattern of K's rows of Changed and of K on Changed, each entry's value the slot of K it
+  // comes from (exact in a double; a diagonal entry of the block -1 - its unknown, since it is
+  // shifted), so that FactorizeChanged only copies values.
   const int n = static_cast<int>(this->Changed.size());
-  std::vector<int> position(this->N, -1);
-  for (int i = 0; i < n; ++i)
-  {
-    position[this->Changed[i]] = i;
-  }
-  double mean = 0.0;
-  for (int i = 0; i < this->Ny; ++i)
-  {
-    mean += std::abs(this->Diagonal[i]) / std::max(this->Ny, 1);
-  }
-  const double delta = this->FactorDelta;
-  std::vector<Eigen::Triplet<double>> local, rows;
-  const int* ko = this->K.outerIndexPtr();
-  const int* ki = this->K.innerIndexPtr();
-  const double* kv = this->K.valuePtr();
+  std::vector<Eigen::Triplet<double>> rows, block;
   for (int c = 0; c < this->N; ++c)
   {
     for (int q = ko[c]; q < ko[c + 1]; ++q)
     {
       const int r = ki[q];
-      double v = kv[q];
       if (position[r] >= 0)
       {
-        rows.emplace_back(position[r], c, v);
+        rows.emplace_back(position[r], c, q);
       }
       if (position[c] >= 0 && r != c)
       {
-        rows.emplace_back(position[c], r, v);
+        rows.emplace_back(position[c], r, q);
       }
       if (position[r] >= 0 && position[c] >= 0)
       {
-        if (r == c)
-        {
-          v = r < this->Ny
-            ? this->Diagonal[r] + delta * std::max(std::abs(this->Diagonal[r]), 1e-3 * mean)
-            : -ConstraintShift;
-        }
-        local.emplace_back(position[r], position[c], v);
+        block.emplace_back(position[r], position[c], r == c ? -1 - r : q);
       }
     }
   }
-  SymmetricMatrix a(n, n);
-  a.setFromTriplets(local.begin(), local.end());
   this->ChangedRows.resize(n, this->N);
   this->ChangedRows.setFromTriplets(rows.begin(), rows.end());
+  this->ChangedBlock.resize(n, n);
+  this->ChangedBlock.setFromTriplets(block.begin(), block.end());
+  auto slots = [](const double* v, Eigen::Index count, std::vector<int>& out) {
+    out.resize(static_cast<std::size_t>(count));
+    for (Eigen::Index p = 0; p < count; ++p)
+    {
+      out[p] = static_cast<int>(v[p]);
+    }
+  };
+  slots(this->ChangedRows.valuePtr(), this->ChangedRows.nonZeros(), this->ChangedRowSlot);
+  slots(this->ChangedBlock.valuePtr(), this->ChangedBlock.nonZeros(), this->ChangedBlockSlot);
   if (!this->ChangedSolver)
   {
     this->ChangedSolver = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Eigen);
   }
-  return this->ChangedSolver && this->ChangedSolver->Analyse(a, 0.0) == LinearStatus::Ok &&
-    this->ChangedSolver->Factorize(a) == LinearStatus::Ok;
+  this->ChangedAnalysed = this->ChangedSolver &&
+    this->ChangedSolver->Analyse(this->ChangedBlock, 0.0) == LinearStatus::Ok;
+}
+
+bool SaddlePointSystem::FactorizeChanged()
+{
+  // The pattern is MarkChanged's; here K's current values go into it.
+  double mean = 0.0;
+  for (int i = 0; i < this->Ny; ++i)
+  {
+    mean += std::abs(this->Diagonal[i]) / std::max(this->Ny, 1);
+  }
+  const double* kv = this->K.valuePtr();
+  double* rows = this->ChangedRows.valuePtr();
+  for (std::size_t p = 0; p < this->ChangedRowSlot.size(); ++p)
+  {
+    rows[p] = kv[this->ChangedRowSlot[p]];
+  }
+  double* local = this->ChangedBlock.valuePtr();
+  for (std::size_t p = 0; p < this->ChangedBlockSlot.size(); ++p)
+  {
+    const int q = this->ChangedBlockSlot[p];
+    if (q >= 0)
+    {
+      local[p] = kv[q];
+      continue;
+    }
+    // A diagonal entry (-1 - its unknown), shifted as the solver's factorization was.
+    const int r = -1 - q;
+    local[p] = r < this->Ny
+      ? this->Diagonal[r] + this->FactorDelta * std::max(std::abs(this->Diagonal[r]), 1e-3 * mean)
+      : -ConstraintShift;
+  }
+  return this->ChangedSolver && this->ChangedSolver->Factorize(this->ChangedBlock) == LinearStatus::Ok;
 }
 
 bool SaddlePointSystem::AnalyseNow(IterationResult& out)
