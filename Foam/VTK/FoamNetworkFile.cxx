@@ -248,7 +248,11 @@ bool WritePolyDataFile(vtkPolyData* data, const std::string& path, std::string* 
   writer->SetFileName(tmp.c_str());
   writer->SetDataModeToAppended();
   writer->EncodeAppendedDataOff();
+  // zlib's fastest level: measured on a 100,000-cell frame (read and written again by
+  // `foam generate --from`), 7.97 s against 9.16 s at VTK's default level 5 (44 s at 9), for
+  // files of 83.9 against 82.7 MB (the arcs' points and the cells' triangles hardly compress).
   writer->SetCompressorTypeToZLib();
+  writer->SetCompressionLevel(1);
   writer->SetHeaderTypeToUInt64();
   const int ok = writer->Write();
   if (!ok || messages->Errors > 0)
