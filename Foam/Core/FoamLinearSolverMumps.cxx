@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -171,8 +173,16 @@ public:
     // More working space when the pivots delayed by two-by-two pivoting need it (INFOG(1) = -8,
     // -9: the estimate was too small).
     this->Id.icntl[13] = 30;
+    // MUMPS's main workspace (S: the fronts, the factor, the stack of contribution blocks) is
+    // ours and kept from one factorization to the next (WK_USER): MUMPS would allocate it
+    // afresh for each, and the kernel map and clear every page of it again. Measured at
+    // 800,000 unknowns (a 670 MB workspace, one core): 2.8-3.3 s -> 2.0-2.5 s a factorization;
+    // at 80,000 no difference.
+    double want = this->Id.info[7] < 0 ? -1e6 * this->Id.info[7] : this->Id.info[7];
+    want *= 1.0 + this->Id.icntl[13] / 100.0;
     for (int attempt = 0; attempt < 4; ++attempt)
     {
+      this->Provide(want);
       this->Id.job = 2;
       dmumps_c(&this->Id);
       const int info = this->Id.infog[0];
@@ -192,6 +202,7 @@ public:
         break;
       }
       this->Id.icntl[13] *= 2;
+      want *= 2.0;
     }
     const int info = this->Id.infog[0];
     if (info == -10)
@@ -229,6 +240,32 @@ public:
   }
 
 private:
+  /** At least `reals` of workspace for MUMPS (WK_USER), kept while it is large enough. Its
+   *  size LWK_USER counts reals up to 10^9, and millions of reals (negative) above. */
+  void Provide(double reals)
+  {
+    constexpr long long Million = 1000000;
+    long long size = static_cast<long long>(std::ceil(std::max(reals, 1.0)));
+    size = size <= 1000 * Million ? size : (size + Million - 1) / Million * Million;
+    if (size > this->WorkspaceSize)
+    {
+      this->Workspace.reset(); // the old one first: both at once would double the peak
+      // Not value-initialized: MUMPS writes before it reads, and touches the pages then.
+      this->Workspace.reset(new (std::nothrow) double[static_cast<std::size_t>(size)]);
+      this->WorkspaceSize = this->Workspace ? size : 0;
+    }
+    if (!this->Workspace)
+    {
+      // Not to be had: MUMPS allocates its own (and says -13 if it cannot either).
+      this->Id.wk_user = nullptr;
+      this->Id.lwk_user = 0;
+      return;
+    }
+    this->Id.wk_user = this->Workspace.get();
+    this->Id.lwk_user = this->WorkspaceSize <= 1000 * Million
+      ? static_cast<int>(this->WorkspaceSize)
+      : -static_cast<int>(this->WorkspaceSize / Million);
+  }
   void Quiet()
   {
     this->Id.icntl[0] = -1; // no error messages
@@ -244,6 +281,8 @@ private:
   std::vector<double> Values;
   std::vector<int> Permutation; ///< the last analysis's ordering (SYM_PERM, 1-based)
   int Kept = 0;                 ///< analyses since the last fresh ordering
+  std::unique_ptr<double[]> Workspace; ///< MUMPS's S, kept (WK_USER)
+  long long WorkspaceSize = 0;         ///< its reals
 };
 } // namespace
 

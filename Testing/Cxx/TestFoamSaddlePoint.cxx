@@ -21,6 +21,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <string>
 #include <utility>
 
 using namespace foam;
@@ -545,6 +546,89 @@ TEST(LinearSolver, BackEndsSolveAndCountTheInertia)
     std::unique_ptr<LinearSolver> pd = MakeLinearSolver(MatrixKind::PositiveDefinite, backend);
     ASSERT_EQ(pd->Analyse(kkt, 0.0), LinearStatus::Ok);
     EXPECT_NE(pd->Factorize(kkt), LinearStatus::Ok);
+  }
+}
+
+namespace
+{
+/** A saddle-point matrix of a side x side grid: [L + I, C'; C, 0], L the grid's Laplacian
+ *  (scaled by `scale`), C summing each run of four consecutive unknowns (side^2 / 4 constraints).
+ *  Its inertia: side^2 positive eigenvalues, side^2 / 4 negative ones. */
+SymmetricMatrix GridSaddlePoint(int side, double scale)
+{
+  const int n = side * side, m = n / 4;
+  std::vector<Eigen::Triplet<double>> t;
+  for (int i = 0; i < side; ++i)
+  {
+    for (int j = 0; j < side; ++j)
+    {
+      const int k = i * side + j;
+      t.emplace_back(k, k, 1.0 + 4.0 * scale);
+      if (j + 1 < side)
+      {
+        t.emplace_back(k + 1, k, -scale);
+      }
+      if (i + 1 < side)
+      {
+        t.emplace_back(k + side, k, -scale);
+      }
+    }
+  }
+  for (int r = 0; r < m; ++r)
+  {
+    for (int q = 0; q < 4; ++q)
+    {
+      t.emplace_back(n + r, 4 * r + q, 1.0);
+    }
+  }
+  SymmetricMatrix a(n + m, n + m);
+  a.setFromTriplets(t.begin(), t.end());
+  return a;
+}
+} // namespace
+
+TEST(LinearSolver, MumpsKeepsItsWorkspaceAcrossFactorizationsAndPatterns)
+{
+  // MUMPS works in a workspace of ours (WK_USER), kept from one factorization to the next and
+  // grown when an analysis asks for more: the same solver factorizes a small system, the same
+  // pattern with other values, a system needing far more workspace, and the small one again,
+  // each solved to the round-off with the right inertia.
+  if (!LinearBackendAvailable(LinearBackend::Mumps))
+  {
+    GTEST_SKIP() << "MUMPS is not built in";
+  }
+  std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Mumps);
+  ASSERT_TRUE(s);
+  double smallBytes = 0.0;
+  for (const auto& [side, scale] : std::vector<std::pair<int, double>>{
+         { 20, 1.0 }, { 20, 3.0 }, { 160, 1.0 }, { 160, 0.5 }, { 20, 2.0 } })
+  {
+    SCOPED_TRACE(
+      std::to_string(side) + " x " + std::to_string(side) + ", scale " + std::to_string(scale));
+    const SymmetricMatrix a = GridSaddlePoint(side, scale);
+    ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+    if (side == 20)
+    {
+      smallBytes = s->PredictedBytes();
+    }
+    else
+    {
+      EXPECT_GT(s->PredictedBytes(), 10.0 * smallBytes) << "the large system is not larger";
+    }
+    ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+    EXPECT_EQ(s->NegativeEigenvalues(), side * side / 4);
+    for (int rhs = 0; rhs < 2; ++rhs)
+    {
+      Eigen::VectorXd b(a.cols());
+      for (Eigen::Index i = 0; i < b.size(); ++i)
+      {
+        b[i] = std::sin(0.37 * static_cast<double>(i) + rhs) + 0.5;
+      }
+      Eigen::VectorXd x = b;
+      ASSERT_TRUE(s->Solve(x)) << s->Message();
+      const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
+      EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>()));
+    }
   }
 }
 
