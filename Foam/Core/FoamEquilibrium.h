@@ -74,8 +74,11 @@ struct EquilibriumReport
   int analyses = 0;       ///< Newton: symbolic analyses (one per topology)
   int chordSteps = 0;     ///< Newton: steps made without a factorization of their own (chord steps)
   int chordStepsAfterFlips = 0; ///< ... of them, with a factorization made before flips
-  int patches = 0;        ///< Newton: chunks of flips whose cells were relaxed first (FoamT1Policy.h)
+  /** Newton: patches relaxed with the rest held: the cells around chunks of flips
+   *  (FoamT1Policy.h) and where the residual was concentrated (NewtonOptions::residualPatches). */
+  int patches = 0;
   int patchFactorizations = 0; ///< ... the factorizations of their (small) systems
+  int residualPatches = 0; ///< ... of them, residual patches that were kept
   /** The saddle-point solve failed and Levenberg-Marquardt solved from its start (FoamNewton.h). */
   bool fallback = false;
   /** The saddle-point solve failed and then reached the targets in this many stages from the

@@ -8,6 +8,8 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -120,6 +122,23 @@ constexpr int ParallelUnknowns = 20000;
  *  either way. */
 constexpr int PatchFlips = 16;
 constexpr int PatchIterations = 25;
+/** Residual patches (NewtonOptions::residualPatches): made when at most ResidualPatchEquations of
+ *  the equations carry ResidualPatchShare of the residual's square, kept when they cut it by
+ *  ResidualPatchGain at least. Measured (one core each, load about 2; whole-system
+ *  factorizations): 10 periodic diffusion steps of 10^4 cells 177 -> 131, 30 Figure-6 steps 613 ->
+ *  422, the raw periodic 10^4 start 84 -> 59, the raw free one 54 -> 55; the first three 10^5
+ *  coarsening steps 11 / 28 / 14 -> 3 / 23 / 14. A share of 0.9 within 2 % of the equations gave
+ *  182 on the first. */
+constexpr double ResidualPatchShare = 0.95;
+constexpr double ResidualPatchEquations = 0.01;
+constexpr double ResidualPatchGain = 0.5;
+
+/** FOAMVTK_TRACE_NEWTON (see FoamSaddlePointSystem.cxx): one stderr line per residual patch. */
+bool TraceNewtonLoop()
+{
+  static const bool on = std::getenv("FOAMVTK_TRACE_NEWTON") != nullptr;
+  return on;
+}
 /** A failed saddle-point solve whose start has a cell more than this fraction off its target is
  *  repeated in TargetStages stages of the targets (RelaxNewton) before Levenberg-Marquardt is
  *  tried (measured: a 2,000-cell periodic start with polydispersity 0.5, seed 8, that the saddle
@@ -311,7 +330,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     ? MakeSaddlePointSystem(m, o, *solver)
     : MakeLevenbergMarquardtSystem(m, o, *solver);
   T1Policy t1(o.t1, m, o.gamma);
-  int patches = 0, patchFactorizations = 0;
+  int patches = 0, patchFactorizations = 0, residualPatches = 0;
 
   auto count = [&]() {
     r.t1Flips = t1.Flips();
@@ -327,6 +346,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.chordStepsAfterFlips = system->ChordStepsAfterFlips;
     r.patches = patches;
     r.patchFactorizations = patchFactorizations;
+    r.residualPatches = residualPatches;
     r.startEstimated = estimated;
   };
   bool rebuild = true;
@@ -400,6 +420,42 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     }
     else
     {
+      if (o.residualPatches && step.accepted && !r.converged)
+      {
+        // The residual of a coarsening step's start is soon concentrated at a few places (after
+        // the first Newton step, 1 % of the equations carry 85-100 % of its square: the cells
+        // next to the ones that vanished, small cells, tangles): those places are relaxed with
+        // the rest held, as around flips, and the whole network goes on from there if that
+        // at least halved the residual (else the state is put back).
+        const std::vector<Index> hot = system->HotCells(ResidualPatchShare, ResidualPatchEquations);
+        if (!hot.empty())
+        {
+          const double before = system->Residual();
+          StateCopy saved;
+          saved.Save(m);
+          const PatchResult p = RelaxPatch(m, o, PatchAroundCells(m, hot, o.t1.patchRings), PatchIterations);
+          patches += 1;
+          patchFactorizations += p.factorizations;
+          const double after = p.converged ? system->Residual() : before;
+          const bool kept = p.converged && after <= ResidualPatchGain * before;
+          if (TraceNewtonLoop())
+          {
+            std::fprintf(stderr, "residual patch: %zu cells, %d unknowns, %d iterations, residual %.3g -> %.3g: %s\n",
+              hot.size(), p.unknowns, p.iterations, before, after,
+              kept ? "kept" : (p.converged ? "undone" : "not converged"));
+          }
+          if (kept)
+          {
+            ++residualPatches;
+            system->Relaxed();
+          }
+          else if (p.converged)
+          {
+            saved.Restore(m);
+          }
+          r = Measure(m, o);
+        }
+      }
       count();
       if (!step.accepted)
       {

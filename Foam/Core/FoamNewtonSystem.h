@@ -53,6 +53,19 @@ public:
   virtual void Finish() {}
   /** A batch of flips was made: the next iteration may expect a saddle. */
   virtual void Flipped() {}
+  /** The residual was concentrated and a patch relaxed it (RelaxPatch): the next step's shift
+   *  may start low. */
+  virtual void Relaxed() {}
+  /** The cells where the residual is concentrated: those at the fewest equations that carry
+   *  `share` of its square, if they are at most `fraction` of the equations (else none). */
+  /** The residual norm of the equations at the current state (-1: not known). */
+  virtual double Residual() { return -1.0; }
+  virtual std::vector<Index> HotCells(double share, double fraction) const
+  {
+    (void)share;
+    (void)fraction;
+    return {};
+  }
   int Factorizations = 0;
   int Analyses = 0;
   int ChordSteps = 0; ///< steps made with an earlier factorization
@@ -67,6 +80,8 @@ bool StepBreaksCells(const Mesh& mesh, const std::vector<char>& simple);
 /** The cells within `rings` rings of neighbours of the flipped films' four cells (per face, 1
  *  inside; the ghost is never inside and not crossed). */
 std::vector<char> PatchAround(const Mesh& mesh, const std::vector<Index>& films, int rings);
+/** The cells within `rings` rings of neighbours of the given cells. */
+std::vector<char> PatchAroundCells(const Mesh& mesh, const std::vector<Index>& cells, int rings);
 
 /** What a patch relaxation did. */
 struct PatchResult

@@ -44,8 +44,8 @@ public:
   ///@}
 
   ///@{
-  /** Tolerances: largest relative area error (default 1e-9), largest angle error in degrees
-   *  (default 1e-7). */
+  /** Tolerances: largest relative area error (default 1e-9), largest angle error in radians
+   *  (default 1e-7, as `foam relax --angle-tolerance`). */
   vtkSetMacro(AreaTolerance, double);
   vtkGetMacro(AreaTolerance, double);
   vtkSetMacro(AngleTolerance, double);

@@ -787,6 +787,7 @@ std::pair<EquilibriumReport, EquilibriumReport> RelaxWithAndWithoutPatches(Mesh&
 {
   NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
   o.t1.distance = d;
+  o.residualPatches = false; // the patches around flips alone (residual patches: their own test)
   EXPECT_GT(o.t1.patchRings, 0);
   NewtonOptions without = o;
   without.t1.patchRings = 0;
@@ -1053,6 +1054,59 @@ TEST(SaddlePoint, AFactorizationFromBeforeFlipsServesTheChordStepsAfterThem)
     &NewtonOptions::chordAcrossFlips, &EquilibriumReport::chordStepsAfterFlips, true);
 }
 
+TEST(SaddlePoint, ResidualPatchesReachTheSameWarmEquilibria)
+{
+  // With residual patches (the default: where a step leaves the residual concentrated, the cells
+  // there relaxed first with the rest held) and without: the same flips and equilibrium, and
+  // residual patches kept only with them (on the free frame; the periodic one's residual stays
+  // spread).
+  const NewtonOptions o = WarmOptions();
+  ASSERT_TRUE(o.residualPatches);
+  NewtonOptions without = o;
+  without.residualPatches = false;
+  int kept = 0;
+  SameWarmEquilibria(o, without, [&](Boundary, const EquilibriumReport& r, const EquilibriumReport& ro) {
+    kept += r.residualPatches;
+    EXPECT_EQ(ro.residualPatches, 0);
+  });
+  EXPECT_GT(kept, 0) << "no residual patch was made: the case no longer tests them";
+}
+
+TEST(SaddlePoint, AResidualPatchRelaxesOneDisturbedJunction)
+{
+  // An equilibrium with one junction moved by a fifth of the mean film length: after the first
+  // Newton step the residual sits around that junction, a residual patch relaxes it there, and
+  // the network returns to the same equilibrium as without residual patches.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = WarmFrame(b, 600, 3, 0.0, 0);
+    NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
+    ASSERT_TRUE(RelaxNewton(m, o).converged);
+    const Mesh relaxed = m;
+    double mean = 0.0;
+    for (Index e = 0; e < m.NumberOfFilms(); ++e)
+    {
+      const Vec2 c = m.Chord(2 * e);
+      mean += std::hypot(c.x, c.y) / m.NumberOfFilms();
+    }
+    const Index v = m.NumberOfJunctions() / 2;
+    m.junctions[v].pos.x += 0.2 * mean;
+    Mesh plain = m;
+    NewtonOptions without = o;
+    without.residualPatches = false;
+    const EquilibriumReport r = RelaxNewton(m, o);
+    const EquilibriumReport rn = RelaxNewton(plain, without);
+    ASSERT_TRUE(r.converged) << r.ToString();
+    ASSERT_TRUE(rn.converged) << rn.ToString();
+    EXPECT_GT(r.residualPatches, 0) << r.ToString();
+    EXPECT_EQ(rn.residualPatches, 0);
+    ExpectSameEquilibrium(m, plain);
+    ExpectSameEquilibrium(m, relaxed);
+    std::cout << BoundaryName(b) << ": " << r.ToString() << "\nwithout: " << rn.ToString() << "\n";
+  }
+}
+
 TEST(SaddlePoint, BatchesOfASettledNetworkReachTheSameWarmEquilibria)
 {
   // Warm frames whose films flip after the first convergence: with the batches once the network
@@ -1115,11 +1169,12 @@ void ExpectStagedEquilibrium(const Mesh& start, const Mesh& m, const Equilibrium
 /** A 300-cell Poisson-Voronoi torus with log-normal targets of this spread, relaxed with flips
  *  (T_dist 0.05): checks that it reached its targets without Levenberg-Marquardt and returns
  *  how many target stages that took (-1: not converged). */
-int StagesOnTorus(std::uint64_t seed, double spread, int iterations = 200)
+int StagesOnTorus(std::uint64_t seed, double spread, int iterations = 200, bool residualPatches = true)
 {
   const Mesh start = Voronoi(Boundary::Periodic, 300, seed, 0, spread);
   Mesh m = start;
-  const NewtonOptions o = foamtest::Newton(iterations, 0.05);
+  NewtonOptions o = foamtest::Newton(iterations, 0.05);
+  o.residualPatches = residualPatches;
   const EquilibriumReport r = RelaxNewton(m, o);
   EXPECT_TRUE(r.converged) << r.ToString();
   if (!r.converged)
@@ -1172,8 +1227,9 @@ TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
   // chord steps solved by GMRES; with 22 to 35 then, 11 to 5 stages. Until then the case was a
   // stage that diverged: spread 1 seed 1, then spread 1.6 seed 3, then spread 2 seed 7, each of
   // which the solver's later changes let converge. A stage that runs out of iterations takes the
-  // same way back.)
-  EXPECT_GT(StagesOnTorus(5, 1.0, 24), 4) << "no stage failed: the case no longer tests the halving";
+  // same way back.) Measured without residual patches (NewtonOptions::residualPatches): with
+  // them, each quarter stage converges within 24 iterations.
+  EXPECT_GT(StagesOnTorus(5, 1.0, 24, false), 4) << "no stage failed: the case no longer tests the halving";
 }
 
 TEST(SaddlePoint, SmallCellsThatFlipsLeaveThreeSidedVanishAtOnce)

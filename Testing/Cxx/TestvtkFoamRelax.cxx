@@ -65,7 +65,8 @@ TEST(vtkFoamRelax, RelaxesOurNetworksAndPlainPolygons)
       o.gamma = 0.00025;
       const foam::EquilibriumReport check = foam::Measure(m, o);
       EXPECT_LT(check.maxAreaError, 1e-9);
-      EXPECT_LT(check.maxAngleError, 1e-7);
+      // The filter's tolerance (radians) against the largest angle error (degrees).
+      EXPECT_LE(check.maxAngleError * 3.14159265358979323846 / 180.0, relax->GetAngleTolerance());
       EXPECT_TRUE(check.converged) << check.ToString();
       // Plain polygons keep their areas (of the polygons as given, arcs sampled) as the targets.
       if (input == plain.GetPointer())

@@ -89,7 +89,7 @@
       <DoubleVectorProperty name="AngleTolerance" label="Angle Tolerance" command="SetAngleTolerance" number_of_elements="1"
         default_values="1e-07" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Equilibrium: largest angle error (degrees).</Documentation>
+        <Documentation>Equilibrium: largest angle error (radians).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="MaximumIterations" label="Maximum Iterations" command="SetMaximumIterations" number_of_elements="1"
         default_values="100" panel_visibility="advanced">
@@ -215,7 +215,7 @@
       <DoubleVectorProperty name="AngleTolerance" label="Angle Tolerance" command="SetAngleTolerance" number_of_elements="1"
         default_values="1e-07" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Largest angle error (degrees).</Documentation>
+        <Documentation>Largest angle error (radians).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="MaximumIterations" label="Maximum Iterations" command="SetMaximumIterations" number_of_elements="1"
         default_values="200" panel_visibility="advanced">
