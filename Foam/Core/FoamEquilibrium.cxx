@@ -25,6 +25,7 @@ void EquilibriumReport::AddWork(const EquilibriumReport& part)
   this->patches += part.patches;
   this->patchFactorizations += part.patchFactorizations;
   this->residualPatches += part.residualPatches;
+  this->patchRepairs += part.patchRepairs;
 }
 
 void EquilibriumReport::AddFlips(const EquilibriumReport& part)
@@ -42,7 +43,7 @@ void EquilibriumReport::ClearWorkAndFlips()
 {
   this->sweeps = this->factorizations = this->analyses = this->patches = this->chordSteps = 0;
   this->chordStepsAfterFlips = 0;
-  this->patchFactorizations = this->residualPatches = 0;
+  this->patchFactorizations = this->residualPatches = this->patchRepairs = 0;
   this->seconds = 0.0;
   this->t1Flips = this->t1Refused = this->t1FlipBacks = this->t1Batches = 0;
   this->t1LargestConvergedBatch = 0;
@@ -61,7 +62,8 @@ std::string EquilibriumReport::ToString() const
     this->t2Removals + this->lensRemovals > 0
       ? Cat(this->t2Removals, " three-sided and ", this->lensRemovals, " two-sided cells vanished; ")
       : std::string(), this->factorizations, " factorizations",
-    this->patches > 0 ? Cat(" (and ", this->patchFactorizations, " of ", this->patches, " patches", this->residualPatches > 0 ? Cat(", ", this->residualPatches, " of them residual patches kept") : std::string(), ")") : std::string(),
+    this->patches > 0 ? Cat(" (and ", this->patchFactorizations, " of ", this->patches, " patches", this->residualPatches > 0 ? Cat(", ", this->residualPatches, " of them residual patches kept") : std::string(),
+                        this->patchRepairs > 0 ? Cat(", ", this->patchRepairs, " repairs where one was refused") : std::string(), ")") : std::string(),
     this->fallback ? " (Levenberg-Marquardt after the saddle point failed)" : "",
     this->stages > 0 ? Cat(" (the targets in ", this->stages, " stages after the saddle point failed)") : std::string(),
     this->startEstimated ? "; start pressures and arcs from the cells' turning" : "",

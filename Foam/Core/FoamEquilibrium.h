@@ -79,6 +79,9 @@ struct EquilibriumReport
   int patches = 0;
   int patchFactorizations = 0; ///< ... the factorizations of their (small) systems
   int residualPatches = 0; ///< ... of them, residual patches that were kept
+  /** Residual patches refused at cells that looped at every trial, whose cells were repaired
+   *  then (NewtonOptions::residualPatches). */
+  int patchRepairs = 0;
   /** The saddle-point solve failed and Levenberg-Marquardt solved from its start (FoamNewton.h). */
   bool fallback = false;
   /** The saddle-point solve failed and then reached the targets in this many stages from the

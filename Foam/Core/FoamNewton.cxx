@@ -226,15 +226,15 @@ bool Straighten(Mesh& m, Index v);
 
 /** Repairs each cell's worst junction (a flip, else its films straightened); a cell within a
  *  ring of the films of a junction repaired here waits for the next refusal (the repair moved
- *  it). True if any was repaired. */
-bool RepairCells(Mesh& m, T1Policy& t1, const std::vector<Index>& cells, int iteration)
+ *  it). True if any was repaired. flipsBefore: as T1Policy::Repair's. */
+bool RepairCells(Mesh& m, T1Policy& t1, const std::vector<Index>& cells, int iteration, int flipsBefore = 2)
 {
   bool repaired = false;
   std::vector<char> touched(m.NumberOfFaces(), 0);
   for (Index f : cells)
   {
     const Index v = touched[f] ? None : WorstJunctionOf(m, f);
-    if (v == None || !(t1.Repair(m, v, iteration) || Straighten(m, v)))
+    if (v == None || !(t1.Repair(m, v, iteration, flipsBefore) || Straighten(m, v)))
     {
       continue;
     }
@@ -330,7 +330,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     ? MakeSaddlePointSystem(m, o, *solver)
     : MakeLevenbergMarquardtSystem(m, o, *solver);
   T1Policy t1(o.t1, m, o.gamma);
-  int patches = 0, patchFactorizations = 0, residualPatches = 0;
+  int patches = 0, patchFactorizations = 0, residualPatches = 0, patchRepairs = 0;
 
   auto count = [&]() {
     r.t1Flips = t1.Flips();
@@ -347,6 +347,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.patches = patches;
     r.patchFactorizations = patchFactorizations;
     r.residualPatches = residualPatches;
+    r.patchRepairs = patchRepairs;
     r.startEstimated = estimated;
   };
   bool rebuild = true;
@@ -452,6 +453,27 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
           else if (p.converged)
           {
             saved.Restore(m);
+          }
+          if (!p.converged && !p.tangled.empty() && t1.Active() && repairs < MaxRepairs &&
+            RepairCells(m, t1, p.tangled, it, 1))
+          {
+            // The patch was refused at cells that loop at every trial (in a few cheap
+            // factorizations): the whole network would meet them too, after some iterations at
+            // a raised shift. They are repaired now, as after the whole network's refusal but
+            // by films that have not flipped in this solve (otherwise five films flipped back
+            // in a raw 500-cell start; measured: the second 10^5-cell coarsening step 23 -> 15
+            // factorizations).
+            ++patchRepairs;
+            if (TraceNewtonLoop())
+            {
+              std::fprintf(stderr, "residual patch: %zu tangled cells repaired\n", p.tangled.size());
+            }
+            t1.RemoveSmallCells(m, it);
+            ++repairs;
+            rebuild = true;
+            r = Measure(m, o);
+            count();
+            continue;
           }
           r = Measure(m, o);
         }

@@ -90,6 +90,9 @@ struct PatchResult
   int iterations = 0;
   int factorizations = 0;
   int unknowns = 0;
+  /** Not converged because its last iteration was refused: the cells that looped at every
+   *  trial (IterationResult::tangled). */
+  std::vector<Index> tangled;
 };
 
 /**

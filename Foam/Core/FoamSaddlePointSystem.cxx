@@ -1707,6 +1707,7 @@ PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>&
       const IterationResult step = s.Iterate();
       if (!step.failure.empty() || !step.accepted)
       {
+        out.tangled = step.tangled;
         break;
       }
       out.converged = s.Converged();

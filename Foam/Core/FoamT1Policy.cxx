@@ -225,7 +225,7 @@ int T1Policy::Update(Mesh& m, const IterationState& state, int limit)
   return flipped;
 }
 
-bool T1Policy::Repair(Mesh& m, Index v, int iteration)
+bool T1Policy::Repair(Mesh& m, Index v, int iteration, int flipsBefore)
 {
   std::vector<std::pair<double, Index>> films;
   Index h = m.junctions[v].halfEdge;
@@ -238,7 +238,7 @@ bool T1Policy::Repair(Mesh& m, Index v, int iteration)
   for (const auto& [length, e] : films)
   {
     (void)length;
-    if (this->FlipsOf[e] < 2 && this->TryFlip(m, e, iteration))
+    if (this->FlipsOf[e] < std::min(flipsBefore, 2) && this->TryFlip(m, e, iteration))
     {
       return true;
     }

@@ -132,8 +132,10 @@ public:
    *  how many cells vanished. */
   int RemoveSmallCells(Mesh& mesh, int iteration);
 
-  /** A stuck junction: flips its shortest film that may flip. False if none could. */
-  bool Repair(Mesh& mesh, Index junction, int iteration);
+  /** A stuck junction: flips its shortest film that may flip and has flipped fewer than
+   *  `flipsBefore` times in this solve (2: once at most; 1: never, so no flip goes back). False
+   *  if none could. */
+  bool Repair(Mesh& mesh, Index junction, int iteration, int flipsBefore = 2);
 
   int Flips() const { return this->FlipCount; }
   int Refused() const { return this->RefusedCount; }

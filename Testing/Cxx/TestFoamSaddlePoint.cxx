@@ -1169,13 +1169,18 @@ void ExpectStagedEquilibrium(const Mesh& start, const Mesh& m, const Equilibrium
 /** A 300-cell Poisson-Voronoi torus with log-normal targets of this spread, relaxed with flips
  *  (T_dist 0.05): checks that it reached its targets without Levenberg-Marquardt and returns
  *  how many target stages that took (-1: not converged). */
-int StagesOnTorus(std::uint64_t seed, double spread, int iterations = 200, bool residualPatches = true)
+int StagesOnTorus(std::uint64_t seed, double spread, int iterations = 200, bool residualPatches = true,
+  EquilibriumReport* report = nullptr)
 {
   const Mesh start = Voronoi(Boundary::Periodic, 300, seed, 0, spread);
   Mesh m = start;
   NewtonOptions o = foamtest::Newton(iterations, 0.05);
   o.residualPatches = residualPatches;
   const EquilibriumReport r = RelaxNewton(m, o);
+  if (report)
+  {
+    *report = r;
+  }
   EXPECT_TRUE(r.converged) << r.ToString();
   if (!r.converged)
   {
@@ -1215,6 +1220,16 @@ TEST(SaddlePoint, ACellThatLoopsAtEveryTrialIsRepairedAtOnce)
   // was made again in half the step: 5 stages); refusing after two shifts in a row and
   // repairing at once, all four stages converge.
   EXPECT_EQ(StagesOnTorus(1, 1.0), 4);
+}
+
+TEST(SaddlePoint, CellsThatLoopInARefusedResidualPatchAreRepaired)
+{
+  // The same torus (spread 1, seed 1): some of its looping cells are met first by a residual
+  // patch, which is refused at them after a few small factorizations; they are repaired then
+  // (EquilibriumReport::patchRepairs), and all four stages reach their targets.
+  EquilibriumReport r;
+  EXPECT_EQ(StagesOnTorus(1, 1.0, 200, true, &r), 4);
+  EXPECT_GT(r.patchRepairs, 0) << r.ToString();
 }
 
 TEST(SaddlePoint, AStageThatFailsIsMadeAgainInHalfTheStep)
