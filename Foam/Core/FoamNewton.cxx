@@ -132,6 +132,8 @@ constexpr int PatchIterations = 25;
 constexpr double ResidualPatchShare = 0.95;
 constexpr double ResidualPatchEquations = 0.01;
 constexpr double ResidualPatchGain = 0.5;
+/** The rings of cells around a residual patch's own (whatever T1Options::patchRings is). */
+constexpr int ResidualPatchRings = 2;
 
 /** FOAMVTK_TRACE_NEWTON (see FoamSaddlePointSystem.cxx): one stderr line per residual patch. */
 bool TraceNewtonLoop()
@@ -434,7 +436,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
           const double before = system->Residual();
           StateCopy saved;
           saved.Save(m);
-          const PatchResult p = RelaxPatch(m, o, PatchAroundCells(m, hot, o.t1.patchRings), PatchIterations);
+          const PatchResult p = RelaxPatch(m, o, PatchAroundCells(m, hot, ResidualPatchRings), PatchIterations);
           patches += 1;
           patchFactorizations += p.factorizations;
           const double after = p.converged ? system->Residual() : before;

@@ -95,7 +95,7 @@ struct NewtonOptions : SolveOptions
   bool chordAcrossFlips = true;
   /** Saddle point: after a step that leaves the residual concentrated on a few places (1 % of
    *  the equations carrying 95 % of its square), the cells there are relaxed first with the
-   *  rest held (a residual patch, RelaxPatch, T1Options::patchRings rings around them), and
+   *  rest held (a residual patch, RelaxPatch, with two rings around them), and
    *  kept if that halves the whole residual; false: never (the reference). */
   bool residualPatches = true;
   /** Saddle point: a start whose real cells all have the same pressure gets its pressures and
