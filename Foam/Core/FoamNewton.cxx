@@ -369,6 +369,14 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
       rebuild = false;
     }
     const IterationResult step = system->Iterate();
+    // After a repair: the small cells it left go, and the topology is new.
+    auto afterRepair = [&]() {
+      t1.RemoveSmallCells(m, it);
+      ++repairs;
+      rebuild = true;
+      r = Measure(m, o);
+      count();
+    };
     if (!step.failure.empty())
     {
       r = Measure(m, o);
@@ -470,11 +478,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
             {
               std::fprintf(stderr, "residual patch: %zu tangled cells repaired\n", p.tangled.size());
             }
-            t1.RemoveSmallCells(m, it);
-            ++repairs;
-            rebuild = true;
-            r = Measure(m, o);
-            count();
+            afterRepair();
             continue;
           }
           r = Measure(m, o);
@@ -498,11 +502,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
         }
         if (repaired)
         {
-          t1.RemoveSmallCells(m, it);
-          ++repairs;
-          rebuild = true;
-          r = Measure(m, o);
-          count();
+          afterRepair();
           continue;
         }
         r.failure = Cat("no step lowers the residual (", system->Worst(), "); ", LargestErrors(m));
