@@ -124,11 +124,14 @@ constexpr int PatchFlips = 16;
 constexpr int PatchIterations = 25;
 /** Residual patches (NewtonOptions::residualPatches): made when at most ResidualPatchEquations of
  *  the equations carry ResidualPatchShare of the residual's square, kept when they cut it by
- *  ResidualPatchGain at least. Measured (one core each, load about 2; whole-system
- *  factorizations): 10 periodic diffusion steps of 10^4 cells 177 -> 131, 30 Figure-6 steps 613 ->
- *  422, the raw periodic 10^4 start 84 -> 59, the raw free one 54 -> 55; the first three 10^5
- *  coarsening steps 11 / 28 / 14 -> 3 / 23 / 14. A share of 0.9 within 2 % of the equations gave
- *  182 on the first. */
+ *  ResidualPatchGain at least. Measured with the repairs after refused patches (one core each,
+ *  the previous binary beside, load about 2; whole-system factorizations): 10 periodic diffusion
+ *  steps of 10^4 cells 177 -> 112, 30 Figure-6 steps 613 -> 401, the raw periodic 10^4 start
+ *  84 -> 60, the raw free ones 54 -> 54 and 67 -> 59; the first three 10^5 coarsening steps
+ *  11 / 28 / 14 -> 3 / 15 / 14. Chosen on the first: before the repairs 131, and 182 with 0.9
+ *  of the square within 2 % of the equations; with them, a gain of 0.25 gave 164, and 0.9 or
+ *  0.99 of the square, 0.5 % or 2 % of the equations or a gain of 0.9 109-117, within the spread
+ *  of paths. */
 constexpr double ResidualPatchShare = 0.95;
 constexpr double ResidualPatchEquations = 0.01;
 constexpr double ResidualPatchGain = 0.5;

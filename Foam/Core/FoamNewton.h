@@ -95,8 +95,9 @@ struct NewtonOptions : SolveOptions
   bool chordAcrossFlips = true;
   /** Saddle point: after a step that leaves the residual concentrated on a few places (1 % of
    *  the equations carrying 95 % of its square), the cells there are relaxed first with the
-   *  rest held (a residual patch, RelaxPatch, with two rings around them), and
-   *  kept if that halves the whole residual; false: never (the reference). */
+   *  rest held (a residual patch, RelaxPatch, with two rings around them), and kept if that
+   *  halves the whole residual; a patch refused at cells that loop at every trial has them
+   *  repaired (by films that have not flipped in the solve). False: never (the reference). */
   bool residualPatches = true;
   /** Saddle point: a start whose real cells all have the same pressure gets its pressures and
    *  arcs from EstimateStartPressures (FoamEquilibrium.h) first, where they fit. */

@@ -56,10 +56,10 @@ public:
   /** The residual was concentrated and a patch relaxed it (RelaxPatch): the next step's shift
    *  may start low. */
   virtual void Relaxed() {}
-  /** The cells where the residual is concentrated: those at the fewest equations that carry
-   *  `share` of its square, if they are at most `fraction` of the equations (else none). */
   /** The residual norm of the equations at the current state (-1: not known). */
   virtual double Residual() { return -1.0; }
+  /** The cells where the residual is concentrated: those at the fewest equations that carry
+   *  `share` of its square, if they are at most `fraction` of the equations (else none). */
   virtual std::vector<Index> HotCells(double share, double fraction) const
   {
     (void)share;
