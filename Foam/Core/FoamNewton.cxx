@@ -138,12 +138,6 @@ constexpr double ResidualPatchGain = 0.5;
 /** The rings of cells around a residual patch's own (whatever T1Options::patchRings is). */
 constexpr int ResidualPatchRings = 2;
 
-/** FOAMVTK_TRACE_NEWTON (see FoamSaddlePointSystem.cxx): one stderr line per residual patch. */
-bool TraceNewtonLoop()
-{
-  static const bool on = std::getenv("FOAMVTK_TRACE_NEWTON") != nullptr;
-  return on;
-}
 /** A failed saddle-point solve whose start has a cell more than this fraction off its target is
  *  repeated in TargetStages stages of the targets (RelaxNewton) before Levenberg-Marquardt is
  *  tried (measured: a 2,000-cell periodic start with polydispersity 0.5, seed 8, that the saddle
@@ -290,6 +284,12 @@ bool Straighten(Mesh& m, Index v)
   return false;
 }
 } // namespace
+
+bool TraceNewton()
+{
+  static const bool on = std::getenv("FOAMVTK_TRACE_NEWTON") != nullptr;
+  return on;
+}
 
 namespace
 {
@@ -444,7 +444,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
         const std::vector<Index> hot = system->HotCells(ResidualPatchShare, ResidualPatchEquations);
         if (!hot.empty())
         {
-          const double before = system->Residual();
+          const double before = system->AssembledResidual(); // as HotCells saw it
           StateCopy saved;
           saved.Save(m);
           const PatchResult p = RelaxPatch(m, o, PatchAroundCells(m, hot, ResidualPatchRings), PatchIterations);
@@ -452,7 +452,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
           patchFactorizations += p.factorizations;
           const double after = p.converged ? system->Residual() : before;
           const bool kept = p.converged && after <= ResidualPatchGain * before;
-          if (TraceNewtonLoop())
+          if (TraceNewton())
           {
             std::fprintf(stderr, "residual patch: %zu cells, %d unknowns, %d iterations, residual %.3g -> %.3g: %s\n",
               hot.size(), p.unknowns, p.iterations, before, after,
@@ -477,7 +477,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
             // in a raw 500-cell start; measured: the second 10^5-cell coarsening step 23 -> 15
             // factorizations).
             ++patchRepairs;
-            if (TraceNewtonLoop())
+            if (TraceNewton())
             {
               std::fprintf(stderr, "residual patch: %zu tangled cells repaired\n", p.tangled.size());
             }

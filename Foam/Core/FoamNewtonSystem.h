@@ -17,6 +17,11 @@
 namespace foam
 {
 
+/** FOAMVTK_TRACE_NEWTON=1: on stderr, one line per iteration of a system (each factorization's
+ *  shift and inertia, how the line search ended), per residual patch, and each system's linear
+ *  solver times at its end. A diagnostic for developers. */
+bool TraceNewton();
+
 /** The unknowns a trial step changes, to take it back. */
 struct StateCopy
 {
@@ -58,6 +63,8 @@ public:
   virtual void Relaxed() {}
   /** The residual norm of the equations at the current state (-1: not known). */
   virtual double Residual() { return -1.0; }
+  /** The same without assembling: the state of the last accepted Iterate(). */
+  virtual double AssembledResidual() const { return -1.0; }
   /** The cells where the residual is concentrated: those at the fewest equations that carry
    *  `share` of its square, if they are at most `fraction` of the equations (else none). */
   virtual std::vector<Index> HotCells(double share, double fraction) const

@@ -112,13 +112,6 @@ constexpr int LocalHalvings = 4;
 /** Trial steps of one factorization: 1, 1/2, 1/4 (then the shift grows). */
 constexpr int LineSearchSteps = 3;
 
-/** FOAMVTK_TRACE_NEWTON=1: one line per iteration on stderr (each factorization's shift and
- *  inertia, how the line search ended). A diagnostic for developers. */
-bool TraceNewton()
-{
-  static const bool on = std::getenv("FOAMVTK_TRACE_NEWTON") != nullptr;
-  return on;
-}
 
 /** With the trace: the seconds of the linear solver's calls, printed when a system ends. */
 struct LinearTimes
@@ -214,6 +207,7 @@ public:
     this->Assemble(false);
     return this->ResidualNorm();
   }
+  double AssembledResidual() const override { return this->ResidualNorm(); }
 
   /** Assembles K (if `matrix`), the gradient and the constraint residuals at the current state. */
   void Assemble(bool matrix);
