@@ -82,7 +82,7 @@ if(FOAMVTK_MUMPS_INCLUDE AND FOAMVTK_MUMPS_SEQ_INCLUDE AND FOAMVTK_DMUMPS_SEQ_AR
     AND FOAMVTK_MUMPS_COMMON_SEQ_ARCHIVE AND FOAMVTK_PORD_SEQ_ARCHIVE AND FOAMVTK_MPISEQ_SEQ_ARCHIVE
     AND FOAMVTK_MUMPS_ESMUMPS_LIBRARY AND FOAMVTK_MUMPS_SCOTCH_LIBRARY
     AND FOAMVTK_MUMPS_LAPACK_LIBRARY AND FOAMVTK_MUMPS_BLAS_LIBRARY AND FOAMVTK_MUMPS_GFORTRAN_LIBRARY)
-  add_library(FoamMumps SHARED FoamLinearSolverMumps.cxx)
+  add_library(FoamMumps SHARED FoamLinearSolverMumps.cxx FoamMumpsBlas.cxx)
   add_library(FoamVTK::Mumps ALIAS FoamMumps)
   set_target_properties(FoamMumps PROPERTIES EXPORT_NAME Mumps OUTPUT_NAME foamvtk_mumps)
   target_include_directories(FoamMumps PRIVATE ${FOAMVTK_MUMPS_INCLUDE} ${FOAMVTK_MUMPS_SEQ_INCLUDE})
@@ -92,7 +92,8 @@ if(FOAMVTK_MUMPS_INCLUDE AND FOAMVTK_MUMPS_SEQ_INCLUDE AND FOAMVTK_DMUMPS_SEQ_AR
     ${FOAMVTK_MPISEQ_SEQ_ARCHIVE} ${FOAMVTK_MUMPS_ESMUMPS_LIBRARY} ${FOAMVTK_MUMPS_SCOTCH_LIBRARY}
     ${FOAMVTK_MUMPS_SCOTCHERR_LIBRARY} ${FOAMVTK_MUMPS_LAPACK_LIBRARY} ${FOAMVTK_MUMPS_BLAS_LIBRARY}
     ${FOAMVTK_MUMPS_GFORTRAN_LIBRARY})
-  target_link_options(FoamMumps PRIVATE -Wl,--exclude-libs,ALL)
+  # MUMPS's single-column products go to the matrix-vector kernels (FoamMumpsBlas.cxx).
+  target_link_options(FoamMumps PRIVATE -Wl,--exclude-libs,ALL -Wl,--wrap=dgemm_ -Wl,--wrap=dtrsm_)
   target_link_libraries(FoamCore PRIVATE FoamMumps)
   install(TARGETS FoamMumps EXPORT FoamVTKTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   message(STATUS "FoamVTK: using MUMPS (${FOAMVTK_DMUMPS_SEQ_ARCHIVE}, symbols kept inside libfoamvtk_mumps)")

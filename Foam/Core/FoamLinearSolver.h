@@ -127,6 +127,9 @@ std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeCholmodSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind);
+/** MUMPS's single-column dgemm and dtrsm calls routed to dgemv and dtrsv so far (see
+ *  FoamMumpsBlas.cxx); -1 when MUMPS is not built in. */
+long long MumpsSingleColumnBlasCalls();
 /** Whether the PETSc back-end was built in (without starting PETSc). */
 bool PetscBuilt();
 

@@ -295,6 +295,10 @@ std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind)
 {
   return nullptr;
 }
+long long MumpsSingleColumnBlasCalls()
+{
+  return -1;
+}
 #endif
 
 } // namespace foam

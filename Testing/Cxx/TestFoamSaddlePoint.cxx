@@ -592,7 +592,8 @@ TEST(LinearSolver, MumpsKeepsItsWorkspaceAcrossFactorizationsAndPatterns)
   // MUMPS works in a workspace of ours (WK_USER), kept from one factorization to the next and
   // grown when an analysis asks for more: the same solver factorizes a small system, the same
   // pattern with other values, a system needing far more workspace, and the small one again,
-  // each solved to the round-off with the right inertia.
+  // each solved to the round-off with the right inertia (its single-column products by
+  // dgemv and dtrsv).
   if (!LinearBackendAvailable(LinearBackend::Mumps))
   {
     GTEST_SKIP() << "MUMPS is not built in";
@@ -617,6 +618,9 @@ TEST(LinearSolver, MumpsKeepsItsWorkspaceAcrossFactorizationsAndPatterns)
     }
     ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
     EXPECT_EQ(s->NegativeEigenvalues(), side * side / 4);
+    // The solves' single-column products go through our dgemv / dtrsv routing
+    // (FoamMumpsBlas.cxx): the round-off check below is also that routing's.
+    const long long routed = MumpsSingleColumnBlasCalls();
     for (int rhs = 0; rhs < 2; ++rhs)
     {
       Eigen::VectorXd b(a.cols());
@@ -629,6 +633,7 @@ TEST(LinearSolver, MumpsKeepsItsWorkspaceAcrossFactorizationsAndPatterns)
       const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
       EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>()));
     }
+    EXPECT_GT(MumpsSingleColumnBlasCalls(), routed) << "MUMPS's solves did not reach the routing";
   }
 }
 
