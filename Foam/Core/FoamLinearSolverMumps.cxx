@@ -3,12 +3,13 @@
 
 #ifdef FOAMVTK_HAVE_MUMPS
 #include <dmumps_c.h>
+#include <sys/mman.h>
 #endif
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,34 @@ bool QuasiDense(const SymmetricMatrix& a)
   const int widest = n > 0 ? *std::max_element(degree.begin(), degree.end()) : 0;
   return widest > 100 && widest > 10.0 * std::sqrt(static_cast<double>(n));
 }
+/** `reals` doubles (uninitialized; null if not to be had). From HugePagesFrom bytes on, on
+ *  2 MiB boundaries and in transparent huge pages where the kernel gives them (Debian's
+ *  default: on request, madvise): fewer page faults at the first factorization and fewer TLB
+ *  misses in every one. Measured (one core, the same binary with either library, two runs
+ *  each): the warm tiled 10^5-cell frame's first 8 iterations, 12 factorizations 25.5 / 23.9 ->
+ *  22.3 / 22.0 s, peak 1.113 -> 1.117-1.121 GB; the warm periodic 10^4-cell frame's one
+ *  factorization 0.215 -> 0.18 s. */
+constexpr std::size_t HugePage = std::size_t(2) << 20;
+constexpr std::size_t HugePagesFrom = 4 * HugePage;
+double* HugePageReals(std::size_t reals)
+{
+  std::size_t bytes = reals * sizeof(double);
+  if (bytes < HugePagesFrom)
+  {
+    return static_cast<double*>(std::malloc(bytes));
+  }
+  bytes = (bytes + HugePage - 1) / HugePage * HugePage;
+  void* p = std::aligned_alloc(HugePage, bytes);
+  if (p)
+  {
+    madvise(p, bytes, MADV_HUGEPAGE); // advice only: refused, the pages are ordinary ones
+  }
+  return static_cast<double*>(p);
+}
+struct FreeReals
+{
+  void operator()(double* p) const { std::free(p); }
+};
 /** Analyses that may keep an ordering before a fresh one is computed. */
 constexpr int FreshOrderings = 8;
 
@@ -251,7 +280,7 @@ private:
     {
       this->Workspace.reset(); // the old one first: both at once would double the peak
       // Not value-initialized: MUMPS writes before it reads, and touches the pages then.
-      this->Workspace.reset(new (std::nothrow) double[static_cast<std::size_t>(size)]);
+      this->Workspace.reset(HugePageReals(static_cast<std::size_t>(size)));
       this->WorkspaceSize = this->Workspace ? size : 0;
     }
     if (!this->Workspace)
@@ -281,7 +310,7 @@ private:
   std::vector<double> Values;
   std::vector<int> Permutation; ///< the last analysis's ordering (SYM_PERM, 1-based)
   int Kept = 0;                 ///< analyses since the last fresh ordering
-  std::unique_ptr<double[]> Workspace; ///< MUMPS's S, kept (WK_USER)
+  std::unique_ptr<double[], FreeReals> Workspace; ///< MUMPS's S, kept (WK_USER; HugePageReals)
   long long WorkspaceSize = 0;         ///< its reals
 };
 } // namespace
