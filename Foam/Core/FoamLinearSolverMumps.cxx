@@ -80,6 +80,22 @@ struct FreeReals
 {
   void operator()(double* p) const { std::free(p); }
 };
+/** KEEP(1), MUMPS's NEMIN (5 by default in Debian's 5.5.1): the analysis merges a node of the
+ *  assembly tree that has fewer pivots into its parent. Our trees have about two pivots per
+ *  node (42,864 nodes for the warm periodic 10,000-cell frame's 79,999 unknowns), so the cost
+ *  per node, not the operations, bounds both the factorization and the solves. KEEP is
+ *  MUMPS's internal array (this one read as NEMIN since MUMPS 4; the library is linked in
+ *  statically, so its version is the one built against). Measured (one core, quiet, the same
+ *  paths and energies to 1e-14):
+ *  - warm periodic 10^4-cell frame: solve 0.81 -> 0.61-0.66 s (15 solves 0.30 -> 0.17 s, the
+ *    factorization 0.18 -> 0.11-0.16 s, 7.6e8 -> 9.9e8 operations); 12: 0.60-0.62 s, 16: 0.68-0.72;
+ *  - 10 periodic diffusion steps, 10^4 cells: 25.6 -> 20.6 s (113 factorizations 12.2 -> 9.3 s,
+ *    203 solves 3.4 -> 1.9 s); 12: 22.0 s;
+ *  - raw periodic 10^4-cell start: 15.2 -> 12.5 s (60 factorizations 7.6 -> 5.8 s);
+ *  - warm tiled 10^5-cell frame, first 8 iterations (three runs against two): 12
+ *    factorizations 22.5 -> 18.2-18.3 s (2.2e10 -> 2.45e10 operations), 12 solves 3.0 -> 1.8
+ *    s, the process 44.0-44.5 -> 38.3-39.4 s, peak 1.116 -> 1.133-1.138 GB; 10: 21.7 s, 12: 21.6 s. */
+constexpr int Amalgamation = 8;
 /** Analyses that may keep an ordering before a fresh one is computed. */
 constexpr int FreshOrderings = 8;
 
@@ -152,6 +168,7 @@ public:
     // cells: 0.2 against 0.09 s) without a faster factorization.
     this->Id.icntl[5] = 0;
     this->Id.icntl[11] = 1;
+    this->Id.keep[0] = Amalgamation;
     this->Id.job = 1;
     dmumps_c(&this->Id);
     if (this->Id.infog[0] < 0)
