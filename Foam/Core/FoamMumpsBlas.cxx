@@ -5,7 +5,8 @@
 // OpenBLAS 0.3.21 (Debian 12) takes its blocked level-3 path for them: it packs both operands and
 // takes a buffer for each call. perf on the warm periodic 10,000-cell frame put 40 % of MUMPS's
 // solve there. The same products by dgemv and dtrsv (same library) read each operand once.
-// Measured (one core, the same run with and without, load 0.6-1.0): the warm periodic
+// Measured (one core, the same run with and without, load 0.6-1.0; before the workspace's huge
+// pages and NEMIN 8 in FoamLinearSolverMumps.cxx): the warm periodic
 // 10,000-cell frame's 15 solves 0.344 -> 0.276 s; a warm tiled 10^5-cell frame's 36 solves
 // 10.35 -> 8.37 s, its factorizations 57.5 s either way.
 #include "FoamLinearSolver.h"

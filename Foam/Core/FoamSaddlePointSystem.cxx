@@ -112,7 +112,6 @@ constexpr int LocalHalvings = 4;
 /** Trial steps of one factorization: 1, 1/2, 1/4 (then the shift grows). */
 constexpr int LineSearchSteps = 3;
 
-
 /** With the trace: the seconds of the linear solver's calls, printed when a system ends. */
 struct LinearTimes
 {
