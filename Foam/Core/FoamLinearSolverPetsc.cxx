@@ -79,7 +79,17 @@ public:
     KSPGetType(this->Ksp, &k);
     KSPGetPC(this->Ksp, &pc);
     PCGetType(pc, &p);
-    return std::string("PETSc KSP ") + (k ? k : "?") + " with PC " + (p ? p : "?");
+    std::string name = std::string("PETSc KSP ") + (k ? k : "?") + " with PC " + (p ? p : "?");
+    // After a factorization by MUMPS: the ordering its analysis used (INFOG(7)).
+    PetscInt ordering = -1;
+    Mat f = this->MumpsFactor();
+    if (f && MatMumpsGetInfog(f, 7, &ordering) == 0 && ordering >= 0)
+    {
+      static const char* const names[] = { "AMD", "given", "AMF", "SCOTCH", "PORD", "METIS", "QAMD" };
+      name += " (MUMPS, " + (ordering <= 6 ? std::string(names[ordering]) : std::to_string(ordering)) +
+        " ordering)";
+    }
+    return name;
   }
 
   void SetSaddlePointBlocks(int primal) override { this->Primal = primal; }
@@ -203,6 +213,14 @@ public:
 
   double PredictedBytes() const override { return this->Bytes; }
 
+  /** RINFOG(1) of PETSc's MUMPS, known after the first factorization (PETSc analyses there). */
+  double PredictedFlops() const override
+  {
+    PetscReal flops = -1.0;
+    Mat f = this->MumpsFactor();
+    return f && MatMumpsGetRinfog(f, 1, &flops) == 0 ? static_cast<double>(flops) : -1.0;
+  }
+
   LinearStatus Factorize(const SymmetricMatrix& a) override
   {
     if (!this->A)
@@ -238,11 +256,15 @@ public:
       this->Why = "PETSc did not take the matrix";
       return LinearStatus::Failed;
     }
+    bool ordered = false; // our default ordering put in the options database for this set-up
     if (this->Cholesky && !this->Tuned)
     {
       // MUMPS as the default back-end uses it: AMF ordering (PETSc leaves MUMPS its automatic
-      // choice, whose analysis took three times as long on raw 10,000-cell networks), unless the
-      // options say otherwise; over several ranks the inertia only without ScaLAPACK at the root.
+      // choice, which on one rank is PORD: measured on the warm free 10,000-cell frame, its
+      // analysis and first factorization 0.89 s against 0.25 s with AMF), unless the options
+      // say otherwise; over several ranks the inertia only without ScaLAPACK at the root. The
+      // ordering goes through the options database: PETSc 3.18 resets ICNTL(7) to its automatic
+      // choice on one rank when it starts MUMPS, after a MatMumpsSetIcntl.
       PC pc = nullptr;
       Mat f = nullptr;
       KSPGetPC(this->Ksp, &pc);
@@ -250,12 +272,12 @@ public:
       if (PCFactorSetUpMatSolverType(pc) == 0 && PCFactorGetMatSolverType(pc, &type) == 0 && type &&
         std::string(type) == MATSOLVERMUMPS && PCFactorGetMatrix(pc, &f) == 0)
       {
-        PetscBool ordering = PETSC_FALSE;
-        PetscOptionsHasName(nullptr, "foam_", "-mat_mumps_icntl_7", &ordering);
-        if (!ordering)
-        {
-          MatMumpsSetIcntl(f, 7, 2);
-        }
+        // PETSc's MUMPS reads its options (-mat_mumps_...) with the factor's prefix: ours, as
+        // the KSP's (PETSc 3.18 leaves it empty).
+        MatSetOptionsPrefix(f, "foam_");
+        PetscBool given = PETSC_FALSE;
+        PetscOptionsHasName(nullptr, "foam_", "-mat_mumps_icntl_7", &given);
+        ordered = !given && PetscOptionsSetValue(nullptr, "-foam_mat_mumps_icntl_7", "2") == 0;
         if (this->Ranks > 1)
         {
           MatMumpsSetIcntl(f, 13, 1);
@@ -263,7 +285,13 @@ public:
       }
       this->Tuned = true;
     }
-    if (KSPSetUp(this->Ksp) != 0)
+    const PetscErrorCode setUp = KSPSetUp(this->Ksp);
+    if (ordered)
+    {
+      PetscOptionsClearValue(nullptr, "-foam_mat_mumps_icntl_7");
+    }
+    this->Factored = setUp == 0;
+    if (setUp != 0)
     {
       this->Why = "PETSc's preconditioner failed on this matrix";
       return LinearStatus::Failed;
@@ -291,7 +319,7 @@ public:
     // Only a factorization knows the inertia: PC cholesky (e.g. with MUMPS) tells it.
     PC pc = nullptr;
     PetscBool factor = PETSC_FALSE;
-    if (!this->Ksp || KSPGetPC(this->Ksp, &pc) != 0 ||
+    if (!this->Factored || KSPGetPC(this->Ksp, &pc) != 0 ||
       PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCCHOLESKY, &factor) != 0 || !factor)
     {
       return -1;
@@ -380,6 +408,23 @@ private:
     }
   }
 
+  /** The factor matrix when the preconditioner is a factorization by MUMPS (else null). */
+  Mat MumpsFactor() const
+  {
+    PC pc = nullptr;
+    PetscBool factor = PETSC_FALSE;
+    Mat f = nullptr;
+    MatSolverType type = nullptr;
+    if (!this->Factored || KSPGetPC(this->Ksp, &pc) != 0 ||
+      PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCCHOLESKY, &factor) != 0 || !factor ||
+      PCFactorGetMatSolverType(pc, &type) != 0 || !type || std::string(type) != MATSOLVERMUMPS ||
+      PCFactorGetMatrix(pc, &f) != 0)
+    {
+      return nullptr;
+    }
+    return f;
+  }
+
   void Free()
   {
     if (this->Ksp)
@@ -407,6 +452,7 @@ private:
       VecScatterDestroy(&this->Gather);
     }
     this->Tuned = false;
+    this->Factored = false;
   }
 
   MatrixKind Kind;
@@ -420,6 +466,7 @@ private:
   int Rank = 0, Ranks = 1;
   PetscInt First = 0, Last = 0;
   bool Cholesky = false, Tuned = false;
+  bool Factored = false; ///< KSPSetUp has made the preconditioner (a factorization's analysis is known)
   KSP Ksp = nullptr;
   std::vector<PetscInt> RowStart, ColumnIndex;
   std::vector<PetscScalar> Values;

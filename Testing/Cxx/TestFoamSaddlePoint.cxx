@@ -553,8 +553,9 @@ namespace
 {
 /** A saddle-point matrix of a side x side grid: [L + I, C'; C, 0], L the grid's Laplacian
  *  (scaled by `scale`), C summing each run of four consecutive unknowns (side^2 / 4 constraints).
- *  Its inertia: side^2 positive eigenvalues, side^2 / 4 negative ones. */
-SymmetricMatrix GridSaddlePoint(int side, double scale)
+ *  Its inertia: side^2 positive eigenvalues, side^2 / 4 negative ones; also with -shift on the
+ *  constraints' diagonal (as a shifted Newton system has it). */
+SymmetricMatrix GridSaddlePoint(int side, double scale, double shift = 0.0)
 {
   const int n = side * side, m = n / 4;
   std::vector<Eigen::Triplet<double>> t;
@@ -579,6 +580,10 @@ SymmetricMatrix GridSaddlePoint(int side, double scale)
     for (int q = 0; q < 4; ++q)
     {
       t.emplace_back(n + r, 4 * r + q, 1.0);
+    }
+    if (shift != 0.0)
+    {
+      t.emplace_back(n + r, n + r, -shift);
     }
   }
   SymmetricMatrix a(n + m, n + m);
@@ -635,6 +640,37 @@ TEST(LinearSolver, MumpsKeepsItsWorkspaceAcrossFactorizationsAndPatterns)
     }
     EXPECT_GT(MumpsSingleColumnBlasCalls(), routed) << "MUMPS's solves did not reach the routing";
   }
+}
+
+TEST(LinearSolver, PetscFactorizesWithMumpsAmfOrdering)
+{
+  // PETSc's MUMPS, the PETSc back-end's default, orders by AMF as our own MUMPS does (PETSc
+  // 3.18 on one rank would otherwise leave MUMPS its automatic choice: PORD above 10,000
+  // unknowns when the multipliers' diagonal is not empty, as in a shifted Newton system, and
+  // its analysis is several times slower), and tells its predicted operations; the
+  // factorization solves to the round-off with the right inertia.
+  if (!LinearBackendAvailable(LinearBackend::Petsc))
+  {
+    GTEST_SKIP() << "PETSc is not built in";
+  }
+  const int side = 120;
+  const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
+  std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Petsc);
+  ASSERT_TRUE(s);
+  ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+  ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+  EXPECT_NE(s->Name().find("(MUMPS, AMF ordering)"), std::string::npos) << s->Name();
+  EXPECT_GT(s->PredictedFlops(), 0.0);
+  EXPECT_EQ(s->NegativeEigenvalues(), side * side / 4);
+  Eigen::VectorXd b(a.cols());
+  for (Eigen::Index i = 0; i < b.size(); ++i)
+  {
+    b[i] = std::sin(0.37 * static_cast<double>(i)) + 0.5;
+  }
+  Eigen::VectorXd x = b;
+  ASSERT_TRUE(s->Solve(x)) << s->Message();
+  const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
+  EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>()));
 }
 
 TEST(FoamTopology, UndoT1RestoresTheNetworkExactly)
