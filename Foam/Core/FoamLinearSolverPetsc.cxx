@@ -317,17 +317,10 @@ public:
   int NegativeEigenvalues() const override
   {
     // Only a factorization knows the inertia: PC cholesky (e.g. with MUMPS) tells it.
-    PC pc = nullptr;
-    PetscBool factor = PETSC_FALSE;
-    if (!this->Factored || KSPGetPC(this->Ksp, &pc) != 0 ||
-      PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCCHOLESKY, &factor) != 0 || !factor)
-    {
-      return -1;
-    }
-    Mat f = nullptr;
+    Mat f = this->CholeskyFactor();
     PetscInt negative = 0;
     // Only the negative count: the zero and positive ones need MUMPS's null-pivot detection.
-    if (PCFactorGetMatrix(pc, &f) != 0 || MatGetInertia(f, &negative, nullptr, nullptr) != 0)
+    if (!f || MatGetInertia(f, &negative, nullptr, nullptr) != 0)
     {
       return -1;
     }
@@ -408,17 +401,28 @@ private:
     }
   }
 
-  /** The factor matrix when the preconditioner is a factorization by MUMPS (else null). */
-  Mat MumpsFactor() const
+  /** The factor matrix of the last set-up when the preconditioner is PC cholesky (else null). */
+  Mat CholeskyFactor() const
   {
     PC pc = nullptr;
     PetscBool factor = PETSC_FALSE;
     Mat f = nullptr;
-    MatSolverType type = nullptr;
     if (!this->Factored || KSPGetPC(this->Ksp, &pc) != 0 ||
       PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCCHOLESKY, &factor) != 0 || !factor ||
-      PCFactorGetMatSolverType(pc, &type) != 0 || !type || std::string(type) != MATSOLVERMUMPS ||
       PCFactorGetMatrix(pc, &f) != 0)
+    {
+      return nullptr;
+    }
+    return f;
+  }
+  /** CholeskyFactor when the factorization is MUMPS's (else null). */
+  Mat MumpsFactor() const
+  {
+    Mat f = this->CholeskyFactor();
+    PC pc = nullptr;
+    MatSolverType type = nullptr;
+    if (!f || KSPGetPC(this->Ksp, &pc) != 0 || PCFactorGetMatSolverType(pc, &type) != 0 || !type ||
+      std::string(type) != MATSOLVERMUMPS)
     {
       return nullptr;
     }
