@@ -86,7 +86,8 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "and wherever pivoting is needed; CHOLMOD for levenberg-marquardt) | mumps | "
      "cholmod | eigen | petsc (PETSc's solvers: by default its Cholesky with MUMPS; any KSP and "
      "PC through PETSC_OPTIONS with the prefix foam_, e.g. \"-foam_ksp_type gmres -foam_pc_type "
-     "asm\")")
+     "asm\") | mumps-mixed (MUMPS's factor in single precision, half the memory, its solves "
+     "refined in double; shifts below 1e-6 of the diagonal are not resolved)")
     ("jacobian", po::value<std::string>()->default_value("closed-form")->value_name("J"),
      "levenberg-marquardt's Jacobian: closed-form | differences (central differences, for "
      "comparison)")
@@ -147,7 +148,7 @@ SolverChoice SolverOptionsFrom(const po::variables_map& vm, SolverUse use)
   if (!ParseLinearBackend(vm["linear-solver"].as<std::string>(), o.linearSolver))
   {
     throw UsageError{ "unknown --linear-solver '" + vm["linear-solver"].as<std::string>() +
-      "' (auto, mumps, cholmod, eigen or petsc)" };
+      "' (auto, mumps, cholmod, eigen, petsc or mumps-mixed)" };
   }
   if (!LinearBackendAvailable(o.linearSolver))
   {

@@ -68,7 +68,7 @@ endif()
 find_path(FOAMVTK_MUMPS_INCLUDE dmumps_c.h)
 find_path(FOAMVTK_MUMPS_SEQ_INCLUDE mpi.h PATH_SUFFIXES mumps_seq NO_DEFAULT_PATH
   PATHS /usr/include /usr/local/include)
-foreach(_lib dmumps_seq mumps_common_seq pord_seq mpiseq_seq)
+foreach(_lib dmumps_seq smumps_seq mumps_common_seq pord_seq mpiseq_seq)
   string(TOUPPER ${_lib} _LIB)
   find_library(FOAMVTK_${_LIB}_ARCHIVE lib${_lib}.a)
 endforeach()
@@ -79,6 +79,7 @@ find_library(FOAMVTK_MUMPS_LAPACK_LIBRARY lapack)
 find_library(FOAMVTK_MUMPS_BLAS_LIBRARY blas)
 find_library(FOAMVTK_MUMPS_GFORTRAN_LIBRARY gfortran PATHS /usr/lib/gcc/x86_64-linux-gnu/12)
 if(FOAMVTK_MUMPS_INCLUDE AND FOAMVTK_MUMPS_SEQ_INCLUDE AND FOAMVTK_DMUMPS_SEQ_ARCHIVE
+    AND FOAMVTK_SMUMPS_SEQ_ARCHIVE
     AND FOAMVTK_MUMPS_COMMON_SEQ_ARCHIVE AND FOAMVTK_PORD_SEQ_ARCHIVE AND FOAMVTK_MPISEQ_SEQ_ARCHIVE
     AND FOAMVTK_MUMPS_ESMUMPS_LIBRARY AND FOAMVTK_MUMPS_SCOTCH_LIBRARY
     AND FOAMVTK_MUMPS_LAPACK_LIBRARY AND FOAMVTK_MUMPS_BLAS_LIBRARY AND FOAMVTK_MUMPS_GFORTRAN_LIBRARY)
@@ -88,12 +89,14 @@ if(FOAMVTK_MUMPS_INCLUDE AND FOAMVTK_MUMPS_SEQ_INCLUDE AND FOAMVTK_DMUMPS_SEQ_AR
   target_include_directories(FoamMumps PRIVATE ${FOAMVTK_MUMPS_INCLUDE} ${FOAMVTK_MUMPS_SEQ_INCLUDE})
   target_compile_definitions(FoamMumps PRIVATE FOAMVTK_HAVE_MUMPS)
   target_link_libraries(FoamMumps PRIVATE Eigen3::Eigen $<BUILD_INTERFACE:foamvtk_warnings>
-    ${FOAMVTK_DMUMPS_SEQ_ARCHIVE} ${FOAMVTK_MUMPS_COMMON_SEQ_ARCHIVE} ${FOAMVTK_PORD_SEQ_ARCHIVE}
+    ${FOAMVTK_DMUMPS_SEQ_ARCHIVE} ${FOAMVTK_SMUMPS_SEQ_ARCHIVE} ${FOAMVTK_MUMPS_COMMON_SEQ_ARCHIVE}
+    ${FOAMVTK_PORD_SEQ_ARCHIVE}
     ${FOAMVTK_MPISEQ_SEQ_ARCHIVE} ${FOAMVTK_MUMPS_ESMUMPS_LIBRARY} ${FOAMVTK_MUMPS_SCOTCH_LIBRARY}
     ${FOAMVTK_MUMPS_SCOTCHERR_LIBRARY} ${FOAMVTK_MUMPS_LAPACK_LIBRARY} ${FOAMVTK_MUMPS_BLAS_LIBRARY}
     ${FOAMVTK_MUMPS_GFORTRAN_LIBRARY})
   # MUMPS's single-column products go to the matrix-vector kernels (FoamMumpsBlas.cxx).
-  target_link_options(FoamMumps PRIVATE -Wl,--exclude-libs,ALL -Wl,--wrap=dgemm_ -Wl,--wrap=dtrsm_)
+  target_link_options(FoamMumps PRIVATE -Wl,--exclude-libs,ALL -Wl,--wrap=dgemm_ -Wl,--wrap=dtrsm_
+    -Wl,--wrap=sgemm_ -Wl,--wrap=strsm_)
   target_link_libraries(FoamCore PRIVATE FoamMumps)
   install(TARGETS FoamMumps EXPORT FoamVTKTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   message(STATUS "FoamVTK: using MUMPS (${FOAMVTK_DMUMPS_SEQ_ARCHIVE}, symbols kept inside libfoamvtk_mumps)")

@@ -28,6 +28,8 @@ const char* LinearBackendName(LinearBackend b)
       return "eigen";
     case LinearBackend::Petsc:
       return "petsc";
+    case LinearBackend::MumpsMixed:
+      return "mumps-mixed";
   }
   return "?";
 }
@@ -35,7 +37,7 @@ const char* LinearBackendName(LinearBackend b)
 bool ParseLinearBackend(const std::string& text, LinearBackend& out)
 {
   for (LinearBackend b : { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Cholmod,
-         LinearBackend::Eigen, LinearBackend::Petsc })
+         LinearBackend::Eigen, LinearBackend::Petsc, LinearBackend::MumpsMixed })
   {
     if (text == LinearBackendName(b))
     {
@@ -52,6 +54,8 @@ bool LinearBackendAvailable(LinearBackend b)
   {
     case LinearBackend::Mumps:
       return MakeMumpsSolver(MatrixKind::Indefinite) != nullptr;
+    case LinearBackend::MumpsMixed:
+      return MakeMixedMumpsSolver(MatrixKind::Indefinite) != nullptr;
     case LinearBackend::Cholmod:
       return MakeCholmodSolver(MatrixKind::PositiveDefinite) != nullptr;
     case LinearBackend::Petsc:
@@ -376,7 +380,8 @@ KrylovResult PreconditionedGmres(const SymmetricMatrix& a, LinearSolver& precond
   const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance, int maxIterations)
 {
   return PreconditionedGmres(
-    a, [&](Eigen::VectorXd& r) { return preconditioner.Solve(r); }, b, x, tolerance, maxIterations);
+    a, [&](Eigen::VectorXd& r) { return preconditioner.Precondition(r); }, b, x, tolerance,
+    maxIterations);
 }
 
 KrylovResult PreconditionedGmres(const SymmetricMatrix& a,
@@ -495,6 +500,9 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
       break;
     case LinearBackend::Mumps:
       s = MakeMumpsSolver(kind);
+      break;
+    case LinearBackend::MumpsMixed:
+      s = MakeMixedMumpsSolver(kind);
       break;
     case LinearBackend::Cholmod:
       s = MakeCholmodSolver(kind);

@@ -69,11 +69,12 @@ enum class LinearBackend
   Mumps,
   Cholmod,
   Eigen,
-  Petsc ///< PETSc's KSP and PC (its options database)
+  Petsc, ///< PETSc's KSP and PC (its options database)
+  MumpsMixed ///< MUMPS's factor in single precision, its solves refined in double
 };
 
 const char* LinearBackendName(LinearBackend b);
-/** Parses "auto", "mumps", "cholmod", "eigen", "petsc"; false otherwise. */
+/** Parses "auto", "mumps", "cholmod", "eigen", "petsc", "mumps-mixed"; false otherwise. */
 bool ParseLinearBackend(const std::string& text, LinearBackend& out);
 /** Whether the back-end was built in (Auto and Eigen always are). */
 bool LinearBackendAvailable(LinearBackend b);
@@ -107,6 +108,10 @@ public:
   virtual int NegativeEigenvalues() const = 0;
   /** Solves with the last factorization: b in, x out. False on failure. */
   virtual bool Solve(Eigen::VectorXd& x) = 0;
+  /** An approximate solve with the last factorization, for a Krylov method's preconditioner
+   *  (Solve unless a back-end has a cheaper one: mumps-mixed's single-precision solve without
+   *  its refinement). */
+  virtual bool Precondition(Eigen::VectorXd& x) { return this->Solve(x); }
   /** Why the last call failed, in one line. */
   const std::string& Message() const { return this->Why; }
 
@@ -124,6 +129,9 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
 
 // The back-ends (each returns null when it is not built in).
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind);
+/** MUMPS in single precision with solves refined in double (FoamLinearSolverMumps.cxx: its
+ *  floor on the primal diagonal, and its fall-back to double). */
+std::unique_ptr<LinearSolver> MakeMixedMumpsSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeCholmodSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind);

@@ -3,14 +3,17 @@
 
 #ifdef FOAMVTK_HAVE_MUMPS
 #include <dmumps_c.h>
+#include <smumps_c.h>
 #include <sys/mman.h>
 #endif
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace foam
@@ -61,12 +64,13 @@ bool QuasiDense(const SymmetricMatrix& a)
  *  factorization 0.215 -> 0.18 s. */
 constexpr std::size_t HugePage = std::size_t(2) << 20;
 constexpr std::size_t HugePagesFrom = 4 * HugePage;
-double* HugePageReals(std::size_t reals)
+template <typename Real>
+Real* HugePageReals(std::size_t reals)
 {
-  std::size_t bytes = reals * sizeof(double);
+  std::size_t bytes = reals * sizeof(Real);
   if (bytes < HugePagesFrom)
   {
-    return static_cast<double*>(std::malloc(bytes));
+    return static_cast<Real*>(std::malloc(bytes));
   }
   bytes = (bytes + HugePage - 1) / HugePage * HugePage;
   void* p = std::aligned_alloc(HugePage, bytes);
@@ -74,11 +78,11 @@ double* HugePageReals(std::size_t reals)
   {
     madvise(p, bytes, MADV_HUGEPAGE); // advice only: refused, the pages are ordinary ones
   }
-  return static_cast<double*>(p);
+  return static_cast<Real*>(p);
 }
 struct FreeReals
 {
-  void operator()(double* p) const { std::free(p); }
+  void operator()(void* p) const { std::free(p); }
 };
 /** KEEP(1), MUMPS's NEMIN (5 by default in Debian's 5.5.1): the analysis merges a node of the
  *  assembly tree that has fewer pivots into its parent. Our trees have about two pivots per
@@ -99,8 +103,26 @@ constexpr int Amalgamation = 8;
 /** Analyses that may keep an ordering before a fresh one is computed. */
 constexpr int FreshOrderings = 8;
 
+/** MUMPS's double-precision (DMUMPS) and single-precision (SMUMPS) interfaces. */
+struct DoublePrecision
+{
+  using Struc = DMUMPS_STRUC_C;
+  using Real = double;
+  static void Call(Struc* id) { dmumps_c(id); }
+};
+struct SinglePrecision
+{
+  using Struc = SMUMPS_STRUC_C;
+  using Real = float;
+  static void Call(Struc* id) { smumps_c(id); }
+};
+
+template <typename Precision>
 class MumpsSolver final : public LinearSolver
 {
+  using Real = typename Precision::Real;
+  static constexpr bool Single = std::is_same_v<Real, float>;
+
 public:
   explicit MumpsSolver(MatrixKind kind)
   {
@@ -108,7 +130,7 @@ public:
     this->Id.par = 1;
     this->Id.sym = kind == MatrixKind::Indefinite ? 2 : 1;
     this->Id.job = -1;
-    dmumps_c(&this->Id);
+    Precision::Call(&this->Id);
     this->Alive = this->Id.infog[0] >= 0;
     this->Quiet();
   }
@@ -117,7 +139,7 @@ public:
     if (this->Alive)
     {
       this->Id.job = -2;
-      dmumps_c(&this->Id);
+      Precision::Call(&this->Id);
     }
   }
   MumpsSolver(const MumpsSolver&) = delete;
@@ -125,7 +147,16 @@ public:
 
   std::string Name() const override
   {
-    return this->Id.sym == 2 ? "MUMPS LDL^T (AMF ordering)" : "MUMPS Cholesky (AMF ordering)";
+    return std::string(this->Id.sym == 2 ? "MUMPS LDL^T" : "MUMPS Cholesky") +
+      (Single ? " in single precision" : "") + " (AMF ordering)";
+  }
+
+  /** Before Factorize: add sigma max(|a_ii|, 1e-3 mean |a_ii|) to each of the first `primal`
+   *  diagonal entries of the matrices factorized from now on (the caller's are not changed). */
+  void SetDiagonalFloor(double sigma, int primal)
+  {
+    this->FloorSigma = sigma;
+    this->FloorPrimal = primal;
   }
 
   LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering) override
@@ -148,7 +179,18 @@ public:
         this->Column[p] = c + 1;
       }
     }
-    this->Values.assign(a.valuePtr(), a.valuePtr() + outer[n]);
+    this->Values.resize(outer[n]);
+    this->Diagonal.clear();
+    for (int c = 0; c < n; ++c)
+    {
+      for (int p = outer[c]; p < outer[c + 1]; ++p)
+      {
+        if (inner[p] == c)
+        {
+          this->Diagonal.push_back(p);
+        }
+      }
+    }
     this->Id.n = n;
     this->Id.nnz = outer[n];
     this->Id.irn = this->Row.data();
@@ -170,7 +212,7 @@ public:
     this->Id.icntl[11] = 1;
     this->Id.keep[0] = Amalgamation;
     this->Id.job = 1;
-    dmumps_c(&this->Id);
+    Precision::Call(&this->Id);
     if (this->Id.infog[0] < 0)
     {
       this->Why = "MUMPS's analysis failed (INFOG(1) = " + std::to_string(this->Id.infog[0]) + ")";
@@ -198,7 +240,7 @@ public:
       return 0.0;
     }
     const double reals = this->Id.infog[2] < 0 ? -1e6 * this->Id.infog[2] : this->Id.infog[2];
-    return std::max(1e6 * static_cast<double>(this->Id.infog[15]), 8.0 * reals);
+    return std::max(1e6 * static_cast<double>(this->Id.infog[15]), sizeof(Real) * reals);
   }
 
   /** RINFOG(1): MUMPS's estimate of the factorization's operations. */
@@ -215,6 +257,29 @@ public:
       return LinearStatus::Failed;
     }
     std::copy(a.valuePtr(), a.valuePtr() + a.nonZeros(), this->Values.begin());
+    if (this->FloorSigma > 0.0)
+    {
+      double mean = 0.0;
+      int count = 0;
+      for (int p : this->Diagonal)
+      {
+        if (this->Row[p] <= this->FloorPrimal)
+        {
+          mean += std::abs(a.valuePtr()[p]);
+          ++count;
+        }
+      }
+      mean /= std::max(count, 1);
+      for (int p : this->Diagonal)
+      {
+        if (this->Row[p] <= this->FloorPrimal)
+        {
+          const double v = a.valuePtr()[p];
+          const double floor = this->FloorSigma * std::max(std::abs(v), 1e-3 * mean);
+          this->Values[p] = static_cast<Real>(v + floor);
+        }
+      }
+    }
     this->Id.a = this->Values.data();
     // More working space when the pivots delayed by two-by-two pivoting need it (INFOG(1) = -8,
     // -9: the estimate was too small).
@@ -230,7 +295,7 @@ public:
     {
       this->Provide(want);
       this->Id.job = 2;
-      dmumps_c(&this->Id);
+      Precision::Call(&this->Id);
       const int info = this->Id.infog[0];
       if (info >= 0)
       {
@@ -274,13 +339,25 @@ public:
   {
     this->Id.nrhs = 1;
     this->Id.lrhs = static_cast<int>(x.size());
-    this->Id.rhs = x.data();
+    if constexpr (Single)
+    {
+      this->Rhs.assign(x.data(), x.data() + x.size());
+      this->Id.rhs = this->Rhs.data();
+    }
+    else
+    {
+      this->Id.rhs = x.data();
+    }
     this->Id.job = 3;
-    dmumps_c(&this->Id);
+    Precision::Call(&this->Id);
     if (this->Id.infog[0] < 0)
     {
       this->Why = "MUMPS's solve failed (INFOG(1) = " + std::to_string(this->Id.infog[0]) + ")";
       return false;
+    }
+    if constexpr (Single)
+    {
+      std::copy(this->Rhs.begin(), this->Rhs.end(), x.data());
     }
     return x.allFinite();
   }
@@ -297,7 +374,7 @@ private:
     {
       this->Workspace.reset(); // the old one first: both at once would double the peak
       // Not value-initialized: MUMPS writes before it reads, and touches the pages then.
-      this->Workspace.reset(HugePageReals(static_cast<std::size_t>(size)));
+      this->Workspace.reset(HugePageReals<Real>(static_cast<std::size_t>(size)));
       this->WorkspaceSize = this->Workspace ? size : 0;
     }
     if (!this->Workspace)
@@ -320,24 +397,208 @@ private:
     this->Id.icntl[3] = 0;
   }
 
-  DMUMPS_STRUC_C Id{};
+  typename Precision::Struc Id{};
   bool Alive = false;
   bool Analysed = false;
   std::vector<int> Row, Column;
-  std::vector<double> Values;
+  std::vector<Real> Values;
+  std::vector<Real> Rhs;        ///< a single-precision solve's right-hand side
+  std::vector<int> Diagonal;    ///< the diagonal's places in Values
+  double FloorSigma = 0.0;      ///< see SetDiagonalFloor
+  int FloorPrimal = 0;
   std::vector<int> Permutation; ///< the last analysis's ordering (SYM_PERM, 1-based)
   int Kept = 0;                 ///< analyses since the last fresh ordering
-  std::unique_ptr<double[], FreeReals> Workspace; ///< MUMPS's S, kept (WK_USER; HugePageReals)
+  std::unique_ptr<Real[], FreeReals> Workspace; ///< MUMPS's S, kept (WK_USER; HugePageReals)
   long long WorkspaceSize = 0;         ///< its reals
+};
+
+/**
+ * MUMPS's factorization in single precision, its solves refined in double: half the factor's
+ * bytes, and faster (measured on saddle-point systems of 80,000 and 800,000 unknowns, the same
+ * operations: SMUMPS 2.4 and 1.6 times faster than DMUMPS; README, "Ensembles and MPI").
+ * - The factorized matrix has its primal diagonal raised by a floor, FloorShift times
+ *   max(|a_ii|, 1e-3 mean): single precision cannot resolve the sign of a pivot much smaller
+ *   than that (measured: at a shift of 1e-10 on a torus its inertia had one negative eigenvalue
+ *   too many, the translations'), and the inertia is counted from this factorization. So
+ *   eigenvalues between -FloorShift |a_ii| and 0 are not counted as negative.
+ * - Each solve is refined against the matrix given (in double) until its normwise backward
+ *   error |b - A x| / (|A| |x| + |b|) (infinity norms) is at most RefinedError (typically two
+ *   steps: 1e-7, 1e-10, 1e-13); when a step does not halve it, the matrix is factorized in
+ *   double after all (DMUMPS, analysed anew) and the solves of this factorization are double's.
+ * - Precondition (a Krylov method's, e.g. the Newton's chord steps) is one single-precision
+ *   solve, unrefined.
+ */
+class MixedMumpsSolver final : public LinearSolver
+{
+public:
+  static constexpr double FloorShift = 1e-6;
+  static constexpr double RefinedError = 1e-12;
+  static constexpr int MaxRefinements = 10;
+
+  explicit MixedMumpsSolver(MatrixKind kind)
+    : Kind(kind)
+    , Single(kind)
+  {
+  }
+
+  std::string Name() const override
+  {
+    // After a fall-back, until the next factorization: the double one's.
+    return this->UseDouble && this->Double
+      ? this->Double->Name() + " (the single-precision factor refined too slowly)"
+      : this->Single.Name() + ", refined in double";
+  }
+
+  void SetSaddlePointBlocks(int primal) override { this->Primal = primal; }
+
+  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering) override
+  {
+    this->Double.reset();
+    this->DoubleReady = false;
+    // Without the saddle point's blocks every diagonal entry is floored (e.g. positive definite).
+    const int floored = this->Primal > 0 ? this->Primal : static_cast<int>(a.cols());
+    this->Single.SetDiagonalFloor(FloorShift, floored);
+    const LinearStatus status = this->Single.Analyse(a, maxBytes, reuseOrdering);
+    this->Why = this->Single.Message();
+    return status;
+  }
+
+  double PredictedBytes() const override { return this->Single.PredictedBytes(); }
+  double PredictedFlops() const override { return this->Single.PredictedFlops(); }
+
+  LinearStatus Factorize(const SymmetricMatrix& a) override
+  {
+    this->A = a;
+    this->UseDouble = false;
+    this->DoubleReady = false;
+    this->Norm = 0.0;
+    Eigen::VectorXd rows = Eigen::VectorXd::Zero(a.cols());
+    for (int c = 0; c < a.outerSize(); ++c)
+    {
+      for (SymmetricMatrix::InnerIterator it(a, c); it; ++it)
+      {
+        rows[it.row()] += std::abs(it.value());
+        if (it.row() != c)
+        {
+          rows[c] += std::abs(it.value());
+        }
+      }
+    }
+    this->Norm = a.cols() > 0 ? rows.maxCoeff() : 0.0;
+    const LinearStatus status = this->Single.Factorize(a);
+    this->Why = this->Single.Message();
+    return status;
+  }
+
+  int NegativeEigenvalues() const override { return this->Single.NegativeEigenvalues(); }
+
+  bool Solve(Eigen::VectorXd& x) override
+  {
+    if (this->UseDouble)
+    {
+      return this->SolveInDouble(x);
+    }
+    const Eigen::VectorXd b = x;
+    const double bNorm = b.lpNorm<Eigen::Infinity>();
+    double last = std::numeric_limits<double>::infinity();
+    if (this->Single.Solve(x))
+    {
+      Eigen::VectorXd r;
+      for (int step = 0; step <= MaxRefinements; ++step)
+      {
+        r = b - this->A.selfadjointView<Eigen::Lower>() * x;
+        const double error = r.lpNorm<Eigen::Infinity>() /
+          (this->Norm * x.lpNorm<Eigen::Infinity>() + bNorm);
+        if (error <= RefinedError || bNorm == 0.0)
+        {
+          return true;
+        }
+        if (!std::isfinite(error) || error > 0.5 * last || step == MaxRefinements ||
+          !this->Single.Solve(r))
+        {
+          break;
+        }
+        last = error;
+        x += r;
+      }
+    }
+    // The single factor does not serve this matrix: double's from now on, until the next Factorize.
+    this->UseDouble = true;
+    x = b;
+    return this->SolveInDouble(x);
+  }
+
+  /** One single-precision solve, unrefined (double's after a fall-back). */
+  bool Precondition(Eigen::VectorXd& x) override
+  {
+    if (this->UseDouble)
+    {
+      return this->SolveInDouble(x);
+    }
+    if (!this->Single.Solve(x))
+    {
+      this->Why = this->Single.Message();
+      return false;
+    }
+    return true;
+  }
+
+private:
+  bool SolveInDouble(Eigen::VectorXd& x)
+  {
+    if (!this->DoubleReady)
+    {
+      if (!this->Double)
+      {
+        this->Double = std::make_unique<MumpsSolver<DoublePrecision>>(this->Kind);
+        if (this->Double->Analyse(this->A, 0.0, false) != LinearStatus::Ok)
+        {
+          this->Why = this->Double->Message();
+          this->Double.reset();
+          return false;
+        }
+      }
+      if (this->Double->Factorize(this->A) != LinearStatus::Ok)
+      {
+        this->Why = this->Double->Message();
+        return false;
+      }
+      this->DoubleReady = true;
+    }
+    if (!this->Double->Solve(x))
+    {
+      this->Why = this->Double->Message();
+      return false;
+    }
+    return true;
+  }
+
+  MatrixKind Kind;
+  MumpsSolver<SinglePrecision> Single;
+  std::unique_ptr<MumpsSolver<DoublePrecision>> Double; ///< made at the first fall-back
+  bool DoubleReady = false; ///< Double holds the factorization of A
+  bool UseDouble = false;   ///< this factorization's solves go to Double
+  int Primal = 0;
+  SymmetricMatrix A; ///< the matrix factorized (the solves' residuals)
+  double Norm = 0.0; ///< its infinity norm
 };
 } // namespace
 
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind)
 {
-  return std::make_unique<MumpsSolver>(kind);
+  return std::make_unique<MumpsSolver<DoublePrecision>>(kind);
+}
+
+std::unique_ptr<LinearSolver> MakeMixedMumpsSolver(MatrixKind kind)
+{
+  return std::make_unique<MixedMumpsSolver>(kind);
 }
 #else
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind)
+{
+  return nullptr;
+}
+std::unique_ptr<LinearSolver> MakeMixedMumpsSolver(MatrixKind)
 {
   return nullptr;
 }

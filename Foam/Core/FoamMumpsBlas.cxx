@@ -1,5 +1,6 @@
-// Single-column dgemm and dtrsm calls of MUMPS, routed to the matrix-vector kernels
-// (libfoamvtk_mumps.so only: its link wraps MUMPS's references, -Wl,--wrap=dgemm_,--wrap=dtrsm_).
+// Single-column dgemm and dtrsm calls of MUMPS (and sgemm and strsm of its single precision),
+// routed to the matrix-vector kernels (libfoamvtk_mumps.so only: its link wraps MUMPS's
+// references, -Wl,--wrap=dgemm_,--wrap=dtrsm_,--wrap=sgemm_,--wrap=strsm_).
 //
 // MUMPS's solve with one right-hand side calls dgemm and dtrsm with one column, front by front.
 // OpenBLAS 0.3.21 (Debian 12) takes its blocked level-3 path for them: it packs both operands and
@@ -38,31 +39,82 @@ void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, 
   const int* incy, std::size_t);
 void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n, const double* a,
   const int* lda, double* x, const int* incx, std::size_t, std::size_t, std::size_t);
+// The same in single precision (SMUMPS: the mixed-precision back-end's factor).
+void __real_sgemm_(const char* transa, const char* transb, const int* m, const int* n,
+  const int* k, const float* alpha, const float* a, const int* lda, const float* b,
+  const int* ldb, const float* beta, float* c, const int* ldc, std::size_t, std::size_t);
+void __real_strsm_(const char* side, const char* uplo, const char* transa, const char* diag,
+  const int* m, const int* n, const float* alpha, const float* a, const int* lda, float* b,
+  const int* ldb, std::size_t, std::size_t, std::size_t, std::size_t);
+void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
+  const int* lda, const float* x, const int* incx, const float* beta, float* y,
+  const int* incy, std::size_t);
+void strsv_(const char* uplo, const char* trans, const char* diag, const int* n, const float* a,
+  const int* lda, float* x, const int* incx, std::size_t, std::size_t, std::size_t);
+} // extern "C"
 
-__attribute__((visibility("hidden"))) void __wrap_dgemm_(const char* transa, const char* transb,
-  const int* m, const int* n, const int* k, const double* alpha, const double* a, const int* lda,
-  const double* b, const int* ldb, const double* beta, double* c, const int* ldc,
-  std::size_t la, std::size_t lb)
+namespace
+{
+template <typename T, typename Gemv, typename Gemm>
+void RouteGemm(Gemv gemv, Gemm gemm, const char* transa, const char* transb, const int* m,
+  const int* n, const int* k, const T* alpha, const T* a, const int* lda, const T* b,
+  const int* ldb, const T* beta, T* c, const int* ldc, std::size_t la, std::size_t lb)
 {
   // C = alpha op(A) op(B) + beta C with C one column: y = alpha op(A) x + beta y, x the column
-  // of op(B) (B's column, or B's row with the stride ldb). k > 0: dgemv would return at once
-  // for an empty product where dgemm still scales C by beta.
+  // of op(B) (B's column, or B's row with the stride ldb). k > 0: gemv would return at once
+  // for an empty product where gemm still scales C by beta.
   if (*n == 1 && *m > 0 && *k > 0)
   {
     const int one = 1;
     const int incx = Is(transb, 'N') ? 1 : *ldb;
     if (Is(transa, 'N'))
     {
-      dgemv_("N", m, k, alpha, a, lda, b, &incx, beta, c, &one, 1);
+      gemv("N", m, k, alpha, a, lda, b, &incx, beta, c, &one, 1);
     }
     else
     {
-      dgemv_("T", k, m, alpha, a, lda, b, &incx, beta, c, &one, 1);
+      gemv("T", k, m, alpha, a, lda, b, &incx, beta, c, &one, 1);
     }
     Routed.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  __real_dgemm_(transa, transb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc, la, lb);
+  gemm(transa, transb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc, la, lb);
+}
+
+template <typename T, typename Trsv, typename Trsm>
+void RouteTrsm(Trsv trsv, Trsm trsm, const char* side, const char* uplo, const char* transa,
+  const char* diag, const int* m, const int* n, const T* alpha, const T* a, const int* lda, T* b,
+  const int* ldb, std::size_t ls, std::size_t lu, std::size_t lt, std::size_t ld)
+{
+  // op(A) X = B (left, B one column) or X op(A) = B (right, B one row: op(A)^T x = b, along
+  // B's row with the stride ldb). Only alpha = 1, which is what MUMPS passes: trsm sets B to
+  // zero for alpha = 0 without reading it, a scaling would not.
+  const int one = 1;
+  if (*alpha == T(1) && Is(side, 'L') && *n == 1 && *m > 0)
+  {
+    trsv(uplo, transa, diag, m, a, lda, b, &one, 1, 1, 1);
+    Routed.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  if (*alpha == T(1) && Is(side, 'R') && *m == 1 && *n > 0)
+  {
+    trsv(uplo, Is(transa, 'N') ? "T" : "N", diag, n, a, lda, b, ldb, 1, 1, 1);
+    Routed.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  trsm(side, uplo, transa, diag, m, n, alpha, a, lda, b, ldb, ls, lu, lt, ld);
+}
+} // namespace
+
+extern "C"
+{
+__attribute__((visibility("hidden"))) void __wrap_dgemm_(const char* transa, const char* transb,
+  const int* m, const int* n, const int* k, const double* alpha, const double* a, const int* lda,
+  const double* b, const int* ldb, const double* beta, double* c, const int* ldc,
+  std::size_t la, std::size_t lb)
+{
+  RouteGemm(dgemv_, __real_dgemm_, transa, transb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc,
+    la, lb);
 }
 
 __attribute__((visibility("hidden"))) void __wrap_dtrsm_(const char* side, const char* uplo,
@@ -70,23 +122,26 @@ __attribute__((visibility("hidden"))) void __wrap_dtrsm_(const char* side, const
   const double* a, const int* lda, double* b, const int* ldb, std::size_t ls, std::size_t lu,
   std::size_t lt, std::size_t ld)
 {
-  // op(A) X = B (left, B one column) or X op(A) = B (right, B one row: op(A)^T x = b, along
-  // B's row with the stride ldb). Only alpha = 1, which is what MUMPS passes: dtrsm sets B to
-  // zero for alpha = 0 without reading it, a scaling would not.
-  const int one = 1;
-  if (*alpha == 1.0 && Is(side, 'L') && *n == 1 && *m > 0)
-  {
-    dtrsv_(uplo, transa, diag, m, a, lda, b, &one, 1, 1, 1);
-    Routed.fetch_add(1, std::memory_order_relaxed);
-    return;
-  }
-  if (*alpha == 1.0 && Is(side, 'R') && *m == 1 && *n > 0)
-  {
-    dtrsv_(uplo, Is(transa, 'N') ? "T" : "N", diag, n, a, lda, b, ldb, 1, 1, 1);
-    Routed.fetch_add(1, std::memory_order_relaxed);
-    return;
-  }
-  __real_dtrsm_(side, uplo, transa, diag, m, n, alpha, a, lda, b, ldb, ls, lu, lt, ld);
+  RouteTrsm(dtrsv_, __real_dtrsm_, side, uplo, transa, diag, m, n, alpha, a, lda, b, ldb, ls, lu,
+    lt, ld);
+}
+
+__attribute__((visibility("hidden"))) void __wrap_sgemm_(const char* transa, const char* transb,
+  const int* m, const int* n, const int* k, const float* alpha, const float* a, const int* lda,
+  const float* b, const int* ldb, const float* beta, float* c, const int* ldc, std::size_t la,
+  std::size_t lb)
+{
+  RouteGemm(sgemv_, __real_sgemm_, transa, transb, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc,
+    la, lb);
+}
+
+__attribute__((visibility("hidden"))) void __wrap_strsm_(const char* side, const char* uplo,
+  const char* transa, const char* diag, const int* m, const int* n, const float* alpha,
+  const float* a, const int* lda, float* b, const int* ldb, std::size_t ls, std::size_t lu,
+  std::size_t lt, std::size_t ld)
+{
+  RouteTrsm(strsv_, __real_strsm_, side, uplo, transa, diag, m, n, alpha, a, lda, b, ldb, ls, lu,
+    lt, ld);
 }
 } // extern "C"
 

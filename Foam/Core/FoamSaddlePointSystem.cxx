@@ -332,7 +332,7 @@ private:
       // The factorization of the system before the flips, then the changed unknowns' residual
       // solved exactly on them (a multiplicative two-level correction).
       Eigen::VectorXd z = r;
-      if (!this->Solver.Solve(z))
+      if (!this->Solver.Precondition(z))
       {
         return false;
       }
@@ -1680,9 +1680,11 @@ PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>&
   int maxIterations)
 {
   PatchResult out;
-  // The patch is small: the sequential direct solver, on every rank alike.
+  // The patch is small: the sequential direct solver in double, on every rank alike.
   const LinearBackend backend =
-    o.linearSolver == LinearBackend::Petsc ? LinearBackend::Auto : o.linearSolver;
+    o.linearSolver == LinearBackend::Petsc || o.linearSolver == LinearBackend::MumpsMixed
+    ? LinearBackend::Auto
+    : o.linearSolver;
   std::unique_ptr<LinearSolver> solver = MakeLinearSolver(MatrixKind::Indefinite, backend);
   if (!solver)
   {

@@ -357,6 +357,44 @@ TEST(SaddlePoint, PetscBackEndReachesTheSameEquilibria)
   EXPECT_TRUE(InertiaOf(twelve, Gamma).Stable());
 }
 
+TEST(SaddlePoint, MixedPrecisionBackEndReachesTheSameEquilibria)
+{
+  // mumps-mixed (a single-precision factor, solves refined in double) against the default
+  // back-end: the reference cases to 1e-10 in energy, 1e-8 gamma in pressures and 1e-8 in
+  // junctions; raw random networks with T1 flips, free and periodic, to the same energy.
+  if (!LinearBackendAvailable(LinearBackend::MumpsMixed))
+  {
+    GTEST_SKIP() << "MUMPS is not built in";
+  }
+  for (const auto& [name, start] : ReferenceCases())
+  {
+    SCOPED_TRACE(name);
+    Mesh a = start, b = start;
+    NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
+    const EquilibriumReport ra = RelaxNewton(a, o);
+    o.linearSolver = LinearBackend::MumpsMixed;
+    const EquilibriumReport rb = RelaxNewton(b, o);
+    ASSERT_TRUE(ra.converged) << ra.ToString();
+    ASSERT_TRUE(rb.converged) << rb.ToString();
+    EXPECT_FALSE(rb.fallback);
+    ExpectSameEquilibrium(a, b);
+  }
+  for (Boundary boundary : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(boundary));
+    Mesh a = Voronoi(boundary, 150, 4), b = a;
+    NewtonOptions o = foamtest::Newton(300, 0.05);
+    o.fallback = false;
+    const EquilibriumReport ra = RelaxNewton(a, o);
+    o.linearSolver = LinearBackend::MumpsMixed;
+    const EquilibriumReport rb = RelaxNewton(b, o);
+    ASSERT_TRUE(ra.converged) << ra.ToString();
+    ASSERT_TRUE(rb.converged) << rb.ToString();
+    EXPECT_GT(rb.t1Flips, 0);
+    EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-10) << ra.t1Flips << " against " << rb.t1Flips << " flips";
+  }
+}
+
 TEST(SaddlePoint, StiffStepsChangeThePressuresByTheGradientAlone)
 {
   // With H shifted by delta D, a step still restores the areas (B dy = -c), and the part of the
@@ -514,7 +552,7 @@ TEST(LinearSolver, BackEndsSolveAndCountTheInertia)
   spd.setFromTriplets(t.begin(), t.end());
   const Eigen::Vector3d b(1.0, 2.0, 3.0);
   for (LinearBackend backend : { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Cholmod,
-         LinearBackend::Eigen, LinearBackend::Petsc })
+         LinearBackend::Eigen, LinearBackend::Petsc, LinearBackend::MumpsMixed })
   {
     if (!LinearBackendAvailable(backend))
     {
@@ -537,7 +575,10 @@ TEST(LinearSolver, BackEndsSolveAndCountTheInertia)
       Eigen::VectorXd x = b;
       ASSERT_TRUE(s->Solve(x));
       const Eigen::Matrix3d dense = Eigen::MatrixXd(a).selfadjointView<Eigen::Lower>();
-      EXPECT_LT((dense * x - b).norm(), 1e-12) << s->Name();
+      // mumps-mixed refines to a normwise backward error of 1e-12 (|A| |x| + |b| is about 10
+      // here), the others solve in double.
+      EXPECT_LT((dense * x - b).norm(), backend == LinearBackend::MumpsMixed ? 1e-11 : 1e-12)
+        << s->Name();
       // A limit below the factor: refused before anything is factorized.
       std::unique_ptr<LinearSolver> small = MakeLinearSolver(kind, backend);
       EXPECT_EQ(small->Analyse(a, 1.0), LinearStatus::TooLarge);
@@ -671,6 +712,83 @@ TEST(LinearSolver, PetscFactorizesWithMumpsAmfOrdering)
   ASSERT_TRUE(s->Solve(x)) << s->Message();
   const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
   EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>()));
+}
+
+TEST(LinearSolver, MixedPrecisionSolvesToDoubleAccuracyInHalfTheMemory)
+{
+  // mumps-mixed: MUMPS's factor in single precision (half the predicted memory of double's), the
+  // same inertia on a well-conditioned saddle point, and solves refined in double to double's
+  // round-off; its preconditioner solve (unrefined) only to single precision.
+  if (!LinearBackendAvailable(LinearBackend::MumpsMixed))
+  {
+    GTEST_SKIP() << "MUMPS is not built in";
+  }
+  const int side = 160;
+  const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
+  std::unique_ptr<LinearSolver> mixed =
+    MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::MumpsMixed);
+  std::unique_ptr<LinearSolver> full =
+    MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Mumps);
+  ASSERT_TRUE(mixed && full);
+  mixed->SetSaddlePointBlocks(side * side);
+  ASSERT_EQ(mixed->Analyse(a, 0.0), LinearStatus::Ok) << mixed->Message();
+  ASSERT_EQ(full->Analyse(a, 0.0), LinearStatus::Ok) << full->Message();
+  // The factor's reals take half the bytes; MUMPS's estimate also counts its integer arrays,
+  // the same in either precision (0.68 of double's here, 0.59 at 800,000 unknowns).
+  EXPECT_LT(mixed->PredictedBytes(), 0.75 * full->PredictedBytes());
+  EXPECT_GT(mixed->PredictedBytes(), 0.4 * full->PredictedBytes());
+  ASSERT_EQ(mixed->Factorize(a), LinearStatus::Ok) << mixed->Message();
+  EXPECT_NE(mixed->Name().find("single precision"), std::string::npos) << mixed->Name();
+  EXPECT_EQ(mixed->NegativeEigenvalues(), side * side / 4);
+  Eigen::VectorXd b(a.cols());
+  for (Eigen::Index i = 0; i < b.size(); ++i)
+  {
+    b[i] = std::sin(0.37 * static_cast<double>(i)) + 0.5;
+  }
+  auto backward = [&](const Eigen::VectorXd& x) {
+    const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
+    return r.lpNorm<Eigen::Infinity>() / (1.0 + x.lpNorm<Eigen::Infinity>());
+  };
+  Eigen::VectorXd x = b, p = b;
+  ASSERT_TRUE(mixed->Solve(x)) << mixed->Message();
+  EXPECT_LT(backward(x), 1e-11);
+  ASSERT_TRUE(mixed->Precondition(p)) << mixed->Message();
+  EXPECT_GT(backward(p), 1e-10) << "the preconditioner's solve was refined";
+  EXPECT_LT(backward(p), 1e-4);
+  EXPECT_EQ(mixed->Name().find("too slowly"), std::string::npos) << "it fell back to double";
+}
+
+TEST(LinearSolver, MixedPrecisionFallsBackToDoubleWhereItsFactorDoesNotServe)
+{
+  // A saddle point whose tangent curvature is 1e-10 of its diagonal: the single-precision factor
+  // (of the matrix with its floor of 1e-6 on the diagonal) leaves that mode almost unsolved, its
+  // refinement stalls, and the solve is made with a double factorization after all: to the
+  // round-off, the inertia unchanged.
+  if (!LinearBackendAvailable(LinearBackend::MumpsMixed))
+  {
+    GTEST_SKIP() << "MUMPS is not built in";
+  }
+  const double e = 1e-10;
+  SymmetricMatrix a(3, 3);
+  std::vector<Eigen::Triplet<double>> t = { { 0, 0, 1.0 }, { 1, 0, 1.0 - e }, { 1, 1, 1.0 },
+    { 2, 0, 1.0 }, { 2, 1, 1.0 } };
+  a.setFromTriplets(t.begin(), t.end());
+  std::unique_ptr<LinearSolver> s =
+    MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::MumpsMixed);
+  ASSERT_TRUE(s);
+  s->SetSaddlePointBlocks(2);
+  ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+  ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+  EXPECT_EQ(s->NegativeEigenvalues(), 1);
+  const Eigen::Vector3d b(1.0, 0.0, 0.5); // with a component along that mode, (1, -1, 0)
+  Eigen::VectorXd x = b;
+  ASSERT_TRUE(s->Solve(x)) << s->Message();
+  const Eigen::Matrix3d dense = Eigen::MatrixXd(a).selfadjointView<Eigen::Lower>();
+  EXPECT_LT((dense * x - b).norm(), 1e-12 * x.norm()) << x.transpose();
+  EXPECT_NE(s->Name().find("too slowly"), std::string::npos) << s->Name();
+  // The next factorization starts from single precision again.
+  ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+  EXPECT_EQ(s->Name().find("too slowly"), std::string::npos) << s->Name();
 }
 
 TEST(FoamTopology, UndoT1RestoresTheNetworkExactly)
