@@ -16,6 +16,7 @@ add_library(FoamCore
   FoamLevenbergMarquardtSystem.cxx
   FoamLinearSolver.cxx
   FoamLinearSolverCholmod.cxx
+  FoamLinearSolverMixed.cxx
   FoamLinearSolverPetsc.cxx
   FoamMesh.cxx
   FoamNewton.cxx

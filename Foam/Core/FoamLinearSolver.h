@@ -129,9 +129,11 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
 
 // The back-ends (each returns null when it is not built in).
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind);
-/** MUMPS in single precision with solves refined in double (FoamLinearSolverMumps.cxx: its
- *  floor on the primal diagonal, and its fall-back to double). */
+/** MUMPS in single precision with solves refined in double (FoamLinearSolverMixed.cxx: its
+ *  floor on the primal diagonal, and its fall-backs to GMRES and to double). */
 std::unique_ptr<LinearSolver> MakeMixedMumpsSolver(MatrixKind kind);
+/** MUMPS's factorization in single precision alone (its solves to single precision). */
+std::unique_ptr<LinearSolver> MakeSingleMumpsSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeCholmodSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind);

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -151,14 +150,6 @@ public:
       (Single ? " in single precision" : "") + " (AMF ordering)";
   }
 
-  /** Before Factorize: add sigma max(|a_ii|, 1e-3 mean |a_ii|) to each of the first `primal`
-   *  diagonal entries of the matrices factorized from now on (the caller's are not changed). */
-  void SetDiagonalFloor(double sigma, int primal)
-  {
-    this->FloorSigma = sigma;
-    this->FloorPrimal = primal;
-  }
-
   LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering) override
   {
     if (!this->Alive)
@@ -180,17 +171,6 @@ public:
       }
     }
     this->Values.resize(outer[n]);
-    this->Diagonal.clear();
-    for (int c = 0; c < n; ++c)
-    {
-      for (int p = outer[c]; p < outer[c + 1]; ++p)
-      {
-        if (inner[p] == c)
-        {
-          this->Diagonal.push_back(p);
-        }
-      }
-    }
     this->Id.n = n;
     this->Id.nnz = outer[n];
     this->Id.irn = this->Row.data();
@@ -257,29 +237,6 @@ public:
       return LinearStatus::Failed;
     }
     std::copy(a.valuePtr(), a.valuePtr() + a.nonZeros(), this->Values.begin());
-    if (this->FloorSigma > 0.0)
-    {
-      double mean = 0.0;
-      int count = 0;
-      for (int p : this->Diagonal)
-      {
-        if (this->Row[p] <= this->FloorPrimal)
-        {
-          mean += std::abs(a.valuePtr()[p]);
-          ++count;
-        }
-      }
-      mean /= std::max(count, 1);
-      for (int p : this->Diagonal)
-      {
-        if (this->Row[p] <= this->FloorPrimal)
-        {
-          const double v = a.valuePtr()[p];
-          const double floor = this->FloorSigma * std::max(std::abs(v), 1e-3 * mean);
-          this->Values[p] = static_cast<Real>(v + floor);
-        }
-      }
-    }
     this->Id.a = this->Values.data();
     // More working space when the pivots delayed by two-by-two pivoting need it (INFOG(1) = -8,
     // -9: the estimate was too small).
@@ -402,186 +359,13 @@ private:
   bool Analysed = false;
   std::vector<int> Row, Column;
   std::vector<Real> Values;
-  std::vector<Real> Rhs;        ///< a single-precision solve's right-hand side
-  std::vector<int> Diagonal;    ///< the diagonal's places in Values
-  double FloorSigma = 0.0;      ///< see SetDiagonalFloor
-  int FloorPrimal = 0;
+  std::vector<Real> Rhs; ///< a single-precision solve's right-hand side
   std::vector<int> Permutation; ///< the last analysis's ordering (SYM_PERM, 1-based)
   int Kept = 0;                 ///< analyses since the last fresh ordering
   std::unique_ptr<Real[], FreeReals> Workspace; ///< MUMPS's S, kept (WK_USER; HugePageReals)
   long long WorkspaceSize = 0;         ///< its reals
 };
 
-/**
- * MUMPS's factorization in single precision, its solves refined in double: half the factor's
- * bytes, and faster (measured on saddle-point systems of 80,000 and 800,000 unknowns, the same
- * operations: SMUMPS 2.4 and 1.6 times faster than DMUMPS; README, "Ensembles and MPI").
- * - The factorized matrix has its primal diagonal raised by a floor, FloorShift times
- *   max(|a_ii|, 1e-3 mean): single precision cannot resolve the sign of a pivot much smaller
- *   than that (measured: at a shift of 1e-10 on a torus its inertia had one negative eigenvalue
- *   too many, the translations'), and the inertia is counted from this factorization. So
- *   eigenvalues between -FloorShift |a_ii| and 0 are not counted as negative.
- * - Each solve is refined against the matrix given (in double) until its normwise backward
- *   error |b - A x| / (|A| |x| + |b|) (infinity norms) is at most RefinedError (typically two
- *   steps: 1e-7, 1e-10, 1e-13); when a step does not halve it, the matrix is factorized in
- *   double after all (DMUMPS, analysed anew) and the solves of this factorization are double's.
- * - Precondition (a Krylov method's, e.g. the Newton's chord steps) is one single-precision
- *   solve, unrefined.
- */
-class MixedMumpsSolver final : public LinearSolver
-{
-public:
-  static constexpr double FloorShift = 1e-6;
-  static constexpr double RefinedError = 1e-12;
-  static constexpr int MaxRefinements = 10;
-
-  explicit MixedMumpsSolver(MatrixKind kind)
-    : Kind(kind)
-    , Single(kind)
-  {
-  }
-
-  std::string Name() const override
-  {
-    // After a fall-back, until the next factorization: the double one's.
-    return this->UseDouble && this->Double
-      ? this->Double->Name() + " (the single-precision factor refined too slowly)"
-      : this->Single.Name() + ", refined in double";
-  }
-
-  void SetSaddlePointBlocks(int primal) override { this->Primal = primal; }
-
-  LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering) override
-  {
-    this->Double.reset();
-    this->DoubleReady = false;
-    // Without the saddle point's blocks every diagonal entry is floored (e.g. positive definite).
-    const int floored = this->Primal > 0 ? this->Primal : static_cast<int>(a.cols());
-    this->Single.SetDiagonalFloor(FloorShift, floored);
-    const LinearStatus status = this->Single.Analyse(a, maxBytes, reuseOrdering);
-    this->Why = this->Single.Message();
-    return status;
-  }
-
-  double PredictedBytes() const override { return this->Single.PredictedBytes(); }
-  double PredictedFlops() const override { return this->Single.PredictedFlops(); }
-
-  LinearStatus Factorize(const SymmetricMatrix& a) override
-  {
-    this->A = a;
-    this->UseDouble = false;
-    this->DoubleReady = false;
-    this->Norm = 0.0;
-    Eigen::VectorXd rows = Eigen::VectorXd::Zero(a.cols());
-    for (int c = 0; c < a.outerSize(); ++c)
-    {
-      for (SymmetricMatrix::InnerIterator it(a, c); it; ++it)
-      {
-        rows[it.row()] += std::abs(it.value());
-        if (it.row() != c)
-        {
-          rows[c] += std::abs(it.value());
-        }
-      }
-    }
-    this->Norm = a.cols() > 0 ? rows.maxCoeff() : 0.0;
-    const LinearStatus status = this->Single.Factorize(a);
-    this->Why = this->Single.Message();
-    return status;
-  }
-
-  int NegativeEigenvalues() const override { return this->Single.NegativeEigenvalues(); }
-
-  bool Solve(Eigen::VectorXd& x) override
-  {
-    if (this->UseDouble)
-    {
-      return this->SolveInDouble(x);
-    }
-    const Eigen::VectorXd b = x;
-    const double bNorm = b.lpNorm<Eigen::Infinity>();
-    double last = std::numeric_limits<double>::infinity();
-    if (this->Single.Solve(x))
-    {
-      Eigen::VectorXd r;
-      for (int step = 0; step <= MaxRefinements; ++step)
-      {
-        r = b - this->A.selfadjointView<Eigen::Lower>() * x;
-        const double error = r.lpNorm<Eigen::Infinity>() /
-          (this->Norm * x.lpNorm<Eigen::Infinity>() + bNorm);
-        if (error <= RefinedError || bNorm == 0.0)
-        {
-          return true;
-        }
-        if (!std::isfinite(error) || error > 0.5 * last || step == MaxRefinements ||
-          !this->Single.Solve(r))
-        {
-          break;
-        }
-        last = error;
-        x += r;
-      }
-    }
-    // The single factor does not serve this matrix: double's from now on, until the next Factorize.
-    this->UseDouble = true;
-    x = b;
-    return this->SolveInDouble(x);
-  }
-
-  /** One single-precision solve, unrefined (double's after a fall-back). */
-  bool Precondition(Eigen::VectorXd& x) override
-  {
-    if (this->UseDouble)
-    {
-      return this->SolveInDouble(x);
-    }
-    if (!this->Single.Solve(x))
-    {
-      this->Why = this->Single.Message();
-      return false;
-    }
-    return true;
-  }
-
-private:
-  bool SolveInDouble(Eigen::VectorXd& x)
-  {
-    if (!this->DoubleReady)
-    {
-      if (!this->Double)
-      {
-        this->Double = std::make_unique<MumpsSolver<DoublePrecision>>(this->Kind);
-        if (this->Double->Analyse(this->A, 0.0, false) != LinearStatus::Ok)
-        {
-          this->Why = this->Double->Message();
-          this->Double.reset();
-          return false;
-        }
-      }
-      if (this->Double->Factorize(this->A) != LinearStatus::Ok)
-      {
-        this->Why = this->Double->Message();
-        return false;
-      }
-      this->DoubleReady = true;
-    }
-    if (!this->Double->Solve(x))
-    {
-      this->Why = this->Double->Message();
-      return false;
-    }
-    return true;
-  }
-
-  MatrixKind Kind;
-  MumpsSolver<SinglePrecision> Single;
-  std::unique_ptr<MumpsSolver<DoublePrecision>> Double; ///< made at the first fall-back
-  bool DoubleReady = false; ///< Double holds the factorization of A
-  bool UseDouble = false;   ///< this factorization's solves go to Double
-  int Primal = 0;
-  SymmetricMatrix A; ///< the matrix factorized (the solves' residuals)
-  double Norm = 0.0; ///< its infinity norm
-};
 } // namespace
 
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind)
@@ -589,16 +373,16 @@ std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind)
   return std::make_unique<MumpsSolver<DoublePrecision>>(kind);
 }
 
-std::unique_ptr<LinearSolver> MakeMixedMumpsSolver(MatrixKind kind)
+std::unique_ptr<LinearSolver> MakeSingleMumpsSolver(MatrixKind kind)
 {
-  return std::make_unique<MixedMumpsSolver>(kind);
+  return std::make_unique<MumpsSolver<SinglePrecision>>(kind);
 }
 #else
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind)
 {
   return nullptr;
 }
-std::unique_ptr<LinearSolver> MakeMixedMumpsSolver(MatrixKind)
+std::unique_ptr<LinearSolver> MakeSingleMumpsSolver(MatrixKind)
 {
   return nullptr;
 }

@@ -758,37 +758,81 @@ TEST(LinearSolver, MixedPrecisionSolvesToDoubleAccuracyInHalfTheMemory)
   EXPECT_EQ(mixed->Name().find("too slowly"), std::string::npos) << "it fell back to double";
 }
 
-TEST(LinearSolver, MixedPrecisionFallsBackToDoubleWhereItsFactorDoesNotServe)
+TEST(LinearSolver, MixedPrecisionFallsBackToGmresAndToDouble)
 {
-  // A saddle point whose tangent curvature is 1e-10 of its diagonal: the single-precision factor
-  // (of the matrix with its floor of 1e-6 on the diagonal) leaves that mode almost unsolved, its
-  // refinement stalls, and the solve is made with a double factorization after all: to the
-  // round-off, the inertia unchanged.
+  // Saddle points whose tangent curvatures are 1e-10 to 1e-9 of their diagonal: the
+  // single-precision factor (of the matrix with its floor of 1e-6 on the diagonal) leaves those
+  // modes almost unsolved and iterative refinement stalls on them (from 3e-7 to 1e-7 in two
+  // steps). GMRES preconditioned by the single factor finishes those solves, to the round-off,
+  // without a double factorization, the inertia unchanged. An entry beyond single precision's
+  // range (1e39) is factorized in double, with double's inertia and solves, and the next
+  // factorization of a matrix within range is single precision's again.
   if (!LinearBackendAvailable(LinearBackend::MumpsMixed))
   {
     GTEST_SKIP() << "MUMPS is not built in";
   }
-  const double e = 1e-10;
-  SymmetricMatrix a(3, 3);
-  std::vector<Eigen::Triplet<double>> t = { { 0, 0, 1.0 }, { 1, 0, 1.0 - e }, { 1, 1, 1.0 },
-    { 2, 0, 1.0 }, { 2, 1, 1.0 } };
-  a.setFromTriplets(t.begin(), t.end());
+  for (const int blocks : { 1, 15 })
+  {
+    SCOPED_TRACE(std::to_string(blocks) + " soft modes");
+    // Each block: x, y primal, [[1, 1 - e], [1 - e, 1]], and the constraint x + y; its soft
+    // mode (1, -1) has the curvature 2 e.
+    const int n = 3 * blocks;
+    SymmetricMatrix a(n, n);
+    std::vector<Eigen::Triplet<double>> t;
+    Eigen::VectorXd b(n);
+    for (int k = 0; k < blocks; ++k)
+    {
+      const double e = 1e-10 * (1.0 + 0.6 * k);
+      const int x = 2 * k, y = 2 * k + 1, c = 2 * blocks + k;
+      t.insert(t.end(),
+        { { x, x, 1.0 }, { y, x, 1.0 - e }, { y, y, 1.0 }, { c, x, 1.0 }, { c, y, 1.0 } });
+      b[x] = 1.0; // a component along the soft mode
+      b[y] = 0.0;
+      b[c] = 0.5;
+    }
+    a.setFromTriplets(t.begin(), t.end());
+    std::unique_ptr<LinearSolver> s =
+      MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::MumpsMixed);
+    ASSERT_TRUE(s);
+    s->SetSaddlePointBlocks(2 * blocks);
+    ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+    ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+    EXPECT_EQ(s->NegativeEigenvalues(), blocks);
+    Eigen::VectorXd x = b;
+    ASSERT_TRUE(s->Solve(x)) << s->Message();
+    const Eigen::MatrixXd dense = Eigen::MatrixXd(a).selfadjointView<Eigen::Lower>();
+    EXPECT_LT((dense * x - b).lpNorm<Eigen::Infinity>(), 1e-9 * x.lpNorm<Eigen::Infinity>());
+    EXPECT_EQ(s->Name().find("did not serve"), std::string::npos) << s->Name();
+  }
+  SymmetricMatrix big(3, 3), small(3, 3);
+  std::vector<Eigen::Triplet<double>> t = { { 0, 0, 1e39 }, { 1, 1, 1.0 }, { 2, 0, 1.0 },
+    { 2, 1, 1.0 } };
+  big.setFromTriplets(t.begin(), t.end());
+  t[0] = { 0, 0, 2.0 };
+  small.setFromTriplets(t.begin(), t.end());
   std::unique_ptr<LinearSolver> s =
     MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::MumpsMixed);
   ASSERT_TRUE(s);
   s->SetSaddlePointBlocks(2);
-  ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
-  ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+  ASSERT_EQ(s->Analyse(big, 0.0), LinearStatus::Ok) << s->Message();
+  ASSERT_EQ(s->Factorize(big), LinearStatus::Ok) << s->Message();
+  EXPECT_NE(s->Name().find("did not serve"), std::string::npos) << s->Name();
   EXPECT_EQ(s->NegativeEigenvalues(), 1);
-  const Eigen::Vector3d b(1.0, 0.0, 0.5); // with a component along that mode, (1, -1, 0)
-  Eigen::VectorXd x = b;
-  ASSERT_TRUE(s->Solve(x)) << s->Message();
-  const Eigen::Matrix3d dense = Eigen::MatrixXd(a).selfadjointView<Eigen::Lower>();
-  EXPECT_LT((dense * x - b).norm(), 1e-12 * x.norm()) << x.transpose();
-  EXPECT_NE(s->Name().find("too slowly"), std::string::npos) << s->Name();
-  // The next factorization starts from single precision again.
-  ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
-  EXPECT_EQ(s->Name().find("too slowly"), std::string::npos) << s->Name();
+  const Eigen::Vector3d b(1.0, 2.0, 3.0);
+  for (const SymmetricMatrix* a : { &big, &small })
+  {
+    if (a == &small)
+    {
+      ASSERT_EQ(s->Factorize(small), LinearStatus::Ok) << s->Message();
+      EXPECT_EQ(s->Name().find("did not serve"), std::string::npos) << s->Name();
+      EXPECT_EQ(s->NegativeEigenvalues(), 1);
+    }
+    Eigen::VectorXd x = b;
+    ASSERT_TRUE(s->Solve(x)) << s->Message();
+    const Eigen::Matrix3d dense = Eigen::MatrixXd(*a).selfadjointView<Eigen::Lower>();
+    const double scale = 1.0 + x.lpNorm<Eigen::Infinity>();
+    EXPECT_LT((dense * x - b).lpNorm<Eigen::Infinity>(), 1e-9 * scale);
+  }
 }
 
 TEST(FoamTopology, UndoT1RestoresTheNetworkExactly)
