@@ -361,7 +361,8 @@ TEST(SaddlePoint, MixedPrecisionBackEndReachesTheSameEquilibria)
 {
   // mumps-mixed (a single-precision factor, solves refined in double) against the default
   // back-end: the reference cases to 1e-10 in energy, 1e-8 gamma in pressures and 1e-8 in
-  // junctions; raw random networks with T1 flips, free and periodic, to the same energy.
+  // junctions; raw random networks with T1 flips, free and periodic, to the same energy; and the
+  // 12-flower's saddle left downhill.
   if (!LinearBackendAvailable(LinearBackend::MumpsMixed))
   {
     GTEST_SKIP() << "MUMPS is not built in";
@@ -393,6 +394,27 @@ TEST(SaddlePoint, MixedPrecisionBackEndReachesTheSameEquilibria)
     EXPECT_GT(rb.t1Flips, 0);
     EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-10) << ra.t1Flips << " against " << rb.t1Flips << " flips";
   }
+  // The 12-flower's saddle (Levenberg-Marquardt's equilibrium), perturbed by 1e-3: its negative
+  // curvature is counted from the floored single factor too, and the foam leaves it downhill.
+  std::string err;
+  Mesh twelve;
+  ASSERT_TRUE(MakeFlower(12, 1.0, twelve, &err)) << err;
+  const EquilibriumReport saddle = RelaxNewton(twelve, Tight(NewtonMethod::LevenbergMarquardt));
+  ASSERT_TRUE(saddle.converged) << saddle.ToString();
+  std::mt19937_64 random64(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& j : twelve.junctions)
+  {
+    j.pos.x += 1e-3 * u(random64);
+    j.pos.y += 1e-3 * u(random64);
+  }
+  NewtonOptions o = foamtest::Newton(300, 0.05);
+  o.fallback = false;
+  o.linearSolver = LinearBackend::MumpsMixed;
+  const EquilibriumReport r = RelaxNewton(twelve, o);
+  ASSERT_TRUE(r.converged) << r.ToString();
+  EXPECT_LT(r.energy, saddle.energy * (1.0 - 1e-6));
+  EXPECT_TRUE(InertiaOf(twelve, Gamma).Stable());
 }
 
 TEST(SaddlePoint, StiffStepsChangeThePressuresByTheGradientAlone)
