@@ -299,23 +299,22 @@ TEST(SaddlePoint, SameEquilibriumAsLevenbergMarquardt)
   }
 }
 
-TEST(SaddlePoint, PetscBackEndReachesTheSameEquilibria)
+namespace
 {
-  // Issue 15: the saddle point through PETSc (its Cholesky with MUMPS, the inertia from it)
-  // against the default back-end (our sequential MUMPS): the reference cases and random networks
-  // to 1e-10 in energy, 1e-8 gamma in pressures, 1e-8 in junctions; a raw random network with T1
-  // flips, free and periodic, to the same energy; and the 12-flower's saddle left downhill.
-  if (!LinearBackendAvailable(LinearBackend::Petsc))
-  {
-    GTEST_SKIP() << "built without PETSc";
-  }
+/** A back-end against the default one (our sequential MUMPS): the reference cases to 1e-10 in
+ *  energy, 1e-8 gamma in pressures, 1e-8 in junctions; a raw random network with T1 flips, free
+ *  and periodic, to the same energy; and the 12-flower's saddle (Levenberg-Marquardt's
+ *  equilibrium, perturbed by 1e-3) left downhill, its negative curvature seen by the back-end's
+ *  inertia. */
+void ExpectSameEquilibria(LinearBackend backend)
+{
   for (const auto& [name, start] : ReferenceCases())
   {
     SCOPED_TRACE(name);
     Mesh a = start, b = start;
     NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
     const EquilibriumReport ra = RelaxNewton(a, o);
-    o.linearSolver = LinearBackend::Petsc;
+    o.linearSolver = backend;
     const EquilibriumReport rb = RelaxNewton(b, o);
     ASSERT_TRUE(ra.converged) << ra.ToString();
     ASSERT_TRUE(rb.converged) << rb.ToString();
@@ -329,7 +328,7 @@ TEST(SaddlePoint, PetscBackEndReachesTheSameEquilibria)
     NewtonOptions o = foamtest::Newton(300, 0.05);
     o.fallback = false;
     const EquilibriumReport ra = RelaxNewton(a, o);
-    o.linearSolver = LinearBackend::Petsc;
+    o.linearSolver = backend;
     const EquilibriumReport rb = RelaxNewton(b, o);
     ASSERT_TRUE(ra.converged) << ra.ToString();
     ASSERT_TRUE(rb.converged) << rb.ToString();
@@ -350,71 +349,33 @@ TEST(SaddlePoint, PetscBackEndReachesTheSameEquilibria)
   }
   NewtonOptions o = foamtest::Newton(300, 0.05);
   o.fallback = false;
-  o.linearSolver = LinearBackend::Petsc;
+  o.linearSolver = backend;
   const EquilibriumReport r = RelaxNewton(twelve, o);
   ASSERT_TRUE(r.converged) << r.ToString();
   EXPECT_LT(r.energy, saddle.energy * (1.0 - 1e-6));
   EXPECT_TRUE(InertiaOf(twelve, Gamma).Stable());
 }
+} // namespace
+
+TEST(SaddlePoint, PetscBackEndReachesTheSameEquilibria)
+{
+  // Issue 15: the saddle point through PETSc (its Cholesky with MUMPS, the inertia from it).
+  if (!LinearBackendAvailable(LinearBackend::Petsc))
+  {
+    GTEST_SKIP() << "built without PETSc";
+  }
+  ExpectSameEquilibria(LinearBackend::Petsc);
+}
 
 TEST(SaddlePoint, MixedPrecisionBackEndReachesTheSameEquilibria)
 {
-  // mumps-mixed (a single-precision factor, solves refined in double) against the default
-  // back-end: the reference cases to 1e-10 in energy, 1e-8 gamma in pressures and 1e-8 in
-  // junctions; raw random networks with T1 flips, free and periodic, to the same energy; and the
-  // 12-flower's saddle left downhill.
+  // mumps-mixed: a single-precision factor (its inertia from the floored diagonal), solves
+  // refined in double.
   if (!LinearBackendAvailable(LinearBackend::MumpsMixed))
   {
     GTEST_SKIP() << "MUMPS is not built in";
   }
-  for (const auto& [name, start] : ReferenceCases())
-  {
-    SCOPED_TRACE(name);
-    Mesh a = start, b = start;
-    NewtonOptions o = Tight(NewtonMethod::SaddlePoint);
-    const EquilibriumReport ra = RelaxNewton(a, o);
-    o.linearSolver = LinearBackend::MumpsMixed;
-    const EquilibriumReport rb = RelaxNewton(b, o);
-    ASSERT_TRUE(ra.converged) << ra.ToString();
-    ASSERT_TRUE(rb.converged) << rb.ToString();
-    EXPECT_FALSE(rb.fallback);
-    ExpectSameEquilibrium(a, b);
-  }
-  for (Boundary boundary : { Boundary::Free, Boundary::Periodic })
-  {
-    SCOPED_TRACE(BoundaryName(boundary));
-    Mesh a = Voronoi(boundary, 150, 4), b = a;
-    NewtonOptions o = foamtest::Newton(300, 0.05);
-    o.fallback = false;
-    const EquilibriumReport ra = RelaxNewton(a, o);
-    o.linearSolver = LinearBackend::MumpsMixed;
-    const EquilibriumReport rb = RelaxNewton(b, o);
-    ASSERT_TRUE(ra.converged) << ra.ToString();
-    ASSERT_TRUE(rb.converged) << rb.ToString();
-    EXPECT_GT(rb.t1Flips, 0);
-    EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-10) << ra.t1Flips << " against " << rb.t1Flips << " flips";
-  }
-  // The 12-flower's saddle (Levenberg-Marquardt's equilibrium), perturbed by 1e-3: its negative
-  // curvature is counted from the floored single factor too, and the foam leaves it downhill.
-  std::string err;
-  Mesh twelve;
-  ASSERT_TRUE(MakeFlower(12, 1.0, twelve, &err)) << err;
-  const EquilibriumReport saddle = RelaxNewton(twelve, Tight(NewtonMethod::LevenbergMarquardt));
-  ASSERT_TRUE(saddle.converged) << saddle.ToString();
-  std::mt19937_64 random64(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (auto& j : twelve.junctions)
-  {
-    j.pos.x += 1e-3 * u(random64);
-    j.pos.y += 1e-3 * u(random64);
-  }
-  NewtonOptions o = foamtest::Newton(300, 0.05);
-  o.fallback = false;
-  o.linearSolver = LinearBackend::MumpsMixed;
-  const EquilibriumReport r = RelaxNewton(twelve, o);
-  ASSERT_TRUE(r.converged) << r.ToString();
-  EXPECT_LT(r.energy, saddle.energy * (1.0 - 1e-6));
-  EXPECT_TRUE(InertiaOf(twelve, Gamma).Stable());
+  ExpectSameEquilibria(LinearBackend::MumpsMixed);
 }
 
 TEST(SaddlePoint, StiffStepsChangeThePressuresByTheGradientAlone)
