@@ -86,8 +86,8 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "and wherever pivoting is needed; CHOLMOD for levenberg-marquardt) | mumps | "
      "cholmod | eigen | petsc (PETSc's solvers: by default its Cholesky with MUMPS; any KSP and "
      "PC through PETSC_OPTIONS with the prefix foam_, e.g. \"-foam_ksp_type gmres -foam_pc_type "
-     "asm\") | mumps-mixed (MUMPS's factor in single precision, half the memory, its solves "
-     "refined in double; shifts below 1e-6 of the diagonal are not resolved)")
+     "asm\") | mumps-mixed (MUMPS's factor in single precision: half its memory, faster; the "
+     "solves refined in double; a negative curvature below 1e-6 of the diagonal goes unseen)")
     ("jacobian", po::value<std::string>()->default_value("closed-form")->value_name("J"),
      "levenberg-marquardt's Jacobian: closed-form | differences (central differences, for "
      "comparison)")

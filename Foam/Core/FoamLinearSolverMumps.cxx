@@ -170,7 +170,7 @@ public:
         this->Column[p] = c + 1;
       }
     }
-    this->Values.resize(outer[n]);
+    this->Values.assign(a.valuePtr(), a.valuePtr() + outer[n]); // (converted in single)
     this->Id.n = n;
     this->Id.nnz = outer[n];
     this->Id.irn = this->Row.data();
