@@ -83,7 +83,8 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "a chunk's flips are relaxed first, the rest held (0: not; all in one batch)")
     ("linear-solver", po::value<std::string>()->default_value("auto")->value_name("L"),
      "Newton's factorization: auto (newton: Eigen's LDL^T for light factors, MUMPS for heavy ones "
-     "and wherever pivoting is needed; CHOLMOD for levenberg-marquardt) | mumps | "
+     "and wherever pivoting is needed, as mumps-mixed where Eigen predicts a factor above 100 MB; "
+     "CHOLMOD for levenberg-marquardt) | mumps | "
      "cholmod | eigen | petsc (PETSc's solvers: by default its Cholesky with MUMPS; any KSP and "
      "PC through PETSC_OPTIONS with the prefix foam_, e.g. \"-foam_ksp_type gmres -foam_pc_type "
      "asm\") | mumps-mixed (MUMPS's factor in single precision: half its memory, faster; the "

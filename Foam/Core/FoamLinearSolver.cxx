@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -206,12 +207,29 @@ private:
  * (TrustedPivotRatio), or whose solve has a normwise backward error above BackwardError; its
  * inertia is then the answer. A step is only ever taken with the inertia of a stable foam from
  * a factorization whose solve is accurate.
+ *
+ * Where Eigen predicts a factor above MixedBytes, the multifrontal back-end factorizes in single
+ * precision and refines in double (mumps-mixed, FoamLinearSolverMixed.cxx): half the factor's
+ * bytes and 13-20 % faster from 10^5 cells on (README). Its inertia is that of the matrix with
+ * a floor of 1e-6 on the primal diagonal; checked against double's on 1,131 factorizations
+ * (Figure-6 runs, periodic diffusion, raw free and periodic starts with their T1 flips, 10^5-cell
+ * diffusion steps; 349 of them saddles), it was the same every time (README). Below MixedBytes
+ * the factorizations stay in double, and so does the pivoting factorization that makes again one
+ * of Eigen's. Each analysis with a fresh choice drops the back-end not chosen (its workspace)
+ * and Eigen's analysis when Eigen is not chosen (its permuted copy of the matrix).
  */
 class SizedSolver final : public LinearSolver
 {
 public:
-  explicit SizedSolver(std::unique_ptr<LinearSolver> heavy)
+  using Maker = std::function<std::unique_ptr<LinearSolver>()>;
+  /** heavy: makeDouble's, in use until a choice; makeMixed may be empty (no single
+   *  precision); mixedBytes: see MixedBytes (FoamLinearSolver.h). */
+  SizedSolver(std::unique_ptr<LinearSolver> heavy, Maker makeDouble, Maker makeMixed,
+    double mixedBytes)
     : Light(std::make_unique<EigenSolver>(MatrixKind::Indefinite))
+    , MakeDouble(std::move(makeDouble))
+    , MakeMixed(std::move(makeMixed))
+    , MixedBytesLimit(mixedBytes)
     , Heavy(std::move(heavy))
   {
   }
@@ -219,6 +237,8 @@ public:
   {
     return "auto: " + this->Light->Name() + " for light factors, else " + this->Heavy->Name();
   }
+  /** Whether the heavy back-end in use factorizes in single precision. */
+  bool HeavyInSinglePrecision() const { return this->HeavyIsMixed; }
   void SetSaddlePointBlocks(int primal) override
   {
     this->Primal = primal;
@@ -238,10 +258,14 @@ public:
       this->HeavyChosen =
         light != LinearStatus::Ok || this->Light->PredictedFlops() > LightFlopsPerUnknown * n;
       this->Since = 0;
+      // Eigen's estimate also when its analysis refused the factor as too large for maxBytes.
+      this->ChooseHeavy(this->HeavyChosen && this->MakeMixed &&
+        this->Light->PredictedBytes() > this->MixedBytesLimit);
       if (!this->HeavyChosen)
       {
         return LinearStatus::Ok;
       }
+      this->Light = std::make_unique<EigenSolver>(MatrixKind::Indefinite);
     }
     ++this->Since;
     this->Active = this->Heavy.get();
@@ -294,6 +318,15 @@ public:
     }
     return this->Forward(this->Heavy->Solve(x));
   }
+  /** The heavy back-end's (mumps-mixed: its unrefined single solve), else Solve. */
+  bool Precondition(Eigen::VectorXd& x) override
+  {
+    if (this->Active != this->Light.get())
+    {
+      return this->Forward(this->Heavy->Precondition(x));
+    }
+    return this->Solve(x);
+  }
 
 private:
   /** Operations per unknown below which Eigen's factor counts as light. */
@@ -308,6 +341,23 @@ private:
    *  at the smallest shift (the rigid motions), 1e-5 and above at shifts of 1e-4 and more. */
   static constexpr double TrustedPivotRatio = 1e-9;
 
+  /** The heavy back-end in single precision (refined in double) or in double; the other one
+   *  is dropped. */
+  void ChooseHeavy(bool mixed)
+  {
+    if (mixed == this->HeavyIsMixed)
+    {
+      return;
+    }
+    std::unique_ptr<LinearSolver> made = mixed ? this->MakeMixed() : this->MakeDouble();
+    if (!made)
+    {
+      return;
+    }
+    this->Heavy = std::move(made);
+    this->Heavy->SetSaddlePointBlocks(this->Primal);
+    this->HeavyIsMixed = mixed;
+  }
   /** The same matrix with the pivoting back-end (analysed once per pattern). */
   LinearStatus FactorizeHeavy(const SymmetricMatrix& a)
   {
@@ -363,7 +413,10 @@ private:
   }
 
   std::unique_ptr<EigenSolver> Light;
+  Maker MakeDouble, MakeMixed;
+  double MixedBytesLimit;
   std::unique_ptr<LinearSolver> Heavy;
+  bool HeavyIsMixed = false;
   LinearSolver* Active = nullptr;
   SymmetricMatrix Copy; ///< the matrix of Eigen's factorization
   double CopyNorm = 0.0;
@@ -477,6 +530,19 @@ std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind)
   return std::make_unique<EigenSolver>(kind);
 }
 
+std::unique_ptr<LinearSolver> MakeAutoIndefiniteSolver(double mixedBytes)
+{
+  std::unique_ptr<LinearSolver> heavy = MakeMumpsSolver(MatrixKind::Indefinite);
+  if (!heavy)
+  {
+    return nullptr;
+  }
+  // Eigen where light, else MUMPS: in double, or in single precision above mixedBytes.
+  return std::make_unique<SizedSolver>(std::move(heavy),
+    []() { return MakeMumpsSolver(MatrixKind::Indefinite); },
+    []() { return MakeMixedMumpsSolver(MatrixKind::Indefinite); }, mixedBytes);
+}
+
 std::unique_ptr<LinearSolver> MakeLinearSolver(
   MatrixKind kind, LinearBackend backend, std::string* why)
 {
@@ -484,11 +550,8 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
   switch (backend)
   {
     case LinearBackend::Auto:
-      s = kind == MatrixKind::Indefinite ? MakeMumpsSolver(kind) : MakeCholmodSolver(kind);
-      if (s && kind == MatrixKind::Indefinite)
-      {
-        s = std::make_unique<SizedSolver>(std::move(s)); // Eigen where light, else MUMPS
-      }
+      s = kind == MatrixKind::Indefinite ? MakeAutoIndefiniteSolver(MixedBytes)
+                                         : MakeCholmodSolver(kind);
       if (!s && kind == MatrixKind::Indefinite)
       {
         s = MakeCholmodSolver(kind);

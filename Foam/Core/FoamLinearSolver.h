@@ -121,11 +121,18 @@ protected:
 
 /**
  * A solver for the kind from the back-end (Auto: indefinite, Eigen's LDL^T for light factors and
- * MUMPS for the rest, else CHOLMOD's LDL^T, else Eigen; positive definite CHOLMOD, else Eigen).
- * Null, with the reason, when the back-end is not built in or cannot handle the kind.
+ * MUMPS for the rest, in single precision refined in double above MixedBytes, else CHOLMOD's
+ * LDL^T, else Eigen; positive definite CHOLMOD, else Eigen). Null, with the reason, when the
+ * back-end is not built in or cannot handle the kind.
  */
 std::unique_ptr<LinearSolver> MakeLinearSolver(
   MatrixKind kind, LinearBackend backend = LinearBackend::Auto, std::string* why = nullptr);
+
+/** Auto's factor size (Eigen's prediction, bytes) above which its multifrontal back-end is
+ *  mumps-mixed instead of mumps (see SizedSolver in FoamLinearSolver.cxx). */
+constexpr double MixedBytes = 1e8;
+/** Auto for indefinite matrices with another MixedBytes (tests); null without MUMPS. */
+std::unique_ptr<LinearSolver> MakeAutoIndefiniteSolver(double mixedBytes);
 
 // The back-ends (each returns null when it is not built in).
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind);

@@ -741,6 +741,62 @@ TEST(LinearSolver, MixedPrecisionSolvesToDoubleAccuracyInHalfTheMemory)
   EXPECT_EQ(mixed->Name().find("too slowly"), std::string::npos) << "it fell back to double";
 }
 
+TEST(LinearSolver, AutoFactorizesHeavyFactorsInSinglePrecision)
+{
+  // Auto: where Eigen's factor is heavy (more than 5,000 operations per unknown), MUMPS; in
+  // single precision refined in double where Eigen predicts more than MixedBytes (here 0 and
+  // "never", on the same matrix), with the inertia of a stable saddle point and solves to
+  // double's round-off either way; and a light factor stays Eigen's whatever the limit.
+  if (!LinearBackendAvailable(LinearBackend::MumpsMixed))
+  {
+    GTEST_SKIP() << "MUMPS is not built in";
+  }
+  const int side = 260; // 5,700 operations per unknown (200: 4,300)
+  const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
+  std::unique_ptr<LinearSolver> eigen = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Eigen);
+  ASSERT_EQ(eigen->Analyse(a, 0.0), LinearStatus::Ok);
+  ASSERT_GT(eigen->PredictedFlops(), 5000.0 * a.cols()) << "not a heavy factor for auto";
+  Eigen::VectorXd b(a.cols());
+  for (Eigen::Index i = 0; i < b.size(); ++i)
+  {
+    b[i] = std::cos(0.23 * static_cast<double>(i)) - 0.25;
+  }
+  for (const double limit : { 0.0, 1e300 })
+  {
+    SCOPED_TRACE(limit == 0.0 ? "every factor in single precision" : "none");
+    std::unique_ptr<LinearSolver> s = MakeAutoIndefiniteSolver(limit);
+    ASSERT_TRUE(s);
+    s->SetSaddlePointBlocks(side * side);
+    ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+    ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+    const bool single = s->Name().find("refined in double") != std::string::npos;
+    EXPECT_EQ(single, limit == 0.0) << s->Name();
+    EXPECT_EQ(s->NegativeEigenvalues(), side * side / 4);
+    Eigen::VectorXd x = b;
+    ASSERT_TRUE(s->Solve(x)) << s->Message();
+    const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
+    EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-10 * (1.0 + x.lpNorm<Eigen::Infinity>()));
+    // Its preconditioner solve is single precision's, unrefined, where it factorizes in single.
+    Eigen::VectorXd p = b;
+    ASSERT_TRUE(s->Precondition(p)) << s->Message();
+    const Eigen::VectorXd q = b - a.selfadjointView<Eigen::Lower>() * p;
+    EXPECT_EQ(q.lpNorm<Eigen::Infinity>() > 1e-9 * (1.0 + p.lpNorm<Eigen::Infinity>()), single);
+  }
+  // A light factor (a 40 x 40 grid) is Eigen's even with the limit at 0: its factorization
+  // leaves the residual of double's round-off in the preconditioner's solve too.
+  const SymmetricMatrix small = GridSaddlePoint(40, 1.0, 1e-10);
+  std::unique_ptr<LinearSolver> s = MakeAutoIndefiniteSolver(0.0);
+  s->SetSaddlePointBlocks(40 * 40);
+  ASSERT_EQ(s->Analyse(small, 0.0), LinearStatus::Ok) << s->Message();
+  ASSERT_EQ(s->Factorize(small), LinearStatus::Ok) << s->Message();
+  EXPECT_EQ(s->NegativeEigenvalues(), 40 * 40 / 4);
+  Eigen::VectorXd p = Eigen::VectorXd::Ones(small.cols());
+  const Eigen::VectorXd ones = p;
+  ASSERT_TRUE(s->Precondition(p)) << s->Message();
+  const Eigen::VectorXd q = ones - small.selfadjointView<Eigen::Lower>() * p;
+  EXPECT_LT(q.lpNorm<Eigen::Infinity>(), 1e-12 * (1.0 + p.lpNorm<Eigen::Infinity>()));
+}
+
 TEST(LinearSolver, MixedPrecisionFallsBackToGmresAndToDouble)
 {
   // Saddle points whose tangent curvatures are 1e-10 to 1e-9 of their diagonal: the
