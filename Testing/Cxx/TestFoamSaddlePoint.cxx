@@ -753,7 +753,8 @@ TEST(LinearSolver, AutoFactorizesHeavyFactorsInSinglePrecision)
   }
   const int side = 260; // 5,700 operations per unknown (200: 4,300)
   const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
-  std::unique_ptr<LinearSolver> eigen = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Eigen);
+  std::unique_ptr<LinearSolver> eigen =
+    MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Eigen);
   ASSERT_EQ(eigen->Analyse(a, 0.0), LinearStatus::Ok);
   ASSERT_GT(eigen->PredictedFlops(), 5000.0 * a.cols()) << "not a heavy factor for auto";
   Eigen::VectorXd b(a.cols());
