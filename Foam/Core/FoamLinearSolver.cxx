@@ -217,19 +217,28 @@ private:
  * the factorizations stay in double, and so does the pivoting factorization that makes again one
  * of Eigen's. Each analysis with a fresh choice drops the back-end not chosen (its workspace)
  * and Eigen's analysis when Eigen is not chosen (its permuted copy of the matrix).
+ *
+ * From HeavyUnknowns unknowns on, the factor counts as heavy and above MixedBytes without
+ * Eigen's analysis: at 8 million unknowns (the warm 10^6-cell frame) that analysis alone took
+ * 14 s (the first iteration 71.7 s against mumps-mixed's 57.6 s), and a planar network's
+ * factor is far beyond both limits there (its operations per unknown grow like the square root
+ * of the unknowns: 3,700 for a free 10,000-cell network, 80,000 unknowns; 30,000 and 454 MB for
+ * the tiled 10^5-cell frame, 800,000).
  */
 class SizedSolver final : public LinearSolver
 {
 public:
   using Maker = std::function<std::unique_ptr<LinearSolver>()>;
   /** heavy: makeDouble's, in use until a choice; makeMixed may be empty (no single
-   *  precision); mixedBytes: see MixedBytes (FoamLinearSolver.h). */
+   *  precision); mixedBytes and heavyUnknowns: see MixedBytes and HeavyUnknowns
+   *  (FoamLinearSolver.h). */
   SizedSolver(std::unique_ptr<LinearSolver> heavy, Maker makeDouble, Maker makeMixed,
-    double mixedBytes)
+    double mixedBytes, double heavyUnknowns)
     : Light(std::make_unique<EigenSolver>(MatrixKind::Indefinite))
     , MakeDouble(std::move(makeDouble))
     , MakeMixed(std::move(makeMixed))
     , MixedBytesLimit(mixedBytes)
+    , HeavyUnknownsLimit(heavyUnknowns)
     , Heavy(std::move(heavy))
   {
   }
@@ -252,7 +261,14 @@ public:
     this->MaxBytes = maxBytes;
     this->HeavyReady = false;
     this->Active = this->Light.get();
-    if (!(this->HeavyChosen && similar && this->Since < FreshChoices))
+    if (n >= this->HeavyUnknownsLimit)
+    {
+      this->HeavyChosen = true;
+      this->Since = 0;
+      this->ChooseHeavy(static_cast<bool>(this->MakeMixed));
+      this->Light = std::make_unique<EigenSolver>(MatrixKind::Indefinite);
+    }
+    else if (!(this->HeavyChosen && similar && this->Since < FreshChoices))
     {
       const LinearStatus light = this->Light->Analyse(a, maxBytes, reuseOrdering);
       this->HeavyChosen =
@@ -415,6 +431,7 @@ private:
   std::unique_ptr<EigenSolver> Light;
   Maker MakeDouble, MakeMixed;
   double MixedBytesLimit;
+  double HeavyUnknownsLimit;
   std::unique_ptr<LinearSolver> Heavy;
   bool HeavyIsMixed = false;
   LinearSolver* Active = nullptr;
@@ -530,7 +547,7 @@ std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind)
   return std::make_unique<EigenSolver>(kind);
 }
 
-std::unique_ptr<LinearSolver> MakeAutoIndefiniteSolver(double mixedBytes)
+std::unique_ptr<LinearSolver> MakeAutoIndefiniteSolver(double mixedBytes, double heavyUnknowns)
 {
   std::unique_ptr<LinearSolver> heavy = MakeMumpsSolver(MatrixKind::Indefinite);
   if (!heavy)
@@ -540,7 +557,7 @@ std::unique_ptr<LinearSolver> MakeAutoIndefiniteSolver(double mixedBytes)
   // Eigen where light, else MUMPS: in double, or in single precision above mixedBytes.
   return std::make_unique<SizedSolver>(std::move(heavy),
     []() { return MakeMumpsSolver(MatrixKind::Indefinite); },
-    []() { return MakeMixedMumpsSolver(MatrixKind::Indefinite); }, mixedBytes);
+    []() { return MakeMixedMumpsSolver(MatrixKind::Indefinite); }, mixedBytes, heavyUnknowns);
 }
 
 std::unique_ptr<LinearSolver> MakeLinearSolver(
@@ -550,7 +567,7 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
   switch (backend)
   {
     case LinearBackend::Auto:
-      s = kind == MatrixKind::Indefinite ? MakeAutoIndefiniteSolver(MixedBytes)
+      s = kind == MatrixKind::Indefinite ? MakeAutoIndefiniteSolver(MixedBytes, HeavyUnknowns)
                                          : MakeCholmodSolver(kind);
       if (!s && kind == MatrixKind::Indefinite)
       {

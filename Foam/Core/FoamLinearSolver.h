@@ -131,8 +131,11 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
 /** Auto's factor size (Eigen's prediction, bytes) above which its multifrontal back-end is
  *  mumps-mixed instead of mumps (see SizedSolver in FoamLinearSolver.cxx). */
 constexpr double MixedBytes = 1e8;
-/** Auto for indefinite matrices with another MixedBytes (tests); null without MUMPS. */
-std::unique_ptr<LinearSolver> MakeAutoIndefiniteSolver(double mixedBytes);
+/** Auto's system size from which the factor counts as heavy and above MixedBytes without
+ *  Eigen's analysis (see SizedSolver). */
+constexpr double HeavyUnknowns = 4e5;
+/** Auto for indefinite matrices with other limits (tests); null without MUMPS. */
+std::unique_ptr<LinearSolver> MakeAutoIndefiniteSolver(double mixedBytes, double heavyUnknowns);
 
 // The back-ends (each returns null when it is not built in).
 std::unique_ptr<LinearSolver> MakeMumpsSolver(MatrixKind kind);

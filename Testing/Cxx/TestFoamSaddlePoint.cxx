@@ -765,7 +765,7 @@ TEST(LinearSolver, AutoFactorizesHeavyFactorsInSinglePrecision)
   for (const double limit : { 0.0, 1e300 })
   {
     SCOPED_TRACE(limit == 0.0 ? "every factor in single precision" : "none");
-    std::unique_ptr<LinearSolver> s = MakeAutoIndefiniteSolver(limit);
+    std::unique_ptr<LinearSolver> s = MakeAutoIndefiniteSolver(limit, HeavyUnknowns);
     ASSERT_TRUE(s);
     s->SetSaddlePointBlocks(side * side);
     ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
@@ -783,19 +783,31 @@ TEST(LinearSolver, AutoFactorizesHeavyFactorsInSinglePrecision)
     const Eigen::VectorXd q = b - a.selfadjointView<Eigen::Lower>() * p;
     EXPECT_EQ(q.lpNorm<Eigen::Infinity>() > 1e-9 * (1.0 + p.lpNorm<Eigen::Infinity>()), single);
   }
-  // A light factor (a 40 x 40 grid) is Eigen's even with the limit at 0: its factorization
-  // leaves the residual of double's round-off in the preconditioner's solve too.
+  // A light factor (a 40 x 40 grid, 2,000 unknowns) is Eigen's even with the limit at 0: its
+  // factorization leaves the residual of double's round-off in the preconditioner's solve too.
+  // With HeavyUnknowns below its size it is MUMPS's in single precision without asking Eigen.
   const SymmetricMatrix small = GridSaddlePoint(40, 1.0, 1e-10);
-  std::unique_ptr<LinearSolver> s = MakeAutoIndefiniteSolver(0.0);
-  s->SetSaddlePointBlocks(40 * 40);
-  ASSERT_EQ(s->Analyse(small, 0.0), LinearStatus::Ok) << s->Message();
-  ASSERT_EQ(s->Factorize(small), LinearStatus::Ok) << s->Message();
-  EXPECT_EQ(s->NegativeEigenvalues(), 40 * 40 / 4);
-  Eigen::VectorXd p = Eigen::VectorXd::Ones(small.cols());
-  const Eigen::VectorXd ones = p;
-  ASSERT_TRUE(s->Precondition(p)) << s->Message();
-  const Eigen::VectorXd q = ones - small.selfadjointView<Eigen::Lower>() * p;
-  EXPECT_LT(q.lpNorm<Eigen::Infinity>(), 1e-12 * (1.0 + p.lpNorm<Eigen::Infinity>()));
+  for (const double heavyUnknowns : { HeavyUnknowns, 1000.0 })
+  {
+    SCOPED_TRACE("heavy from " + std::to_string(heavyUnknowns) + " unknowns");
+    std::unique_ptr<LinearSolver> s =
+      MakeAutoIndefiniteSolver(heavyUnknowns == HeavyUnknowns ? 0.0 : MixedBytes, heavyUnknowns);
+    s->SetSaddlePointBlocks(40 * 40);
+    ASSERT_EQ(s->Analyse(small, 0.0), LinearStatus::Ok) << s->Message();
+    ASSERT_EQ(s->Factorize(small), LinearStatus::Ok) << s->Message();
+    EXPECT_EQ(s->NegativeEigenvalues(), 40 * 40 / 4);
+    const bool single = heavyUnknowns < small.cols();
+    EXPECT_EQ(s->Name().find("refined in double") != std::string::npos, single) << s->Name();
+    Eigen::VectorXd p = Eigen::VectorXd::Ones(small.cols());
+    const Eigen::VectorXd ones = p;
+    ASSERT_TRUE(s->Precondition(p)) << s->Message();
+    const Eigen::VectorXd q = ones - small.selfadjointView<Eigen::Lower>() * p;
+    EXPECT_EQ(q.lpNorm<Eigen::Infinity>() > 1e-12 * (1.0 + p.lpNorm<Eigen::Infinity>()), single);
+    Eigen::VectorXd x = ones;
+    ASSERT_TRUE(s->Solve(x)) << s->Message();
+    const Eigen::VectorXd r = ones - small.selfadjointView<Eigen::Lower>() * x;
+    EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-10 * (1.0 + x.lpNorm<Eigen::Infinity>()));
+  }
 }
 
 TEST(LinearSolver, MixedPrecisionFallsBackToGmresAndToDouble)
