@@ -246,8 +246,6 @@ public:
   {
     return "auto: " + this->Light->Name() + " for light factors, else " + this->Heavy->Name();
   }
-  /** Whether the heavy back-end in use factorizes in single precision. */
-  bool HeavyInSinglePrecision() const { return this->HeavyIsMixed; }
   void SetSaddlePointBlocks(int primal) override
   {
     this->Primal = primal;

@@ -1680,7 +1680,8 @@ PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>&
   int maxIterations)
 {
   PatchResult out;
-  // The patch is small: the sequential direct solver in double, on every rank alike.
+  // The patch is small: the sequential direct solver, on every rank alike (auto: in double at a
+  // patch's size, below MixedBytes).
   const LinearBackend backend =
     o.linearSolver == LinearBackend::Petsc || o.linearSolver == LinearBackend::MumpsMixed
     ? LinearBackend::Auto
