@@ -762,51 +762,45 @@ TEST(LinearSolver, AutoFactorizesHeavyFactorsInSinglePrecision)
   {
     b[i] = std::cos(0.23 * static_cast<double>(i)) - 0.25;
   }
+  // One auto solver on one matrix: the choice (single precision or not), the inertia, a solve
+  // to 1e-10, and the preconditioner's solve: above `unrefined` of residual where single
+  // precision factorizes (it is not refined), below it where double does.
+  auto expectAuto = [](std::unique_ptr<LinearSolver> s, const SymmetricMatrix& m, int primal,
+                      const Eigen::VectorXd& rhs, bool single, double unrefined) {
+    ASSERT_TRUE(s);
+    s->SetSaddlePointBlocks(primal);
+    ASSERT_EQ(s->Analyse(m, 0.0), LinearStatus::Ok) << s->Message();
+    ASSERT_EQ(s->Factorize(m), LinearStatus::Ok) << s->Message();
+    EXPECT_EQ(s->Name().find("refined in double") != std::string::npos, single) << s->Name();
+    EXPECT_EQ(s->NegativeEigenvalues(), primal / 4);
+    auto residual = [&](const Eigen::VectorXd& x) {
+      const Eigen::VectorXd r = rhs - m.selfadjointView<Eigen::Lower>() * x;
+      return r.lpNorm<Eigen::Infinity>() / (1.0 + x.lpNorm<Eigen::Infinity>());
+    };
+    Eigen::VectorXd x = rhs;
+    ASSERT_TRUE(s->Solve(x)) << s->Message();
+    EXPECT_LT(residual(x), 1e-10);
+    Eigen::VectorXd p = rhs;
+    ASSERT_TRUE(s->Precondition(p)) << s->Message();
+    EXPECT_EQ(residual(p) > unrefined, single);
+  };
   for (const double limit : { 0.0, 1e300 })
   {
     SCOPED_TRACE(limit == 0.0 ? "every factor in single precision" : "none");
-    std::unique_ptr<LinearSolver> s = MakeAutoIndefiniteSolver(limit, HeavyUnknowns);
-    ASSERT_TRUE(s);
-    s->SetSaddlePointBlocks(side * side);
-    ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
-    ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
-    const bool single = s->Name().find("refined in double") != std::string::npos;
-    EXPECT_EQ(single, limit == 0.0) << s->Name();
-    EXPECT_EQ(s->NegativeEigenvalues(), side * side / 4);
-    Eigen::VectorXd x = b;
-    ASSERT_TRUE(s->Solve(x)) << s->Message();
-    const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
-    EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-10 * (1.0 + x.lpNorm<Eigen::Infinity>()));
-    // Its preconditioner solve is single precision's, unrefined, where it factorizes in single.
-    Eigen::VectorXd p = b;
-    ASSERT_TRUE(s->Precondition(p)) << s->Message();
-    const Eigen::VectorXd q = b - a.selfadjointView<Eigen::Lower>() * p;
-    EXPECT_EQ(q.lpNorm<Eigen::Infinity>() > 1e-9 * (1.0 + p.lpNorm<Eigen::Infinity>()), single);
+    expectAuto(MakeAutoIndefiniteSolver(limit, HeavyUnknowns), a, side * side, b, limit == 0.0,
+      1e-9);
   }
   // A light factor (a 40 x 40 grid, 2,000 unknowns) is Eigen's even with the limit at 0: its
   // factorization leaves the residual of double's round-off in the preconditioner's solve too.
   // With HeavyUnknowns below its size it is MUMPS's in single precision without asking Eigen.
   const SymmetricMatrix small = GridSaddlePoint(40, 1.0, 1e-10);
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(small.cols());
   for (const double heavyUnknowns : { HeavyUnknowns, 1000.0 })
   {
     SCOPED_TRACE("heavy from " + std::to_string(heavyUnknowns) + " unknowns");
-    std::unique_ptr<LinearSolver> s =
-      MakeAutoIndefiniteSolver(heavyUnknowns == HeavyUnknowns ? 0.0 : MixedBytes, heavyUnknowns);
-    s->SetSaddlePointBlocks(40 * 40);
-    ASSERT_EQ(s->Analyse(small, 0.0), LinearStatus::Ok) << s->Message();
-    ASSERT_EQ(s->Factorize(small), LinearStatus::Ok) << s->Message();
-    EXPECT_EQ(s->NegativeEigenvalues(), 40 * 40 / 4);
-    const bool single = heavyUnknowns < small.cols();
-    EXPECT_EQ(s->Name().find("refined in double") != std::string::npos, single) << s->Name();
-    Eigen::VectorXd p = Eigen::VectorXd::Ones(small.cols());
-    const Eigen::VectorXd ones = p;
-    ASSERT_TRUE(s->Precondition(p)) << s->Message();
-    const Eigen::VectorXd q = ones - small.selfadjointView<Eigen::Lower>() * p;
-    EXPECT_EQ(q.lpNorm<Eigen::Infinity>() > 1e-12 * (1.0 + p.lpNorm<Eigen::Infinity>()), single);
-    Eigen::VectorXd x = ones;
-    ASSERT_TRUE(s->Solve(x)) << s->Message();
-    const Eigen::VectorXd r = ones - small.selfadjointView<Eigen::Lower>() * x;
-    EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-10 * (1.0 + x.lpNorm<Eigen::Infinity>()));
+    expectAuto(
+      MakeAutoIndefiniteSolver(heavyUnknowns == HeavyUnknowns ? 0.0 : MixedBytes, heavyUnknowns),
+      small, 40 * 40, ones, heavyUnknowns < small.cols(), 1e-12);
   }
 }
 
