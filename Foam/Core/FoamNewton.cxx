@@ -47,7 +47,7 @@ NewtonOptions NewtonOptions::For(NewtonMethod method)
   return o;
 }
 
-void StateCopy::Save(const Mesh& m)
+void StateCopy::Save(const Mesh& m, bool withOffsets)
 {
   this->positions.resize(m.junctions.size());
   for (std::size_t v = 0; v < m.junctions.size(); ++v)
@@ -59,6 +59,15 @@ void StateCopy::Save(const Mesh& m)
   for (std::size_t f = 0; f < m.cells.size(); ++f)
   {
     this->pressures[f] = m.cells[f].pressure;
+  }
+  this->offsets.clear();
+  if (withOffsets && m.IsPeriodic())
+  {
+    this->offsets.resize(m.halfEdges.size());
+    for (std::size_t h = 0; h < m.halfEdges.size(); ++h)
+    {
+      this->offsets[h] = { m.halfEdges[h].ox, m.halfEdges[h].oy };
+    }
   }
 }
 
@@ -72,6 +81,11 @@ void StateCopy::Restore(Mesh& m) const
   for (std::size_t f = 0; f < m.cells.size(); ++f)
   {
     m.cells[f].pressure = this->pressures[f];
+  }
+  for (std::size_t h = 0; h < this->offsets.size(); ++h)
+  {
+    m.halfEdges[h].ox = this->offsets[h][0];
+    m.halfEdges[h].oy = this->offsets[h][1];
   }
 }
 
@@ -415,22 +429,35 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
       }
       return flipped;
     };
-    if (flip() > 0)
-    {
-      for (bool more = chunked; more;)
+    // After flips: the cells around the films just flipped relaxed first with the rest held
+    // (patch: once; chunks: then the next due films' too, as long as every part of the patch
+    // converged or collapsed), and the whole network rebuilt.
+    auto relaxFlips = [&](bool patch, bool chunks) {
+      for (bool more = patch; more;)
       {
-        const PatchResult p =
-          RelaxPatch(m, o, PatchAround(m, t1.LastFlipped(), o.t1.patchRings), PatchIterations);
+        const PatchResult p = RelaxPatchParts(
+          m, o, PatchAround(m, t1.LastFlipped(), o.t1.patchRings), PatchIterations);
         patches += 1;
         patchFactorizations += p.factorizations;
-        // A patch that does not converge is left at its flips' state: the whole network goes on.
-        more = p.converged && !(o.maxSeconds > 0.0 && elapsed() > o.maxSeconds) &&
-          flip() > 0;
+        if (TraceNewton())
+        {
+          std::fprintf(stderr, "flip patch: %zu flips, %d unknowns, %d of %d parts converged, "
+            "%d collapsed\n", t1.LastFlipped().size(), p.unknowns, p.partsConverged, p.parts,
+            p.partsCollapsed);
+        }
+        // A part that does not converge is left at its flips' state: the whole network goes on.
+        // A part whose film collapsed goes on with that film's flip.
+        more = chunks && p.partsConverged + p.partsCollapsed == p.parts &&
+          !(o.maxSeconds > 0.0 && elapsed() > o.maxSeconds) && flip() > 0;
       }
       rebuild = true;
       system->Flipped();
       r = Measure(m, o);
       count();
+    };
+    if (flip() > 0)
+    {
+      relaxFlips(chunked, chunked);
     }
     else
     {
@@ -446,24 +473,34 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
         {
           const double before = system->AssembledResidual(); // as HotCells saw it
           StateCopy saved;
-          saved.Save(m);
-          const PatchResult p = RelaxPatch(m, o, PatchAroundCells(m, hot, ResidualPatchRings), PatchIterations);
+          saved.Save(m, true); // the patch wraps the junctions it moved (Mesh::WrapJunction)
+          const PatchResult p = RelaxPatchParts(
+            m, o, PatchAroundCells(m, hot, ResidualPatchRings), PatchIterations);
           patches += 1;
           patchFactorizations += p.factorizations;
-          const double after = p.converged ? system->Residual() : before;
-          const bool kept = p.converged && after <= ResidualPatchGain * before;
+          // The parts that did not converge (or collapse) are as they were.
+          const bool some = p.partsConverged + p.partsCollapsed > 0;
+          const double after = some ? system->Residual() : before;
+          // A part whose film collapsed is kept whatever the residual: the film flips now.
+          const bool kept = some && (after <= ResidualPatchGain * before || p.partsCollapsed > 0);
           if (TraceNewton())
           {
-            std::fprintf(stderr, "residual patch: %zu cells, %d unknowns, %d iterations, residual %.3g -> %.3g: %s\n",
-              hot.size(), p.unknowns, p.iterations, before, after,
-              kept ? "kept" : (p.converged ? "undone" : "not converged"));
+            std::fprintf(stderr, "residual patch: %zu cells, %d unknowns, %d iterations, %d of %d "
+              "parts converged, %d collapsed, residual %.3g -> %.3g: %s\n", hot.size(), p.unknowns,
+              p.iterations, p.partsConverged, p.parts, p.partsCollapsed, before, after,
+              kept ? "kept" : (some ? "undone" : "not converged"));
           }
           if (kept)
           {
             ++residualPatches;
             system->Relaxed();
+            if (p.partsCollapsed > 0 && flip() > 0)
+            {
+              relaxFlips(o.t1.patchRings > 0, false);
+              continue;
+            }
           }
-          else if (p.converged)
+          else if (some)
           {
             saved.Restore(m);
           }

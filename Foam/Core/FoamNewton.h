@@ -26,7 +26,8 @@
  * T1 flips follow FoamT1Policy.h (batch by default for the saddle point, each iteration for
  * Levenberg-Marquardt); the saddle point's due films in a converged network flip in chunks of
  * at most 16, each followed by a relaxation of the cells around it with the rest held
- * (FoamT1Policy.h, RelaxPatch). A junction on which no step can be made is repaired by flipping its
+ * (FoamT1Policy.h, RelaxPatchParts: each connected part on its own; a part where a film
+ * collapses stops there, and that film flips in the next chunk). A junction on which no step can be made is repaired by flipping its
  * shortest film that may flip, or by straightening its films, up to 20 times. A saddle-point
  * solve that fails (not at a time or memory limit) from a start whose areas are far from their
  * targets (a cell more than 10% off) is repeated from its start in stages of the targets, on the
@@ -95,8 +96,9 @@ struct NewtonOptions : SolveOptions
   bool chordAcrossFlips = true;
   /** Saddle point: after a step that leaves the residual concentrated on a few places (1 % of
    *  the equations carrying 95 % of its square), the cells there are relaxed first with the
-   *  rest held (a residual patch, RelaxPatch, with two rings around them), and kept if that
-   *  halves the whole residual; a patch refused at cells that loop at every trial has them
+   *  rest held (a residual patch, RelaxPatchParts, with two rings around them), and kept if
+   *  that halves the whole residual, or if a film collapsed in it (that film then flips at once,
+   *  with a patch around it); a patch refused at cells that loop at every trial has them
    *  repaired (by films that have not flipped in the solve). False: never (the reference). */
   bool residualPatches = true;
   /** Saddle point: a start whose real cells all have the same pressure gets its pressures and

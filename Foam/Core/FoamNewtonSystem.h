@@ -10,6 +10,7 @@
 #include "FoamLinearSolver.h"
 #include "FoamNewton.h"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,7 +29,11 @@ struct StateCopy
   std::vector<Vec2> positions;
   std::vector<double> bulges;
   std::vector<double> pressures;
-  void Save(const Mesh& mesh);
+  /** Periodic, if saved: the films' offsets (a junction wrapped into the rectangle since the
+   *  save, Mesh::WrapJunction, changed its films' offsets; without them it would come back a
+   *  period away from its films' other ends). */
+  std::vector<std::array<int, 2>> offsets;
+  void Save(const Mesh& mesh, bool withOffsets = false);
   void Restore(Mesh& mesh) const;
 };
 
@@ -100,6 +105,12 @@ struct PatchResult
   /** Not converged because its last iteration was refused: the cells that looped at every
    *  trial (IterationResult::tangled). */
   std::vector<Index> tangled;
+  /** Not converged because a film of the patch collapsed (its chord fell below a quarter of
+   *  T_dist, from above): the state is kept, for the film to flip. */
+  bool collapsed = false;
+  int parts = 1;          ///< RelaxPatchParts: the patch's connected parts
+  int partsConverged = 0; ///< ... of them converged (and kept)
+  int partsCollapsed = 0; ///< ... of them collapsed (and kept)
 };
 
 /**
@@ -107,10 +118,20 @@ struct PatchResult
  * iteration on its junctions (those whose three faces are inside, the ghost counting as inside),
  * its films (between two faces inside) and its cells' multipliers, on a system of its own (the
  * sequential direct solver). No flips. If it does not converge within maxIterations, the state
- * is restored.
+ * is restored, unless a film of the patch collapsed (PatchResult::collapsed; with T_dist > 0):
+ * its topology has no equilibrium, and the relaxation stops there for the film to flip.
  */
 PatchResult RelaxPatch(Mesh& mesh, const NewtonOptions& options, const std::vector<char>& patch,
   int maxIterations);
+
+/**
+ * RelaxPatch on each connected part of the patch in turn (cells joined by a film between them;
+ * the parts share no unknown), each with its own shifts and line search: a part that does not
+ * converge is restored alone (or kept where a film collapsed). converged: every part
+ * converged; iterations: the most any part took.
+ */
+PatchResult RelaxPatchParts(Mesh& mesh, const NewtonOptions& options,
+  const std::vector<char>& patch, int maxIterations);
 
 std::unique_ptr<NewtonSystem> MakeSaddlePointSystem(
   Mesh& mesh, const NewtonOptions& options, LinearSolver& solver);

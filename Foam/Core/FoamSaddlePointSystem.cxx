@@ -1694,11 +1694,22 @@ PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>&
   StateCopy start;
   start.Save(m);
   SaddlePointSystem s(m, o, *solver, &patch);
+  // The films between two cells of the patch that are not already short: one that falls below a
+  // quarter of T_dist collapses (the patch cannot flip it).
+  const double collapse = 0.25 * o.t1.distance;
+  std::vector<Index> films;
+  for (Index e = 0; e < m.NumberOfFilms() && collapse > 0.0; ++e)
+  {
+    if (patch[m.Face(2 * e)] && patch[m.Face(2 * e + 1)] && Norm(m.Chord(2 * e)) >= collapse)
+    {
+      films.push_back(e);
+    }
+  }
   IterationResult built;
   if (s.Rebuild(built))
   {
     out.unknowns = s.PrimalUnknowns() + s.Constraints();
-    for (; out.iterations < maxIterations && !out.converged; ++out.iterations)
+    for (; out.iterations < maxIterations && !out.converged && !out.collapsed; ++out.iterations)
     {
       const IterationResult step = s.Iterate();
       if (!step.failure.empty() || !step.accepted)
@@ -1707,10 +1718,39 @@ PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>&
         break;
       }
       out.converged = s.Converged();
+      for (std::size_t k = 0; k < films.size() && !out.converged && !out.collapsed; ++k)
+      {
+        out.collapsed = Norm(m.Chord(2 * films[k])) < collapse;
+      }
     }
   }
   out.factorizations = s.Factorizations;
-  if (!out.converged)
+  if (!out.converged && !out.collapsed && TraceNewton())
+  {
+    // The patch's shortest film, now and at its start.
+    Index which = None;
+    for (Index e = 0; e < m.NumberOfFilms(); ++e)
+    {
+      if (patch[m.Face(2 * e)] && patch[m.Face(2 * e + 1)] &&
+        (which == None || Norm(m.Chord(2 * e)) < Norm(m.Chord(2 * which))))
+      {
+        which = e;
+      }
+    }
+    if (which != None)
+    {
+      StateCopy now;
+      now.Save(m);
+      const double shortest = Norm(m.Chord(2 * which));
+      start.Restore(m);
+      const double before = Norm(m.Chord(2 * which));
+      now.Restore(m);
+      std::fprintf(stderr, "patch not converged: %d iterations, shortest film %lld chord %.3g "
+        "(at the start %.3g, T_dist %.3g)\n", out.iterations, static_cast<long long>(which),
+        shortest, before, o.t1.distance);
+    }
+  }
+  if (!out.converged && !out.collapsed)
   {
     start.Restore(m);
     return out;
@@ -1718,6 +1758,60 @@ PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>&
   for (Index v : s.MovingJunctions())
   {
     m.WrapJunction(v); // on a torus, back into the periodic rectangle
+  }
+  return out;
+}
+
+PatchResult RelaxPatchParts(Mesh& m, const NewtonOptions& o, const std::vector<char>& patch,
+  int maxIterations)
+{
+  PatchResult out;
+  out.parts = 0;
+  out.converged = true;
+  std::vector<char> seen(m.NumberOfFaces(), 0);
+  std::vector<char> part(m.NumberOfFaces(), 0);
+  std::vector<Index> cells;
+  for (Index start = 0; start < m.NumberOfFaces(); ++start)
+  {
+    if (!patch[start] || seen[start] || m.IsGhost(start))
+    {
+      continue;
+    }
+    // The part of `start`: a breadth-first walk over the films between cells inside.
+    cells.assign(1, start);
+    seen[start] = 1;
+    for (std::size_t k = 0; k < cells.size(); ++k)
+    {
+      const Index first = m.cells[cells[k]].halfEdge;
+      Index h = first;
+      do
+      {
+        const Index g = m.Face(Mesh::Twin(h));
+        if (patch[g] && !seen[g] && !m.IsGhost(g))
+        {
+          seen[g] = 1;
+          cells.push_back(g);
+        }
+        h = m.Next(h);
+      } while (h != first);
+    }
+    ++out.parts;
+    for (Index f : cells)
+    {
+      part[f] = 1;
+    }
+    const PatchResult p = RelaxPatch(m, o, part, maxIterations);
+    out.iterations = std::max(out.iterations, p.iterations);
+    out.factorizations += p.factorizations;
+    out.unknowns += p.unknowns;
+    for (Index f : cells)
+    {
+      part[f] = 0;
+    }
+    out.partsConverged += p.converged;
+    out.partsCollapsed += p.collapsed;
+    out.converged = out.converged && p.converged;
+    out.tangled.insert(out.tangled.end(), p.tangled.begin(), p.tangled.end());
   }
   return out;
 }

@@ -918,21 +918,15 @@ TEST(FoamTopology, UndoT1RestoresTheNetworkExactly)
 
 namespace
 {
-/** The film of a relaxed network nearest its middle that may flip. */
-Index MiddleFilm(const Mesh& m)
+/** The film that may flip whose first junction is nearest p. */
+Index FilmNearest(const Mesh& m, Vec2 p)
 {
-  Vec2 centre{ 0.0, 0.0 };
-  for (const auto& j : m.junctions)
-  {
-    centre.x += j.pos.x / m.NumberOfJunctions();
-    centre.y += j.pos.y / m.NumberOfJunctions();
-  }
   Index best = None;
   double nearest = 1e300;
   for (Index e = 0; e < m.NumberOfFilms(); ++e)
   {
-    const Vec2 p = m.junctions[m.Origin(2 * e)].pos;
-    const double d = std::hypot(p.x - centre.x, p.y - centre.y);
+    const Vec2 q = m.junctions[m.Origin(2 * e)].pos;
+    const double d = std::hypot(q.x - p.x, q.y - p.y);
     if (d < nearest && CheckT1(m, e) == T1Refusal::Done)
     {
       nearest = d;
@@ -940,6 +934,24 @@ Index MiddleFilm(const Mesh& m)
     }
   }
   return best;
+}
+
+/** The mean of the junctions' positions. */
+Vec2 Centre(const Mesh& m)
+{
+  Vec2 centre{ 0.0, 0.0 };
+  for (const auto& j : m.junctions)
+  {
+    centre.x += j.pos.x / m.NumberOfJunctions();
+    centre.y += j.pos.y / m.NumberOfJunctions();
+  }
+  return centre;
+}
+
+/** The film of a relaxed network nearest its middle that may flip. */
+Index MiddleFilm(const Mesh& m)
+{
+  return FilmNearest(m, Centre(m));
 }
 } // namespace
 
@@ -1028,6 +1040,111 @@ TEST(SaddlePoint, PatchRelaxationMovesOnlyThePatch)
               << " unknowns, " << p.iterations << " iterations; then " << rp.sweeps
               << " iterations, from the flip " << rd.sweeps << "\n";
   }
+}
+
+TEST(SaddlePoint, PatchPartsRelaxOneByOne)
+{
+  // Two flips far apart: the patch around them has two parts, which share no unknown.
+  // RelaxPatchParts relaxes each on its own (a part that does not converge is restored alone),
+  // so it must give exactly what RelaxPatch gives on one part and then on the other.
+  int converged = 0;
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    Mesh m = WarmFrame(b, 1000, 4, 0.0, 0);
+    const Vec2 c = Centre(m);
+    double left = 1e300, right = -1e300;
+    for (const auto& j : m.junctions)
+    {
+      left = std::min(left, j.pos.x);
+      right = std::max(right, j.pos.x);
+    }
+    const double reach = 0.25 * (right - left); // half the width apart (on a torus both ways)
+    const Index e1 = FilmNearest(m, { c.x - reach, c.y });
+    const Index e2 = FilmNearest(m, { c.x + reach, c.y });
+    ASSERT_NE(e1, None);
+    ASSERT_NE(e2, None);
+    ASSERT_EQ(T1Flip(m, e1, 0.1), T1Refusal::Done);
+    ASSERT_EQ(T1Flip(m, e2, 0.1), T1Refusal::Done);
+    const NewtonOptions o = foamtest::Newton(100, 0.0);
+    Mesh oneByOne = m;
+    const PatchResult p = RelaxPatchParts(m, o, PatchAround(m, { e1, e2 }, 3), 30);
+    EXPECT_EQ(p.parts, 2);
+    int alone = 0, factorizations = 0;
+    for (Index e : { e1, e2 })
+    {
+      const PatchResult q = RelaxPatch(oneByOne, o, PatchAround(oneByOne, { e }, 3), 30);
+      alone += q.converged;
+      factorizations += q.factorizations;
+    }
+    EXPECT_EQ(p.partsConverged, alone);
+    EXPECT_EQ(p.converged, alone == 2);
+    EXPECT_EQ(p.factorizations, factorizations);
+    std::string why;
+    EXPECT_TRUE(SameNetwork(m, oneByOne, &why)) << why;
+    converged += alone;
+  }
+  EXPECT_GE(converged, 2); // else the parts were hardly relaxed
+}
+
+TEST(SaddlePoint, PatchStopsWhereAFilmCollapses)
+{
+  // The longest film of a relaxed cluster, flipped: its new film has no equilibrium (the old
+  // topology was one) and shrinks. With T_dist, the patch stops once it is below T_dist / 4 and
+  // keeps that state, for the film to flip back; without, it cannot converge and is restored.
+  Mesh m = WarmFrame(Boundary::Free, 300, 4, 0.0, 0);
+  Index e = None;
+  for (Index k = 0; k < m.NumberOfFilms(); ++k)
+  {
+    const bool inner = !m.IsGhost(m.Face(2 * k)) && !m.IsGhost(m.Face(2 * k + 1));
+    if (inner && CheckT1(m, k) == T1Refusal::Done &&
+      (e == None || Norm(m.Chord(2 * k)) > Norm(m.Chord(2 * e))))
+    {
+      e = k;
+    }
+  }
+  ASSERT_NE(e, None);
+  ASSERT_EQ(T1Flip(m, e, 0.1), T1Refusal::Done);
+  const Mesh flipped = m;
+  const std::vector<char> patch = PatchAround(m, { e }, 2);
+  const double distance = 0.05;
+  const PatchResult p = RelaxPatch(m, foamtest::Newton(100, distance), patch, 30);
+  EXPECT_FALSE(p.converged);
+  EXPECT_TRUE(p.collapsed);
+  EXPECT_LT(p.iterations, 30);
+  EXPECT_LT(Norm(m.Chord(2 * e)), 0.25 * distance);
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  EXPECT_FALSE(SameNetwork(m, flipped));
+  Mesh without = flipped;
+  const PatchResult q = RelaxPatch(without, foamtest::Newton(100, 0.0), patch, 30);
+  EXPECT_FALSE(q.converged);
+  EXPECT_FALSE(q.collapsed);
+  std::string why;
+  EXPECT_TRUE(SameNetwork(without, flipped, &why)) << why;
+}
+
+TEST(SaddlePoint, StateCopyRestoresAJunctionWrappedSinceItWasSaved)
+{
+  // A patch that converged wraps its junctions into the periodic rectangle; a residual patch may
+  // then be undone. The junction must come back with its films' offsets, as it was.
+  Mesh m = Voronoi(Boundary::Periodic, 60, 3);
+  const Mesh before = m;
+  StateCopy saved;
+  saved.Save(m, true);
+  Index v = 0;
+  for (Index w = 0; w < m.NumberOfJunctions(); ++w)
+  {
+    v = m.junctions[w].pos.x < m.junctions[v].pos.x ? w : v;
+  }
+  // Across the left edge, a little down too, and wrapped back in.
+  m.junctions[v].pos.x -= m.junctions[v].pos.x + 0.01 * m.lx;
+  m.junctions[v].pos.y -= 0.001 * m.ly;
+  m.WrapJunction(v);
+  ASSERT_GT(m.junctions[v].pos.x, 0.5 * m.lx);
+  saved.Restore(m);
+  std::string why;
+  EXPECT_TRUE(SameNetwork(m, before, &why)) << why;
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
 }
 
 /** Relaxes m with the patches around flips (the default) and `plain` without them, at T_dist d
@@ -1473,11 +1590,12 @@ TEST(SaddlePoint, ACellThatLoopsAtEveryTrialIsRepairedAtOnce)
 
 TEST(SaddlePoint, CellsThatLoopInARefusedResidualPatchAreRepaired)
 {
-  // The same torus (spread 1, seed 1): some of its looping cells are met first by a residual
+  // Such a torus (spread 1, seed 10): some of its looping cells are met first by a residual
   // patch, which is refused at them after a few small factorizations; they are repaired then
-  // (EquilibriumReport::patchRepairs), and all four stages reach their targets.
+  // (EquilibriumReport::patchRepairs), and all four stages reach their targets. (Seed 1 was the
+  // case until a patch stopped where a film collapses: its run then needs no such repair.)
   EquilibriumReport r;
-  EXPECT_EQ(StagesOnTorus(1, 1.0, 200, true, &r), 4);
+  EXPECT_EQ(StagesOnTorus(10, 1.0, 200, true, &r), 4);
   EXPECT_GT(r.patchRepairs, 0) << r.ToString();
 }
 
