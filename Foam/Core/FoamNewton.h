@@ -27,8 +27,9 @@
  * Levenberg-Marquardt); the saddle point's due films in a converged network flip in chunks of
  * at most 16, each followed by a relaxation of the cells around it with the rest held
  * (FoamT1Policy.h, RelaxPatchParts: each connected part on its own; a part where a film
- * collapses stops there, and that film flips in the next chunk). A junction on which no step can be made is repaired by flipping its
- * shortest film that may flip, or by straightening its films, up to 20 times. A saddle-point
+ * collapses stops there, and that film flips in the next chunk). A junction on which no step
+ * can be made is repaired by flipping its shortest film that may flip, or by straightening its
+ * films, up to 20 times. A saddle-point
  * solve that fails (not at a time or memory limit) from a start whose areas are far from their
  * targets (a cell more than 10% off) is repeated from its start in stages of the targets, on the
  * geometric path from the start's own areas to the targets (continuation; four stages, a stage

@@ -1727,28 +1727,16 @@ PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>&
   out.factorizations = s.Factorizations;
   if (!out.converged && !out.collapsed && TraceNewton())
   {
-    // The patch's shortest film, now and at its start.
-    Index which = None;
+    double shortest = std::numeric_limits<double>::infinity(); // the patch's shortest film
     for (Index e = 0; e < m.NumberOfFilms(); ++e)
     {
-      if (patch[m.Face(2 * e)] && patch[m.Face(2 * e + 1)] &&
-        (which == None || Norm(m.Chord(2 * e)) < Norm(m.Chord(2 * which))))
+      if (patch[m.Face(2 * e)] && patch[m.Face(2 * e + 1)])
       {
-        which = e;
+        shortest = std::min(shortest, Norm(m.Chord(2 * e)));
       }
     }
-    if (which != None)
-    {
-      StateCopy now;
-      now.Save(m);
-      const double shortest = Norm(m.Chord(2 * which));
-      start.Restore(m);
-      const double before = Norm(m.Chord(2 * which));
-      now.Restore(m);
-      std::fprintf(stderr, "patch not converged: %d iterations, shortest film %lld chord %.3g "
-        "(at the start %.3g, T_dist %.3g)\n", out.iterations, static_cast<long long>(which),
-        shortest, before, o.t1.distance);
-    }
+    std::fprintf(stderr, "patch not converged: %d iterations, shortest film %.3g (T_dist %.3g)\n",
+      out.iterations, shortest, o.t1.distance);
   }
   if (!out.converged && !out.collapsed)
   {
