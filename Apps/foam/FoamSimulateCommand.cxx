@@ -5,6 +5,7 @@
 #include "FoamCoarseningRun.h"
 #include "FoamFrame.h"
 #include "FoamGenerators.h"
+#include "FoamMemory.h"
 #include "FoamNetworkFile.h"
 #include "FoamNewton.h"
 #include "FoamPolyData.h"
@@ -160,6 +161,7 @@ RunOutcome SimulateOne(const po::variables_map& vm, const RunSpec& spec)
       throw UsageError{ error };
     }
   }
+  ReturnFreeMemory(); // what reading the start used (FoamMemory.h)
   const std::string why = CheckCoarseningOptions(o);
   if (!why.empty())
   {

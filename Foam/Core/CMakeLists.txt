@@ -18,6 +18,7 @@ add_library(FoamCore
   FoamLinearSolverCholmod.cxx
   FoamLinearSolverMixed.cxx
   FoamLinearSolverPetsc.cxx
+  FoamMemory.cxx
   FoamMesh.cxx
   FoamNewton.cxx
   FoamSaddlePointSystem.cxx

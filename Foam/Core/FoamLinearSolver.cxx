@@ -307,6 +307,14 @@ public:
     }
     return this->FactorizeHeavy(a);
   }
+  void Release() override
+  {
+    this->Light = std::make_unique<EigenSolver>(MatrixKind::Indefinite);
+    this->Active = this->Light.get();
+    this->Heavy->Release();
+    this->HeavyReady = false;
+    this->Copy = SymmetricMatrix();
+  }
   int NegativeEigenvalues() const override { return this->Active->NegativeEigenvalues(); }
   bool Solve(Eigen::VectorXd& x) override
   {

@@ -112,6 +112,11 @@ public:
    *  (Solve unless a back-end has a cheaper one: mumps-mixed's single-precision solve without
    *  its refinement). */
   virtual bool Precondition(Eigen::VectorXd& x) { return this->Solve(x); }
+  /** Frees the factorization, the analysis and the working memory kept for them (e.g. before
+   *  the analysis of a new pattern, which then need not share the memory with the old factor);
+   *  the next call must be Analyse. An ordering kept for `reuseOrdering` stays. Back-ends that
+   *  hold little may keep it. */
+  virtual void Release() {}
   /** Why the last call failed, in one line. */
   const std::string& Message() const { return this->Why; }
 

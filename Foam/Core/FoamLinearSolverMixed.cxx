@@ -124,6 +124,15 @@ public:
     return this->FactorizeDouble();
   }
 
+  void Release() override
+  {
+    this->Single->Release();
+    this->Double.reset();
+    this->DoubleReady = false;
+    this->UseDouble = false;
+    this->A = SymmetricMatrix();
+  }
+
   int NegativeEigenvalues() const override
   {
     return this->UseDouble && this->Double ? this->Double->NegativeEigenvalues()

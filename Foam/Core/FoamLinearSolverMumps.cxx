@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -54,35 +55,59 @@ bool QuasiDense(const SymmetricMatrix& a)
   const int widest = n > 0 ? *std::max_element(degree.begin(), degree.end()) : 0;
   return widest > 100 && widest > 10.0 * std::sqrt(static_cast<double>(n));
 }
-/** `reals` doubles (uninitialized; null if not to be had). From HugePagesFrom bytes on, on
- *  2 MiB boundaries and in transparent huge pages where the kernel gives them (Debian's
- *  default: on request, madvise): fewer page faults at the first factorization and fewer TLB
- *  misses in every one. Measured (one core, the same binary with either library, two runs
- *  each): the warm tiled 10^5-cell frame's first 8 iterations, 12 factorizations 25.5 / 23.9 ->
- *  22.3 / 22.0 s, peak 1.113 -> 1.117-1.121 GB; the warm periodic 10^4-cell frame's one
- *  factorization 0.215 -> 0.18 s. */
+/** `reals` doubles (uninitialized; null if not to be had). From HugePagesFrom bytes on, a map
+ *  of their own, given back whole when freed (the foam command serves every other block from
+ *  glibc's heap, which keeps what is freed inside it: foam.cxx), on 2 MiB boundaries and in
+ *  transparent huge pages where the kernel gives them (Debian's default: on request, madvise):
+ *  fewer page faults at the first factorization and fewer TLB misses in every one. Measured
+ *  (one core, the same binary with either library, two runs each): the warm tiled 10^5-cell
+ *  frame's first 8 iterations, 12 factorizations 25.5 / 23.9 -> 22.3 / 22.0 s, peak 1.113 ->
+ *  1.117-1.121 GB; the warm periodic 10^4-cell frame's one factorization 0.215 -> 0.18 s. */
 constexpr std::size_t HugePage = std::size_t(2) << 20;
 constexpr std::size_t HugePagesFrom = 4 * HugePage;
+/** Frees HugePageReals' blocks: `bytes` of a map (0: a block of malloc's). */
+struct FreeReals
+{
+  std::size_t bytes = 0;
+  void operator()(void* p) const
+  {
+    if (this->bytes > 0)
+    {
+      munmap(p, this->bytes);
+    }
+    else
+    {
+      std::free(p);
+    }
+  }
+};
 template <typename Real>
-Real* HugePageReals(std::size_t reals)
+std::unique_ptr<Real[], FreeReals> HugePageReals(std::size_t reals)
 {
   std::size_t bytes = reals * sizeof(Real);
   if (bytes < HugePagesFrom)
   {
-    return static_cast<Real*>(std::malloc(bytes));
+    return std::unique_ptr<Real[], FreeReals>(static_cast<Real*>(std::malloc(bytes)));
   }
   bytes = (bytes + HugePage - 1) / HugePage * HugePage;
-  void* p = std::aligned_alloc(HugePage, bytes);
-  if (p)
+  // A map one huge page longer, cut to a 2 MiB boundary at both ends.
+  void* mapped =
+    mmap(nullptr, bytes + HugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (mapped == MAP_FAILED)
   {
-    madvise(p, bytes, MADV_HUGEPAGE); // advice only: refused, the pages are ordinary ones
+    return std::unique_ptr<Real[], FreeReals>(nullptr);
   }
-  return static_cast<Real*>(p);
+  const std::uintptr_t at = reinterpret_cast<std::uintptr_t>(mapped);
+  const std::uintptr_t start = (at + HugePage - 1) / HugePage * HugePage;
+  if (start > at)
+  {
+    munmap(mapped, start - at);
+  }
+  munmap(reinterpret_cast<void*>(start + bytes), HugePage - (start - at));
+  void* p = reinterpret_cast<void*>(start);
+  madvise(p, bytes, MADV_HUGEPAGE); // advice only: refused, the pages are ordinary ones
+  return std::unique_ptr<Real[], FreeReals>(static_cast<Real*>(p), FreeReals{ bytes });
 }
-struct FreeReals
-{
-  void operator()(void* p) const { std::free(p); }
-};
 /** KEEP(1), MUMPS's NEMIN (5 by default in Debian's 5.5.1): the analysis merges a node of the
  *  assembly tree that has fewer pivots into its parent. Our trees have about two pivots per
  *  node (42,864 nodes for the warm periodic 10,000-cell frame's 79,999 unknowns), so the cost
@@ -158,30 +183,13 @@ public:
       return LinearStatus::Failed;
     }
     const int n = static_cast<int>(a.cols());
-    const int* outer = a.outerIndexPtr();
-    const int* inner = a.innerIndexPtr();
-    this->Row.resize(outer[n]);
-    this->Column.resize(outer[n]);
-    for (int c = 0; c < n; ++c)
-    {
-      for (int p = outer[c]; p < outer[c + 1]; ++p)
-      {
-        this->Row[p] = inner[p] + 1;
-        this->Column[p] = c + 1;
-      }
-    }
-    this->Values.assign(a.valuePtr(), a.valuePtr() + outer[n]); // (converted in single)
-    this->Id.n = n;
-    this->Id.nnz = outer[n];
-    this->Id.irn = this->Row.data();
-    this->Id.jcn = this->Column.data();
-    this->Id.a = this->Values.data();
+    this->Give(a); // (with the values as they are: the analysis reads the pattern only)
     // The last ordering, when asked to keep it (the fill of a few T1 flips later is within a few
     // per cent), refreshed every FreshOrderings analyses. Measured: an analysis with the kept
     // ordering 0.77-0.80 s against 1.28 s fresh at 800,000 unknowns; at 80,000 no saving (0.036 s
     // either way: MUMPS's symbolic steps after the ordering cost as much as AMF there).
-    const bool keep = reuseOrdering && this->Analysed && this->Id.n == n &&
-      this->Permutation.size() == static_cast<std::size_t>(n) && this->Kept < FreshOrderings;
+    const bool keep = reuseOrdering && this->Permutation.size() == static_cast<std::size_t>(n) &&
+      this->Kept < FreshOrderings;
     this->Id.icntl[6] = keep ? 1 : (QuasiDense(a) ? QuasiDenseOrdering : Ordering);
     this->Id.perm_in = keep ? this->Permutation.data() : nullptr;
     this->Kept = keep ? this->Kept + 1 : 0;
@@ -193,12 +201,14 @@ public:
     this->Id.keep[0] = Amalgamation;
     this->Id.job = 1;
     Precision::Call(&this->Id);
+    this->Take();
     if (this->Id.infog[0] < 0)
     {
       this->Why = "MUMPS's analysis failed (INFOG(1) = " + std::to_string(this->Id.infog[0]) + ")";
       return LinearStatus::Failed;
     }
     this->Analysed = true;
+    this->NonZeros = a.nonZeros();
     if (this->Id.sym_perm)
     {
       this->Permutation.assign(this->Id.sym_perm, this->Id.sym_perm + n);
@@ -231,13 +241,18 @@ public:
 
   LinearStatus Factorize(const SymmetricMatrix& a) override
   {
-    if (!this->Analysed || static_cast<std::size_t>(a.nonZeros()) != this->Values.size())
+    if (!this->Analysed || a.nonZeros() != this->NonZeros)
     {
       this->Why = "MUMPS: factorization without a matching analysis";
       return LinearStatus::Failed;
     }
-    std::copy(a.valuePtr(), a.valuePtr() + a.nonZeros(), this->Values.begin());
-    this->Id.a = this->Values.data();
+    this->Give(a);
+    // (Taken back on every way out: MUMPS's solves do not read the matrix.)
+    struct TakeBack
+    {
+      MumpsSolver* S;
+      ~TakeBack() { this->S->Take(); }
+    } const takeBack{ this };
     // More working space when the pivots delayed by two-by-two pivoting need it (INFOG(1) = -8,
     // -9: the estimate was too small).
     this->Id.icntl[13] = 30;
@@ -319,7 +334,66 @@ public:
     return x.allFinite();
   }
 
+  /** MUMPS's instance ended and started afresh (its factor and analysis go), the workspace and
+   *  the copies of the matrix freed; the ordering stays (Permutation). */
+  void Release() override
+  {
+    if (this->Alive)
+    {
+      const int sym = this->Id.sym;
+      this->Id.job = -2;
+      Precision::Call(&this->Id);
+      this->Id = typename Precision::Struc{};
+      this->Id.comm_fortran = -987654; // as in the constructor
+      this->Id.par = 1;
+      this->Id.sym = sym;
+      this->Id.job = -1;
+      Precision::Call(&this->Id);
+      this->Alive = this->Id.infog[0] >= 0;
+      this->Quiet();
+    }
+    this->Analysed = false;
+    std::vector<Real>().swap(this->Rhs);
+    this->Workspace.reset();
+    this->WorkspaceSize = 0;
+  }
+
 private:
+  /** a in MUMPS's coordinates (IRN, JCN, 1-based, and A in this precision), for one analysis
+   *  or factorization: the lists are made for it and freed after it (Take), so that they are not
+   *  held beside the factor (0.56 GiB at 10^6 cells). */
+  void Give(const SymmetricMatrix& a)
+  {
+    const int n = static_cast<int>(a.cols());
+    const int* outer = a.outerIndexPtr();
+    const int* inner = a.innerIndexPtr();
+    this->Row.resize(outer[n]);
+    this->Column.resize(outer[n]);
+    for (int c = 0; c < n; ++c)
+    {
+      for (int p = outer[c]; p < outer[c + 1]; ++p)
+      {
+        this->Row[p] = inner[p] + 1;
+        this->Column[p] = c + 1;
+      }
+    }
+    this->Values.assign(a.valuePtr(), a.valuePtr() + outer[n]); // (converted in single)
+    this->Id.n = n;
+    this->Id.nnz = outer[n];
+    this->Id.irn = this->Row.data();
+    this->Id.jcn = this->Column.data();
+    this->Id.a = this->Values.data();
+  }
+  void Take()
+  {
+    std::vector<int>().swap(this->Row);
+    std::vector<int>().swap(this->Column);
+    std::vector<Real>().swap(this->Values);
+    this->Id.irn = nullptr;
+    this->Id.jcn = nullptr;
+    this->Id.a = nullptr;
+  }
+
   /** At least `reals` of workspace for MUMPS (WK_USER), kept while it is large enough. Its
    *  size LWK_USER counts reals up to 10^9, and millions of reals (negative) above. */
   void Provide(double reals)
@@ -331,7 +405,7 @@ private:
     {
       this->Workspace.reset(); // the old one first: both at once would double the peak
       // Not value-initialized: MUMPS writes before it reads, and touches the pages then.
-      this->Workspace.reset(HugePageReals<Real>(static_cast<std::size_t>(size)));
+      this->Workspace = HugePageReals<Real>(static_cast<std::size_t>(size));
       this->WorkspaceSize = this->Workspace ? size : 0;
     }
     if (!this->Workspace)
@@ -357,8 +431,9 @@ private:
   typename Precision::Struc Id{};
   bool Alive = false;
   bool Analysed = false;
-  std::vector<int> Row, Column;
+  std::vector<int> Row, Column; ///< during an analysis or a factorization (Give)
   std::vector<Real> Values;
+  Eigen::Index NonZeros = 0;    ///< the analysed pattern's entries
   std::vector<Real> Rhs; ///< a single-precision solve's right-hand side
   std::vector<int> Permutation; ///< the last analysis's ordering (SYM_PERM, 1-based)
   int Kept = 0;                 ///< analyses since the last fresh ordering

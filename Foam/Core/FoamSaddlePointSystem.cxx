@@ -554,6 +554,16 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
     this->BeforeOuter.assign(outer, outer + this->N + 1);
     this->BeforeInner.assign(this->K.innerIndexPtr(), this->K.innerIndexPtr() + outer[this->N]);
   }
+  // The old factorization serves after the flips (below), or it goes now: the new pattern and
+  // its analysis need not share the memory with it (measured at 10^6 cells: the peak was here,
+  // beside the factor's 3.85 GB workspace).
+  const bool stale = reuse && this->N == this->LastN &&
+    this->BeforeOuter.size() == static_cast<std::size_t>(this->N) + 1;
+  if (!stale)
+  {
+    this->Solver.Release();
+    this->HaveFactor = false;
+  }
   this->ChordReady = false;
   if (this->PenaltyFloor == 0.0)
   {
@@ -565,9 +575,16 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
     this->PenaltyFloor = this->Faces.empty() ? 0.0 : 2.0 * perimeter / this->Faces.size();
   }
   // The pattern: every entry the assembly will add, in its order, then the diagonal.
+  // Their number at most: 15 per film, 7 per side of a constrained cell (CellAreaGradient), N
+  // (a reserve short of it doubled both lists' capacity).
+  std::size_t entries = 15 * this->Films.size() + static_cast<std::size_t>(this->N);
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    entries += this->Row[f] >= 0 ? 7 * static_cast<std::size_t>(m.Sides(f)) : 0;
+  }
   std::vector<int> entryRow, entryColumn;
-  entryRow.reserve(15 * this->Films.size() + 24 * this->Faces.size() + this->N);
-  entryColumn.reserve(entryRow.capacity());
+  entryRow.reserve(entries);
+  entryColumn.reserve(entries);
   auto add = [&](int r, int c) {
     entryRow.push_back(std::max(r, c));
     entryColumn.push_back(std::min(r, c));
@@ -629,23 +646,34 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
       rows[fill[entryColumn[p]]++] = entryRow[p];
     }
   }
-  std::vector<int> outer(this->N + 1, 0), inner;
-  inner.reserve(rows.size());
+  // Merged in place: each column's distinct rows move to the front of the list. Every list goes
+  // as soon as it has served, and the old K before the new one is made (the peak of a 10^6-cell
+  // solve was here).
+  std::vector<int> outer(this->N + 1, 0);
+  std::size_t merged = 0;
   for (int c = 0; c < this->N; ++c)
   {
     std::sort(rows.begin() + start[c], rows.begin() + start[c + 1]);
     const auto end = std::unique(rows.begin() + start[c], rows.begin() + start[c + 1]);
-    inner.insert(inner.end(), rows.begin() + start[c], end);
-    outer[c + 1] = static_cast<int>(inner.size());
+    for (auto it = rows.begin() + start[c]; it != end; ++it)
+    {
+      rows[merged++] = *it; // merged <= its place
+    }
+    outer[c + 1] = static_cast<int>(merged);
   }
+  std::vector<int>().swap(start);
+  this->K = SymmetricMatrix();
   this->K.resize(this->N, this->N);
-  this->K.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  this->K.resizeNonZeros(static_cast<Eigen::Index>(merged));
   std::copy(outer.begin(), outer.end(), this->K.outerIndexPtr());
-  std::copy(inner.begin(), inner.end(), this->K.innerIndexPtr());
-  std::fill(this->K.valuePtr(), this->K.valuePtr() + inner.size(), 0.0);
+  std::copy(rows.begin(), rows.begin() + merged, this->K.innerIndexPtr());
+  std::fill(this->K.valuePtr(), this->K.valuePtr() + merged, 0.0);
+  std::vector<int>().swap(rows);
+  std::vector<int>().swap(outer);
   auto find = [&](int r, int c) {
-    const int* b = this->K.innerIndexPtr() + outer[c];
-    const int* e = this->K.innerIndexPtr() + outer[c + 1];
+    const int* o = this->K.outerIndexPtr();
+    const int* b = this->K.innerIndexPtr() + o[c];
+    const int* e = this->K.innerIndexPtr() + o[c + 1];
     return static_cast<int>(std::lower_bound(b, e, r) - this->K.innerIndexPtr());
   };
   this->FilmSlot.resize(filmEntry.size());
@@ -662,11 +690,14 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
   this->DiagonalSlot.resize(this->N);
   for (int i = 0; i < this->N; ++i)
   {
-    this->DiagonalSlot[i] = outer[i]; // rows ascend from the diagonal
+    this->DiagonalSlot[i] = this->K.outerIndexPtr()[i]; // rows ascend from the diagonal
   }
   this->Diagonal.assign(this->N, 0.0);
-  if (reuse && this->N == this->LastN &&
-    this->BeforeOuter.size() == static_cast<std::size_t>(this->N) + 1)
+  for (std::vector<int>* v : { &entryRow, &entryColumn, &filmEntry })
+  {
+    std::vector<int>().swap(*v);
+  }
+  if (stale)
   {
     // See ChangedRings: the next step may be a chord step with the last factorization.
     this->AnalysisPending = true;
@@ -813,6 +844,7 @@ bool SaddlePointSystem::AnalyseNow(IterationResult& out)
   this->AnalysisPending = false;
   this->Stale = false;
   this->HaveFactor = false;
+  this->Solver.Release(); // a factor of the old pattern serves no more
   this->BeforeOuter = std::vector<int>();
   this->BeforeInner = std::vector<int>();
   ++this->Analyses;

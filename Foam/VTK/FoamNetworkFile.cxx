@@ -1,5 +1,6 @@
 #include "FoamNetworkFile.h"
 
+#include "FoamMemory.h"
 #include "FoamText.h"
 #include "FoamXMLCheck.h"
 
@@ -387,16 +388,19 @@ bool WriteNetworkFile(
 
 bool ReadNetworkFile(const std::string& path, Mesh& out, std::string* error)
 {
-  vtkSmartPointer<vtkPolyData> pd = ReadPolyDataFile(path, error);
-  if (!pd)
-  {
-    return false;
-  }
   std::string why;
-  if (!PolyDataToMesh(pd, out, &why))
   {
-    return Fail(error, Cat(path, ": ", why));
+    vtkSmartPointer<vtkPolyData> pd = ReadPolyDataFile(path, error);
+    if (!pd)
+    {
+      return false;
+    }
+    if (!PolyDataToMesh(pd, out, &why))
+    {
+      return Fail(error, Cat(path, ": ", why));
+    }
   }
+  ReturnFreeMemory(); // what the reading used (FoamMemory.h)
   return true;
 }
 

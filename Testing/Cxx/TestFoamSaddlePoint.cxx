@@ -666,6 +666,49 @@ TEST(LinearSolver, MumpsKeepsItsWorkspaceAcrossFactorizationsAndPatterns)
   }
 }
 
+TEST(LinearSolver, ReleaseFreesTheFactorizationAndAnAnalysisFollows)
+{
+  // Release (before the analysis of a new pattern) frees the factorization and the analysis;
+  // the same solver then analyses (keeping its ordering where asked) and factorizes again,
+  // solving to the round-off with the right inertia.
+  for (LinearBackend backend : { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Eigen,
+         LinearBackend::Cholmod, LinearBackend::Petsc, LinearBackend::MumpsMixed })
+  {
+    if (!LinearBackendAvailable(backend))
+    {
+      std::cout << LinearBackendName(backend) << " is not built in\n";
+      continue;
+    }
+    SCOPED_TRACE(LinearBackendName(backend));
+    std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, backend);
+    ASSERT_TRUE(s);
+    for (int round = 0; round < 3; ++round)
+    {
+      SCOPED_TRACE("round " + std::to_string(round));
+      const SymmetricMatrix a = GridSaddlePoint(40, 1.0 + round, 1e-3); // (Eigen: no zero pivot)
+      ASSERT_EQ(s->Analyse(a, 0.0, round > 0), LinearStatus::Ok) << s->Message();
+      ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+      EXPECT_EQ(s->NegativeEigenvalues(), 40 * 40 / 4);
+      Eigen::VectorXd b(a.cols());
+      for (Eigen::Index i = 0; i < b.size(); ++i)
+      {
+        b[i] = std::cos(0.21 * static_cast<double>(i)) + 0.25;
+      }
+      Eigen::VectorXd x = b;
+      ASSERT_TRUE(s->Solve(x)) << s->Message();
+      const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
+      EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-10 * (1.0 + x.lpNorm<Eigen::Infinity>()));
+      s->Release();
+      if (backend == LinearBackend::Mumps)
+      {
+        // Nothing of the analysis is left.
+        EXPECT_EQ(s->PredictedBytes(), 0.0);
+        EXPECT_EQ(s->Factorize(a), LinearStatus::Failed);
+      }
+    }
+  }
+}
+
 TEST(LinearSolver, PetscFactorizesWithMumpsAmfOrdering)
 {
   // PETSc's MUMPS, the PETSc back-end's default, orders by AMF as our own MUMPS does (PETSc
