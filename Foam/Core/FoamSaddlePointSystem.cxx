@@ -841,10 +841,13 @@ bool SaddlePointSystem::FactorizeChanged()
 
 bool SaddlePointSystem::AnalyseNow(IterationResult& out)
 {
+  if (this->HaveFactor)
+  {
+    this->Solver.Release(); // a factor of the old pattern (Stale) serves no more
+  }
   this->AnalysisPending = false;
   this->Stale = false;
   this->HaveFactor = false;
-  this->Solver.Release(); // a factor of the old pattern serves no more
   this->BeforeOuter = std::vector<int>();
   this->BeforeInner = std::vector<int>();
   ++this->Analyses;

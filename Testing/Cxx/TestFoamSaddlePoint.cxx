@@ -523,6 +523,28 @@ TEST(SaddlePoint, WarmFramesConvergeQuadratically)
   }
 }
 
+namespace
+{
+/** Every back-end built in (those that are not are named on the output). */
+std::vector<LinearBackend> BuiltInBackends()
+{
+  std::vector<LinearBackend> built;
+  for (LinearBackend backend : { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Cholmod,
+         LinearBackend::Eigen, LinearBackend::Petsc, LinearBackend::MumpsMixed })
+  {
+    if (LinearBackendAvailable(backend))
+    {
+      built.push_back(backend);
+    }
+    else
+    {
+      std::cout << LinearBackendName(backend) << " is not built in\n";
+    }
+  }
+  return built;
+}
+} // namespace
+
 TEST(LinearSolver, BackEndsSolveAndCountTheInertia)
 {
   // A small symmetric saddle-point matrix (two positive, one negative eigenvalue) and a positive
@@ -534,14 +556,8 @@ TEST(LinearSolver, BackEndsSolveAndCountTheInertia)
   t = { { 0, 0, 4.0 }, { 1, 0, 1.0 }, { 1, 1, 3.0 }, { 2, 1, 1.0 }, { 2, 2, 2.0 } };
   spd.setFromTriplets(t.begin(), t.end());
   const Eigen::Vector3d b(1.0, 2.0, 3.0);
-  for (LinearBackend backend : { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Cholmod,
-         LinearBackend::Eigen, LinearBackend::Petsc, LinearBackend::MumpsMixed })
+  for (LinearBackend backend : BuiltInBackends())
   {
-    if (!LinearBackendAvailable(backend))
-    {
-      std::cout << LinearBackendName(backend) << " is not built in\n";
-      continue;
-    }
     SCOPED_TRACE(LinearBackendName(backend));
     for (MatrixKind kind : { MatrixKind::Indefinite, MatrixKind::PositiveDefinite })
     {
@@ -671,14 +687,8 @@ TEST(LinearSolver, ReleaseFreesTheFactorizationAndAnAnalysisFollows)
   // Release (before the analysis of a new pattern) frees the factorization and the analysis;
   // the same solver then analyses (keeping its ordering where asked) and factorizes again,
   // solving to the round-off with the right inertia.
-  for (LinearBackend backend : { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Eigen,
-         LinearBackend::Cholmod, LinearBackend::Petsc, LinearBackend::MumpsMixed })
+  for (LinearBackend backend : BuiltInBackends())
   {
-    if (!LinearBackendAvailable(backend))
-    {
-      std::cout << LinearBackendName(backend) << " is not built in\n";
-      continue;
-    }
     SCOPED_TRACE(LinearBackendName(backend));
     std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, backend);
     ASSERT_TRUE(s);
