@@ -9,9 +9,10 @@ namespace foam
 {
 /**
  * Returns the heap's free pages to the system (glibc's malloc_trim; elsewhere nothing). Reading
- * a large file leaves most of the memory it used free in the heap, where the solver's large
- * arrays (each mapped apart) do not reuse it: measured on a 1,000,000-cell frame of 800 MB,
- * 2.2 GB resident after the reading, 0.29 GB after this call.
+ * a large file leaves most of the memory it used free inside the heap and still resident (the
+ * foam command takes every block from the heap, foam.cxx, and glibc keeps what is freed inside
+ * it): measured on a 1,000,000-cell frame of 800 MB, 2.2 GB resident after the reading, 0.29 GB
+ * after this call.
  */
 void ReturnFreeMemory();
 } // namespace foam
