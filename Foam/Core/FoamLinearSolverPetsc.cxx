@@ -373,6 +373,19 @@ public:
     return true;
   }
 
+  /** Frees the solver, the matrix, its factor (PETSc's MUMPS instance) and our copies of the
+   *  pattern; the next Analyse makes them again (collective over the ranks, as every call). */
+  void Release() override
+  {
+    this->Free();
+    std::vector<PetscInt>().swap(this->RowStart);
+    std::vector<PetscInt>().swap(this->ColumnIndex);
+    std::vector<PetscScalar>().swap(this->Values);
+    std::vector<int>().swap(this->Lower);
+    std::vector<int>().swap(this->Upper);
+    this->Bytes = 0.0;
+  }
+
 private:
   /** The defaults (see FoamLinearSolver.h), then PETSc's options database (prefix foam_: e.g.
    *  PETSC_OPTIONS="-foam_ksp_type gmres -foam_pc_type ..."), which wins. */

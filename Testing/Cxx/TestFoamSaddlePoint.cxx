@@ -709,7 +709,7 @@ TEST(LinearSolver, ReleaseFreesTheFactorizationAndAnAnalysisFollows)
       const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
       EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-10 * (1.0 + x.lpNorm<Eigen::Infinity>()));
       s->Release();
-      if (backend == LinearBackend::Mumps)
+      if (backend == LinearBackend::Mumps || backend == LinearBackend::Petsc)
       {
         // Nothing of the analysis is left.
         EXPECT_EQ(s->PredictedBytes(), 0.0);
