@@ -1,6 +1,8 @@
 #include "FoamEquilibrium.h"
 
 #include "FoamGeometry.h"
+#include "FoamLinearSolver.h"
+#include "FoamNewtonSystem.h"
 #include "FoamText.h"
 
 #include <Eigen/Dense>
@@ -9,7 +11,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <memory>
 
 namespace foam
 {
@@ -343,31 +347,39 @@ bool TurningPressuresByNewton(Mesh& estimate, double gamma, const std::vector<in
     }
   }
   Eigen::VectorXd F(n), trialF(n);
-  Eigen::SparseMatrix<double> jacobian(n, n);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  // The Jacobian is symmetric positive definite (a Laplacian with the held cell's pressure
+  // fixed): the default back-end for such matrices, CHOLMOD's supernodal Cholesky where it is
+  // built (measured on a raw 10^6-cell network: 10 steps in 60 s, where Eigen's simplicial
+  // LDL^T had not finished after 12 minutes; at 10^5 cells 3.0 against 3.5 s).
+  SymmetricMatrix jacobian(n, n);
+  std::unique_ptr<LinearSolver> solver =
+    MakeLinearSolver(MatrixKind::PositiveDefinite, LinearBackend::Auto);
   std::vector<Eigen::Triplet<double>> entries;
   std::vector<double> saved(faces);
   const double converged = 1e-10 * std::sqrt(static_cast<double>(n));
   double norm = residual(F, nullptr);
-  for (int it = 0; it < 30 && !(norm <= converged); ++it)
+  const auto began = std::chrono::steady_clock::now();
+  int steps = 0;
+  for (int it = 0; solver && it < 30 && !(norm <= converged); ++it)
   {
     entries.clear();
     residual(F, &entries);
+    // Its lower triangle, as the back-ends take it.
+    entries.erase(std::remove_if(entries.begin(), entries.end(),
+                    [](const Eigen::Triplet<double>& t) { return t.row() < t.col(); }),
+      entries.end());
     jacobian.setFromTriplets(entries.begin(), entries.end());
-    if (it == 0)
-    {
-      ldlt.analyzePattern(jacobian);
-    }
-    ldlt.factorize(jacobian);
-    if (ldlt.info() != Eigen::Success)
+    if ((it == 0 && solver->Analyse(jacobian, 0.0) != LinearStatus::Ok) ||
+      solver->Factorize(jacobian) != LinearStatus::Ok)
     {
       break;
     }
-    const Eigen::VectorXd step = ldlt.solve(-F);
-    if (!step.allFinite())
+    Eigen::VectorXd step = -F;
+    if (!solver->Solve(step) || !step.allFinite())
     {
       break;
     }
+    ++steps;
     for (Index f = 0; f < faces; ++f)
     {
       saved[f] = estimate.cells[f].pressure;
@@ -394,6 +406,12 @@ bool TurningPressuresByNewton(Mesh& estimate, double gamma, const std::vector<in
       }
       break;
     }
+  }
+  if (TraceNewton())
+  {
+    std::fprintf(stderr, "start estimate: %d unknowns, %d steps, %.3g s, rms %.3g (%s)\n", n,
+      steps, std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count(),
+      norm / std::sqrt(static_cast<double>(n)), solver ? solver->Name().c_str() : "no solver");
   }
   if (!(norm <= converged))
   {

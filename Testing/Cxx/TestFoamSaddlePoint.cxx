@@ -1880,6 +1880,37 @@ TEST(SaddlePoint, StartEstimateRecoversAStraightenedEquilibrium)
   }
 }
 
+TEST(SaddlePoint, StartEstimateOfATiledTorusIsTheTileEstimateRepeated)
+{
+  // 5 x 4 copies of a straightened periodic network (6,000 cells: the estimate's Jacobian is
+  // then factorized by the supernodal Cholesky of the default back-end): every cell obeys the
+  // turning identity, and the pressures are the single network's estimate, repeated in every
+  // copy (the identities fix the pressures up to one constant, here the held last cell's).
+  auto [relaxed, tile] = StraightenedEquilibrium(Boundary::Periodic, 300, 2);
+  Mesh m;
+  std::string error;
+  ASSERT_TRUE(TilePeriodic(tile, 5, 4, m, &error)) << error;
+  ASSERT_TRUE(EqualPressures(m));
+  ASSERT_GE(m.NumberOfFaces(), 5000);
+  ASSERT_TRUE(EstimateStartPressures(tile, Gamma));
+  ASSERT_TRUE(EstimateStartPressures(m, Gamma));
+  double worst = 0.0, apart = 0.0, spread = 0.0;
+  const Index nf = tile.NumberOfFaces();
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    worst = std::max(worst, std::abs(TurningResidual(m, f, Gamma)) / (2.0 * Gamma));
+    const Index base = f % nf;
+    apart = std::max(apart, std::abs((m.cells[f].pressure - m.cells[nf - 1].pressure) -
+                              (tile.cells[base].pressure - tile.cells[nf - 1].pressure)));
+    spread = std::max(spread, std::abs(tile.cells[base].pressure - tile.cells[nf - 1].pressure));
+  }
+  std::cout << "turning identity off by " << worst << " rad; copies' pressures apart by " << apart
+            << " (spread " << spread << ")\n";
+  EXPECT_LT(worst, 1e-9);
+  ASSERT_GT(spread, 0.0);
+  EXPECT_LT(apart, 1e-9 * spread);
+}
+
 TEST(SaddlePoint, StartEstimateLeavesARawNetworkAsItIs)
 {
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
