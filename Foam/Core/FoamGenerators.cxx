@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <tuple>
+#include <utility>
 
 namespace foam
 {
@@ -496,6 +499,60 @@ bool RelaxedSites(Random& rng, std::size_t n, double S, int lloyd, std::vector<V
   return true;
 }
 
+/** The position of the cell (x, y) of a 2^16 x 2^16 grid along a Hilbert curve. */
+std::uint64_t HilbertIndex(std::uint32_t x, std::uint32_t y)
+{
+  constexpr std::uint32_t n = 1u << 16;
+  std::uint64_t d = 0;
+  for (std::uint32_t s = n / 2; s > 0; s /= 2)
+  {
+    const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
+    d += static_cast<std::uint64_t>(s) * s * ((3 * rx) ^ ry);
+    if (ry == 0)
+    {
+      if (rx == 1)
+      {
+        x = n - 1 - x;
+        y = n - 1 - y;
+      }
+      std::swap(x, y);
+    }
+  }
+  return d;
+}
+
+/** Sites [first, last) put in the order of a Hilbert curve over the square [lo, lo + size)^2
+ *  (ties in their drawn order): neighbouring cells get nearby numbers, and so do their junctions
+ *  and films, numbered cell by cell. Every pass over a network (the step's test for looping
+ *  cells, the assembly, the measures) then walks memory nearly in order instead of at random. */
+void HilbertOrder(std::vector<Vec2>& sites, std::size_t first, std::size_t last, double lo,
+  double size)
+{
+  const double scale = 65536.0 / size;
+  auto cell = [&](double v) {
+    return static_cast<std::uint32_t>(std::clamp((v - lo) * scale, 0.0, 65535.0));
+  };
+  struct Keyed
+  {
+    std::uint64_t key;
+    std::size_t drawn;
+    Vec2 site;
+  };
+  std::vector<Keyed> keyed;
+  keyed.reserve(last - first);
+  for (std::size_t i = first; i < last; ++i)
+  {
+    keyed.push_back({ HilbertIndex(cell(sites[i].x), cell(sites[i].y)), i, sites[i] });
+  }
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
+    return a.key != b.key ? a.key < b.key : a.drawn < b.drawn;
+  });
+  for (std::size_t k = 0; k < keyed.size(); ++k)
+  {
+    sites[first + k] = keyed[k].site;
+  }
+}
+
 bool RandomFreeVoronoi(const GeneratorOptions& o, Mesh& out, std::string* error)
 {
   // Poisson sites of unit density in a periodic square (Lloyd-relaxed there when asked, so that
@@ -531,6 +588,7 @@ bool RandomFreeVoronoi(const GeneratorOptions& o, Mesh& out, std::string* error)
       }
       chosen.push_back(sites[i] - Vec2{ S / 2, S / 2 });
     }
+    HilbertOrder(chosen, 0, n, -S / 2, S);
     // Boundary arcs at most 120 degrees: the area-keeping arcs of the cut can be nearly full
     // circles, which start the relaxation far from equilibrium (boundary films are gentle arcs
     // there) and let cells fold over their neighbours on the way (measured: 3 of 20 raw
@@ -554,7 +612,12 @@ bool RandomPeriodicVoronoi(const GeneratorOptions& o, Mesh& out, std::string* er
   {
     std::vector<Vec2> sites;
     // Small networks can come out invalid (a cell bordering itself): draw again.
-    if (RelaxedSites(rng, n, L, o.lloyd, sites, &why) && PeriodicVoronoi(sites, L, out, &why))
+    if (!RelaxedSites(rng, n, L, o.lloyd, sites, &why))
+    {
+      continue;
+    }
+    HilbertOrder(sites, 0, n, 0.0, L);
+    if (PeriodicVoronoi(sites, L, out, &why))
     {
       return true;
     }

@@ -1018,7 +1018,7 @@ TEST(SaddlePoint, PatchRelaxationMovesOnlyThePatch)
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
     SCOPED_TRACE(BoundaryName(b));
-    Mesh m = WarmFrame(b, 300, 4, 0.0, 0);
+    Mesh m = WarmFrame(b, 300, b == Boundary::Free ? 4 : 8, 0.0, 0);
     const Index e = MiddleFilm(m);
     ASSERT_NE(e, None);
     ASSERT_EQ(T1Flip(m, e, 0.1), T1Refusal::Done);
@@ -1224,7 +1224,7 @@ TEST(SaddlePoint, PatchesAroundFlipsReachTheSameWarmEquilibria)
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
     SCOPED_TRACE(BoundaryName(b));
-    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 9 : 5); // seeds with flips
+    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 1 : 3); // seeds with flips
     Mesh plain = m;
     const auto [rp, rn] = RelaxWithAndWithoutPatches(m, plain, 0.05);
     ASSERT_TRUE(rp.converged && rn.converged);
@@ -1408,7 +1408,7 @@ void SameWarmEquilibria(const NewtonOptions& o, const NewtonOptions& other, Chec
   for (Boundary b : { Boundary::Free, Boundary::Periodic })
   {
     SCOPED_TRACE(BoundaryName(b));
-    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 9 : 5); // seeds with flips
+    Mesh m = WarmFrame(b, 600, 3, 0.05, b == Boundary::Free ? 1 : 3); // seeds with flips
     Mesh reference = m;
     const EquilibriumReport r = RelaxNewton(m, o);
     const EquilibriumReport ro = RelaxNewton(reference, other);
@@ -1643,12 +1643,14 @@ TEST(SaddlePoint, ACellThatLoopsAtEveryTrialIsRepairedAtOnce)
 
 TEST(SaddlePoint, CellsThatLoopInARefusedResidualPatchAreRepaired)
 {
-  // Such a torus (spread 1, seed 10): some of its looping cells are met first by a residual
+  // Such a torus (spread 1, seed 4): some of its looping cells are met first by a residual
   // patch, which is refused at them after a few small factorizations; they are repaired then
   // (EquilibriumReport::patchRepairs), and all four stages reach their targets. (Seed 1 was the
-  // case until a patch stopped where a film collapses: its run then needs no such repair.)
+  // case until a patch stopped where a film collapses: its run then needs no such repair; seed
+  // 10 until the generator numbered the cells along a Hilbert curve: 4 of seeds 1-30 are such
+  // cases now.)
   EquilibriumReport r;
-  EXPECT_EQ(StagesOnTorus(10, 1.0, 200, true, &r), 4);
+  EXPECT_EQ(StagesOnTorus(4, 1.0, 200, true, &r), 4);
   EXPECT_GT(r.patchRepairs, 0) << r.ToString();
 }
 
