@@ -138,6 +138,50 @@ TEST(FoamGenerators, SameSeedSameNetworkOtherSeedOther)
   }
 }
 
+TEST(FoamGenerators, VoronoiCellsAndJunctionsAreNumberedAlongTheirPositions)
+{
+  // The cells follow a Hilbert curve over the sites, and the junctions the cells: consecutive
+  // numbers are neighbours (a mean step of one to two cell spacings, where numbers in the order
+  // the sites were drawn would step a third of the network's width on average).
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    const Mesh m = Generate(NetworkKind::Voronoi, b, 10000);
+    auto step = [&](Vec2 a, Vec2 c) {
+      double dx = c.x - a.x, dy = c.y - a.y;
+      if (m.IsPeriodic())
+      {
+        dx -= m.lx * std::round(dx / m.lx);
+        dy -= m.ly * std::round(dy / m.ly);
+      }
+      return std::hypot(dx, dy);
+    };
+    double cells = 0.0, junctions = 0.0;
+    int n = 0;
+    Vec2 last{};
+    for (Index f = 0; f < m.NumberOfFaces(); ++f)
+    {
+      if (m.IsGhost(f))
+      {
+        continue;
+      }
+      const Vec2 p = m.junctions[m.Origin(m.cells[f].halfEdge)].pos;
+      cells += n++ > 0 ? step(last, p) : 0.0;
+      last = p;
+    }
+    for (Index v = 1; v < m.NumberOfJunctions(); ++v)
+    {
+      junctions += step(m.junctions[v - 1].pos, m.junctions[v].pos);
+    }
+    cells /= n - 1;
+    junctions /= m.NumberOfJunctions() - 1;
+    std::cout << BoundaryName(b) << ": mean step " << cells << " between cells, " << junctions
+              << " between junctions\n";
+    EXPECT_LT(cells, 2.5);
+    EXPECT_LT(junctions, 2.5);
+  }
+}
+
 TEST(FoamGenerators, SmallPeriodicNetworks)
 {
   // Down to three cells. CGAL keeps tiny periodic triangulations in a 9-sheeted covering; the
