@@ -2,6 +2,7 @@
 #include "FoamCommand.h"
 
 #include "FoamGenerators.h"
+#include "FoamTopology.h"
 #include "FoamNetworkFile.h"
 #include "FoamPolyData.h"
 
@@ -63,6 +64,10 @@ int GenerateCommand(int argc, char** argv)
     ("tile", po::value<std::string>()->value_name("NX,NY"),
      "with --from a periodic network: NX by NY copies side by side (an equilibrium stays one; "
      "large warm frames for benchmarks)")
+    ("renumber", "with --from: number the cells along a Hilbert curve, and their junctions and "
+     "films in the order the cells meet them, as the Voronoi generator does (the same network "
+     "and BubbleIds; on large networks every pass of the solver walks memory nearly in order); "
+     "last, after --tile and --polydispersity")
     ("relax", "bring the network to equilibrium before writing it (solver options below)")
     ("quiet,q", "print nothing on success");
   AddSolverOptions(opts, SolverUse::Relax);
@@ -183,13 +188,17 @@ int GenerateCommand(int argc, char** argv)
       throw UsageError{ "--polydispersity must be between 0 and 10" };
     }
     ApplyPolydispersity(mesh, cv, 1);
+    if (vm.count("renumber"))
+    {
+      RenumberAlongHilbertCurve(mesh);
+    }
     what += "from " + from;
   }
   else
   {
-    if (vm.count("rescale") || vm.count("tile") || vm.count("straighten"))
+    if (vm.count("rescale") || vm.count("tile") || vm.count("straighten") || vm.count("renumber"))
     {
-      throw UsageError{ "--rescale, --tile and --straighten only apply with --from" };
+      throw UsageError{ "--rescale, --tile, --straighten and --renumber only apply with --from" };
     }
     GeneratorOptions g;
     if (!ParseNetworkKind(vm["kind"].as<std::string>(), g.kind))

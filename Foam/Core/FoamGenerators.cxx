@@ -3,6 +3,7 @@
 #include "FoamGeometry.h"
 #include "FoamRandom.h"
 #include "FoamText.h"
+#include "FoamTopology.h"
 #include "FoamVoronoi.h"
 
 #include <algorithm>
@@ -497,28 +498,6 @@ bool RelaxedSites(Random& rng, std::size_t n, double S, int lloyd, std::vector<V
     }
   }
   return true;
-}
-
-/** The position of the cell (x, y) of a 2^16 x 2^16 grid along a Hilbert curve. */
-std::uint64_t HilbertIndex(std::uint32_t x, std::uint32_t y)
-{
-  constexpr std::uint32_t n = 1u << 16;
-  std::uint64_t d = 0;
-  for (std::uint32_t s = n / 2; s > 0; s /= 2)
-  {
-    const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
-    d += static_cast<std::uint64_t>(s) * s * ((3 * rx) ^ ry);
-    if (ry == 0)
-    {
-      if (rx == 1)
-      {
-        x = n - 1 - x;
-        y = n - 1 - y;
-      }
-      std::swap(x, y);
-    }
-  }
-  return d;
 }
 
 /** Sites [first, last) put in the order of a Hilbert curve over the square [lo, lo + size)^2

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace foam
 {
@@ -534,6 +535,121 @@ CollapseResult CollapseCell(Mesh& m, std::int64_t id, double newLength)
   }
   r.result = RemoveCell(m, f);
   return r;
+}
+
+std::uint64_t HilbertIndex(std::uint32_t x, std::uint32_t y)
+{
+  constexpr std::uint32_t n = 1u << 16;
+  std::uint64_t d = 0;
+  for (std::uint32_t s = n / 2; s > 0; s /= 2)
+  {
+    const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
+    d += static_cast<std::uint64_t>(s) * s * ((3 * rx) ^ ry);
+    if (ry == 0)
+    {
+      if (rx == 1)
+      {
+        x = n - 1 - x;
+        y = n - 1 - y;
+      }
+      std::swap(x, y);
+    }
+  }
+  return d;
+}
+
+std::vector<Index> RenumberAlongHilbertCurve(Mesh& m)
+{
+  const Index nf = m.NumberOfFaces(), nv = m.NumberOfJunctions(), ne = m.NumberOfFilms();
+  // The square the keys span: the period, or the junctions' bounding box.
+  double x0 = 0.0, y0 = 0.0, x1 = m.lx, y1 = m.ly;
+  if (!m.IsPeriodic())
+  {
+    x0 = y0 = std::numeric_limits<double>::infinity();
+    x1 = y1 = -x0;
+    for (const Junction& j : m.junctions)
+    {
+      x0 = std::min(x0, j.pos.x);
+      y0 = std::min(y0, j.pos.y);
+      x1 = std::max(x1, j.pos.x);
+      y1 = std::max(y1, j.pos.y);
+    }
+  }
+  const double size = std::max(x1 - x0, y1 - y0);
+  const double scale = size > 0.0 ? 65536.0 / size : 0.0;
+  auto square = [scale](double v) {
+    const double q = v * scale;
+    return static_cast<std::uint32_t>(q >= 0.0 ? std::min(q, 65535.0) : 0.0); // NaN: 0
+  };
+  std::vector<std::pair<std::uint64_t, Index>> key;
+  key.reserve(nf);
+  for (Index f = 0; f < nf; ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      const Vec2 p = m.junctions[m.halfEdges[m.cells[f].halfEdge].origin].pos;
+      key.emplace_back(HilbertIndex(square(p.x - x0), square(p.y - y0)), f);
+    }
+  }
+  std::sort(key.begin(), key.end());
+  std::vector<Index> face(nf, None), junction(nv, None), film(ne, None);
+  Index cells = 0, junctions = 0, films = 0;
+  for (const auto& [k, f] : key)
+  {
+    face[f] = cells++;
+    const Index start = m.cells[f].halfEdge;
+    Index h = start;
+    do
+    {
+      const Index v = m.halfEdges[h].origin;
+      junction[v] = junction[v] == None ? junctions++ : junction[v];
+      film[h / 2] = film[h / 2] == None ? films++ : film[h / 2];
+      h = m.halfEdges[h].next;
+    } while (h != start);
+  }
+  if (m.ghost != None)
+  {
+    face[m.ghost] = cells++;
+    m.ghost = face[m.ghost];
+  }
+  // Junctions and films only the ghost meets (none in a valid network): after the others.
+  for (Index& v : junction)
+  {
+    v = v == None ? junctions++ : v;
+  }
+  for (Index& e : film)
+  {
+    e = e == None ? films++ : e;
+  }
+  auto halfEdge = [&film](Index h) { return h == None ? None : 2 * film[h / 2] + (h & 1); };
+  std::vector<Junction> js(nv);
+  for (Index v = 0; v < nv; ++v)
+  {
+    js[junction[v]] = { m.junctions[v].pos, halfEdge(m.junctions[v].halfEdge) };
+  }
+  std::vector<HalfEdge> hs(m.halfEdges.size());
+  std::vector<double> bulges(ne);
+  for (Index h = 0; h < m.NumberOfHalfEdges(); ++h)
+  {
+    const HalfEdge& o = m.halfEdges[h];
+    hs[halfEdge(h)] = { o.origin == None ? None : junction[o.origin], o.face == None ? None : face[o.face],
+      halfEdge(o.next), halfEdge(o.prev), o.ox, o.oy };
+  }
+  for (Index e = 0; e < ne; ++e)
+  {
+    bulges[film[e]] = m.bulges[e];
+  }
+  std::vector<Cell> cs(nf);
+  for (Index f = 0; f < nf; ++f)
+  {
+    cs[face[f]] = m.cells[f];
+    cs[face[f]].halfEdge = halfEdge(m.cells[f].halfEdge);
+  }
+  m.junctions = std::move(js);
+  m.halfEdges = std::move(hs);
+  m.bulges = std::move(bulges);
+  m.cells = std::move(cs);
+  return face;
 }
 
 } // namespace foam

@@ -128,6 +128,18 @@ Index FindCell(const Mesh& mesh, std::int64_t bubbleId);
  *  and the third cell at each of its ends, each pair in ascending order (-1: the ghost). */
 std::array<std::int64_t, 4> FilmCells(const Mesh& mesh, Index film);
 
+/** The position of the square (x, y) of a 2^16 x 2^16 grid along a Hilbert curve. */
+std::uint64_t HilbertIndex(std::uint32_t x, std::uint32_t y);
+
+/**
+ * Renumbers the real cells along a Hilbert curve over their first junctions' positions (ties in
+ * their old order), then the junctions and the films in the order the cells meet them (a film
+ * keeps its orientation); the ghost stays last. Geometry, topology, pressures, targets and
+ * BubbleIds are unchanged: only the numbers. Neighbours then get nearby numbers, and every pass
+ * over the network walks memory nearly in order. Returns the new number of every old face.
+ */
+std::vector<Index> RenumberAlongHilbertCurve(Mesh& mesh);
+
 } // namespace foam
 
 #endif

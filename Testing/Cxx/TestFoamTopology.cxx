@@ -1,7 +1,9 @@
 // T1 flips: exact neighbour changes inside, on the boundary and across a periodic edge; the
 // validator after thousands of random flips; the refusal rules.
 #include "FoamGenerators.h"
+#include "FoamEquilibrium.h"
 #include "FoamGeometry.h"
+#include "FoamNewton.h"
 #include "FoamRandom.h"
 #include "FoamTestUtilities.h"
 #include "FoamTopology.h"
@@ -10,8 +12,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <map>
+#include <random>
 #include <set>
 
 using namespace foam;
@@ -569,5 +573,105 @@ TEST(FoamTopology, ThousandsOfRandomEventsKeepTheNetworkValid)
     EXPECT_GT(flips, 1000);
     std::cout << BoundaryName(b) << ": " << removed << " removals, " << flips << " flips, "
               << refused << " refused\n";
+  }
+}
+
+TEST(Topology, RenumberingAlongAHilbertCurveKeepsTheNetworkAndOrdersIt)
+{
+  // 5 x 4 copies of a relaxed 300-cell torus and a relaxed free cluster, their cells then
+  // numbered at random: renumbered, each is the same valid
+  // network (every BubbleId's cell with its pressure, target, area and neighbours; the same
+  // energy and junction angles, so an equilibrium stays one), and its consecutive cells are
+  // neighbours (a mean step of at most 2.5 cell spacings, against more before).
+  for (Boundary b : { Boundary::Periodic, Boundary::Free })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    GeneratorOptions o;
+    o.boundary = b;
+    o.cells = b == Boundary::Periodic ? 300 : 2000;
+    Mesh m;
+    std::string err;
+    ASSERT_TRUE(GenerateNetwork(o, m, &err)) << err;
+    ASSERT_TRUE(RelaxNewton(m, foamtest::Newton(200, 0.05)).converged);
+    if (b == Boundary::Periodic)
+    {
+      Mesh tiled;
+      ASSERT_TRUE(TilePeriodic(m, 5, 4, tiled, &err)) << err;
+      m = std::move(tiled);
+    }
+    // The real cells numbered at random (the ghost stays last).
+    const Index cells = m.NumberOfCells();
+    std::vector<Index> shuffled(cells);
+    for (Index f = 0; f < cells; ++f)
+    {
+      shuffled[f] = f;
+    }
+    std::mt19937_64 random(7);
+    std::shuffle(shuffled.begin(), shuffled.end(), random);
+    Mesh r = m;
+    for (Index f = 0; f < cells; ++f)
+    {
+      r.cells[shuffled[f]] = m.cells[f];
+    }
+    for (HalfEdge& h : r.halfEdges)
+    {
+      h.face = h.face < cells ? shuffled[h.face] : h.face;
+    }
+    m = std::move(r);
+    ASSERT_TRUE(Validate(m).Ok()) << Validate(m).Summary();
+    auto meanStep = [](const Mesh& n) {
+      double sum = 0.0;
+      for (Index f = 1; f < n.NumberOfCells(); ++f)
+      {
+        const Vec2 a = n.junctions[n.Origin(n.cells[f - 1].halfEdge)].pos;
+        const Vec2 c = n.junctions[n.Origin(n.cells[f].halfEdge)].pos;
+        double dx = c.x - a.x, dy = c.y - a.y;
+        if (n.IsPeriodic())
+        {
+          dx -= n.lx * std::round(dx / n.lx);
+          dy -= n.ly * std::round(dy / n.ly);
+        }
+        sum += std::hypot(dx, dy);
+      }
+      return sum / (n.NumberOfCells() - 1);
+    };
+    const Mesh before = m;
+    const std::vector<Index> face = RenumberAlongHilbertCurve(m);
+    ASSERT_EQ(face.size(), static_cast<std::size_t>(before.NumberOfFaces()));
+    ASSERT_TRUE(Validate(m).Ok()) << Validate(m).Summary();
+    ASSERT_EQ(m.NumberOfJunctions(), before.NumberOfJunctions());
+    ASSERT_EQ(m.NumberOfFilms(), before.NumberOfFilms());
+    EXPECT_EQ(m.ghost, before.ghost);
+    for (Index f = 0; f < before.NumberOfFaces(); ++f)
+    {
+      const Cell& was = before.cells[f];
+      const Cell& is = m.cells[face[f]];
+      ASSERT_EQ(is.id, was.id);
+      EXPECT_EQ(is.pressure, was.pressure);
+      EXPECT_EQ(is.targetArea, was.targetArea);
+      if (!before.IsGhost(f))
+      {
+        EXPECT_NEAR(CellArea(m, face[f]), CellArea(before, f), 1e-14);
+        std::multiset<std::int64_t> nb, nw;
+        for (Index g : Neighbours(m, face[f]))
+        {
+          nb.insert(m.cells[g].id);
+        }
+        for (Index g : Neighbours(before, f))
+        {
+          nw.insert(before.cells[g].id);
+        }
+        EXPECT_EQ(nb, nw);
+      }
+    }
+    SolveOptions s;
+    const EquilibriumReport rb = Measure(before, s), rm = Measure(m, s);
+    EXPECT_NEAR(rm.energy, rb.energy, 1e-13 * rb.energy);
+    EXPECT_NEAR(rm.maxAngleError, rb.maxAngleError, 1e-9);
+    const double stepBefore = meanStep(before), stepAfter = meanStep(m);
+    std::cout << BoundaryName(b) << ": mean step between cells " << stepBefore << " -> "
+              << stepAfter << "\n";
+    EXPECT_LT(stepAfter, 2.5);
+    EXPECT_GT(stepBefore, 5.0 * stepAfter);
   }
 }
