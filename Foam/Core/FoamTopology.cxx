@@ -632,8 +632,8 @@ std::vector<Index> RenumberAlongHilbertCurve(Mesh& m)
   for (Index h = 0; h < m.NumberOfHalfEdges(); ++h)
   {
     const HalfEdge& o = m.halfEdges[h];
-    hs[halfEdge(h)] = { o.origin == None ? None : junction[o.origin], o.face == None ? None : face[o.face],
-      halfEdge(o.next), halfEdge(o.prev), o.ox, o.oy };
+    hs[halfEdge(h)] = { o.origin == None ? None : junction[o.origin],
+      o.face == None ? None : face[o.face], halfEdge(o.next), halfEdge(o.prev), o.ox, o.oy };
   }
   for (Index e = 0; e < ne; ++e)
   {
