@@ -26,6 +26,7 @@ void EquilibriumReport::AddWork(const EquilibriumReport& part)
   this->analyses += part.analyses;
   this->chordSteps += part.chordSteps;
   this->chordStepsAfterFlips += part.chordStepsAfterFlips;
+  this->regionalSteps += part.regionalSteps;
   this->patches += part.patches;
   this->patchFactorizations += part.patchFactorizations;
   this->residualPatches += part.residualPatches;
@@ -46,7 +47,7 @@ void EquilibriumReport::AddFlips(const EquilibriumReport& part)
 void EquilibriumReport::ClearWorkAndFlips()
 {
   this->sweeps = this->factorizations = this->analyses = this->patches = this->chordSteps = 0;
-  this->chordStepsAfterFlips = 0;
+  this->chordStepsAfterFlips = this->regionalSteps = 0;
   this->patchFactorizations = this->residualPatches = this->patchRepairs = 0;
   this->seconds = 0.0;
   this->t1Flips = this->t1Refused = this->t1FlipBacks = this->t1Batches = 0;

@@ -74,6 +74,9 @@ struct EquilibriumReport
   int analyses = 0;       ///< Newton: symbolic analyses (one per topology)
   int chordSteps = 0;     ///< Newton: steps made without a factorization of their own (chord steps)
   int chordStepsAfterFlips = 0; ///< ... of them, with a factorization made before flips
+  /** Newton: steps cut short by a few tangling cells after which the shift grew around those
+   *  cells only (NewtonOptions::regionalShift). */
+  int regionalSteps = 0;
   /** Newton: patches relaxed with the rest held: the cells around chunks of flips
    *  (FoamT1Policy.h) and where the residual was concentrated (NewtonOptions::residualPatches). */
   int patches = 0;

@@ -363,6 +363,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.analyses = system->Analyses;
     r.chordSteps = system->ChordSteps;
     r.chordStepsAfterFlips = system->ChordStepsAfterFlips;
+    r.regionalSteps = system->RegionalSteps;
     r.patches = patches;
     r.patchFactorizations = patchFactorizations;
     r.residualPatches = residualPatches;

@@ -95,6 +95,11 @@ struct NewtonOptions : SolveOptions
    *  exactly on the unknowns the flips changed (FoamSaddlePointSystem.cxx, ChangedRings); false:
    *  the first step after flips factorizes. */
   bool chordAcrossFlips = true;
+  /** Saddle point: a step cut short because a few cells (at most 1 % of them) tangled at its
+   *  full length grows the shift around those cells only, and the rest keep the shift they had
+   *  (FoamSaddlePointSystem.cxx, RegionDelta); false: the whole shift grows fourfold, as after
+   *  any step cut short (the reference). */
+  bool regionalShift = true;
   /** Saddle point: after a step that leaves the residual concentrated on a few places (1 % of
    *  the equations carrying 95 % of its square), the cells there are relaxed first with the
    *  rest held (a residual patch, RelaxPatchParts, with two rings around them), and kept if

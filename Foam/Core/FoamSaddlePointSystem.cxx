@@ -111,6 +111,11 @@ constexpr double MinimumAreaFraction = 1e-3;
 constexpr int LocalHalvings = 4;
 /** Trial steps of one factorization: 1, 1/2, 1/4 (then the shift grows). */
 constexpr int LineSearchSteps = 3;
+/** Where at most this share of the cells tangled the full step of an accepted (shorter) step,
+ *  the shift grows around them only (RegionDelta), not everywhere. */
+constexpr double RegionShare = 1e-2;
+/** A regional shift falls by this factor at each accepted step. */
+constexpr double RegionDecay = 0.5;
 
 /** With the trace: the seconds of the linear solver's calls, printed when a system ends. */
 struct LinearTimes
@@ -430,6 +435,15 @@ private:
   StateCopy Saved;
   std::vector<char> Simple;
   std::vector<double> Local; ///< per junction: the share of the step it takes (empty: all of it)
+  /** Per junction: a shift of its own, raised around the cells that tangled the full step of
+   *  an accepted step (see Iterate); its columns and its films' take the larger of it and the
+   *  global shift. Empty: none. Kept across T1 flips (they keep the junctions' numbers). */
+  std::vector<double> RegionDelta;
+  bool FactorRegional = false; ///< the solver's factorization had a regional shift
+  /** Raises the regional shift around `cells` (their junctions and their neighbours' next to
+   *  them) one step of the global schedule above max(delta, its own). False where that would
+   *  pass DeltaMax. */
+  bool RaiseRegion(const std::vector<Index>& cells, double delta);
   LinearTimes Times; ///< with the trace
 };
 
@@ -544,9 +558,15 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
   Mesh& m = this->M;
   // The flips came after a step that a chord step could have followed: the factorization may
   // serve after them too (see ChangedRings and below).
+  // (Not a factorization with a regional shift: the changed block's diagonal is shifted by the
+  // global one, see FactorizeChanged.)
   const bool reuse = this->ChordReady && this->HaveFactor && this->O.chordSteps &&
-    this->O.chordAcrossFlips && !this->IsPatch && !this->StaleRefused;
+    this->O.chordAcrossFlips && !this->IsPatch && !this->StaleRefused && !this->FactorRegional;
   this->Number();
+  if (this->RegionDelta.size() != static_cast<std::size_t>(this->Nv))
+  {
+    this->RegionDelta.clear(); // (T1 flips keep the junctions' numbers, T2 do not)
+  }
   if (reuse && !this->Stale && this->N == this->LastN && this->K.cols() == this->N)
   {
     // The pattern of the solver's factorization (K's, before it is built anew below).
@@ -959,10 +979,33 @@ LinearStatus SaddlePointSystem::FactorizeShifted(double delta)
   {
     mean += std::abs(this->Diagonal[i]) / std::max(this->Ny, 1);
   }
-  for (int i = 0; i < this->Ny; ++i)
-  {
+  auto shift = [&](int i, double d) {
     value[this->DiagonalSlot[i]] =
-      this->Diagonal[i] + delta * std::max(std::abs(this->Diagonal[i]), 1e-3 * mean);
+      this->Diagonal[i] + d * std::max(std::abs(this->Diagonal[i]), 1e-3 * mean);
+  };
+  this->FactorRegional = !this->RegionDelta.empty();
+  if (!this->FactorRegional)
+  {
+    for (int i = 0; i < this->Ny; ++i)
+    {
+      shift(i, delta);
+    }
+  }
+  else
+  {
+    const std::vector<double>& region = this->RegionDelta;
+    for (Index v : this->Junctions)
+    {
+      const double d = std::max(delta, region[v]);
+      shift(this->JunctionColumn[v], d);
+      shift(this->JunctionColumn[v] + 1, d);
+    }
+    for (Index e : this->Films)
+    {
+      const Index h = 2 * e;
+      shift(this->FilmColumn[e],
+        std::max(delta, std::max(region[this->M.Origin(h)], region[this->M.Dest(h)])));
+    }
   }
   for (int i = this->Ny; i < this->N; ++i)
   {
@@ -974,6 +1017,43 @@ LinearStatus SaddlePointSystem::FactorizeShifted(double delta)
   this->HaveFactor = status == LinearStatus::Ok;
   this->FactorDelta = delta;
   return status;
+}
+
+bool SaddlePointSystem::RaiseRegion(const std::vector<Index>& cells, double delta)
+{
+  const Mesh& m = this->M;
+  if (this->RegionDelta.empty())
+  {
+    this->RegionDelta.assign(this->Nv, 0.0);
+  }
+  std::vector<Index> junctions;
+  for (Index f : cells)
+  {
+    const Index start = m.cells[f].halfEdge;
+    Index h = start;
+    do
+    {
+      junctions.push_back(m.Origin(h));
+      junctions.push_back(m.Dest(m.NextAround(h)));
+      h = m.Next(h);
+    } while (h != start);
+  }
+  std::sort(junctions.begin(), junctions.end());
+  junctions.erase(std::unique(junctions.begin(), junctions.end()), junctions.end());
+  for (Index v : junctions)
+  {
+    const double d = std::max(delta, this->RegionDelta[v]);
+    if ((d <= DeltaMin ? DeltaFirst : DeltaGrow * d) > DeltaMax)
+    {
+      return false;
+    }
+  }
+  for (Index v : junctions)
+  {
+    const double d = std::max(delta, this->RegionDelta[v]);
+    this->RegionDelta[v] = std::max(this->RegionDelta[v], d <= DeltaMin ? DeltaFirst : DeltaGrow * d);
+  }
+  return true;
 }
 
 void SaddlePointSystem::ConstraintProduct(const Eigen::VectorXd& dy, Eigen::VectorXd& out) const
@@ -1109,6 +1189,11 @@ IterationResult SaddlePointSystem::Iterate()
   std::string trace;
   int tangledRuns = 0;
   std::vector<Index> tangled; // the cells that looped at the last trial
+  std::vector<Index> tangledFull; // ... at the full step, and by a film it turned round
+  std::vector<Index> lastTangled; // ... at the last trial of the last factorization
+  // The cells a regional shift may serve: few of them tangled, in a network of enough cells.
+  const std::size_t regionCells =
+    static_cast<std::size_t>(RegionShare * static_cast<double>(this->Faces.size()));
   for (; delta <= DeltaMax; delta = delta <= DeltaMin ? DeltaFirst : DeltaGrow * delta)
   {
     const LinearStatus status = this->FactorizeShifted(delta);
@@ -1243,6 +1328,21 @@ IterationResult SaddlePointSystem::Iterate()
         if (halving == 0)
         {
           firstTangled = tangled.size();
+          // ... and those by a film the step turned round: where a regional shift would go.
+          std::vector<char> mark(m.NumberOfFaces(), 0);
+          for (Index f : tangled)
+          {
+            mark[f] = 1;
+          }
+          this->ReversedFilms(true, &mark);
+          tangledFull.clear();
+          for (Index f : this->Faces)
+          {
+            if (mark[f])
+            {
+              tangledFull.push_back(f);
+            }
+          }
         }
         if (TraceNewton())
         {
@@ -1256,6 +1356,7 @@ IterationResult SaddlePointSystem::Iterate()
         }
         continue;
       }
+      const bool cutByTangles = onlyBroken && halving > 0; // every longer trial tangled a cell
       onlyBroken = false;
       double violation = this->AbsoluteConstraints();
       double merit = this->Energy() + this->Nu * violation;
@@ -1314,6 +1415,22 @@ IterationResult SaddlePointSystem::Iterate()
         // point is a saddle (the shift keeps the inertia right and the steps short).
         out.stalled = ratio > StalledRatio;
         double cut = alpha < 1.0 ? 4.0 : (ratio < 0.1 ? 1e-3 : (ratio < 0.5 ? 0.1 : 0.5));
+        bool region = false;
+        for (double& d : this->RegionDelta)
+        {
+          d = d * RegionDecay > delta ? d * RegionDecay : 0.0;
+          region = region || d > 0.0;
+        }
+        if (!region)
+        {
+          this->RegionDelta.clear();
+        }
+        if (this->O.regionalShift && cutByTangles && tangledFull.size() <= regionCells &&
+          this->RaiseRegion(tangledFull, delta))
+        {
+          cut = 1.0; // only the few cells that tangled the full step need a larger shift
+          ++this->RegionalSteps;
+        }
         if (alpha == 1.0 && this->Local.empty() && ratio < 1.0 && !corrected)
         {
           // Trust-region test on the merit: when the full step achieved more than 3/4 of the
@@ -1340,10 +1457,16 @@ IterationResult SaddlePointSystem::Iterate()
         this->LastDelta = delta * cut < 1e-9 ? 0.0 : delta * cut;
         if (TraceNewton())
         {
-          std::fprintf(stderr, "newton %s n=%d r0=%.3g:%s -> a=%g local=%d ratio=%.3g %s%s\n",
+          std::size_t regional = 0; // junctions with a regional shift now
+          for (double d : this->RegionDelta)
+          {
+            regional += d > 0.0;
+          }
+          std::fprintf(stderr,
+            "newton %s n=%d r0=%.3g:%s -> a=%g local=%d ratio=%.3g %s%s region=%zu\n",
             this->IsPatch ? "patch" : "whole", this->N, residual0, trace.c_str(), alpha,
             static_cast<int>(!this->Local.empty()), ratio, armijo ? "armijo" : "lowers",
-            corrected ? " soc" : "");
+            corrected ? " soc" : "", regional);
         }
         this->ChordReady =
           this->O.chordSteps && alpha == 1.0 && delta <= ChordShift(this->N) && ratio <= ChordRatio;
@@ -1364,7 +1487,12 @@ IterationResult SaddlePointSystem::Iterate()
     // growing the shift through ten more factorizations (measured: a 40,000-cell coarsening
     // step had 8 such refusals of 10 factorizations each). Where halving the step untangles
     // some (a raw start: 59, 40, 18 cells at 1, 1/2, 1/4), the shift grows as before.
-    const bool stuck = onlyBroken && !tangled.empty() && tangled.size() >= firstTangled;
+    // Or the same cells as at the last shift's last trial: a shift eight times larger did not
+    // help them either (measured: a raw 10^5-cell start grew the shift from 6.55 to 1.1e8, nine
+    // factorizations, with 2 cells looping at the full step and 1 at its half and quarter).
+    const bool stuck = onlyBroken && !tangled.empty() &&
+      (tangled.size() >= firstTangled || tangled == lastTangled);
+    lastTangled = onlyBroken ? tangled : std::vector<Index>();
     tangledRuns = stuck ? tangledRuns + 1 : 0;
     if (tangledRuns >= 2 && this->O.t1.distance > 0.0)
     {

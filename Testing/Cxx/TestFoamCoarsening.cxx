@@ -236,18 +236,19 @@ TEST(FoamCoarsening, GasModelsAndTheirVonNeumannSlope)
 
 TEST(FoamCoarsening, AStepTooLongIsMadeInParts)
 {
-  // Gas diffusion on a 100-cell torus with dt 600: the small cells lose most of their area in
-  // one step (94 cells go) and the whole step reaches no equilibrium; it is made in parts of dt
+  // Gas diffusion on a 100-cell torus with dt 660: the small cells lose most of their area in
+  // one step (95 cells go) and the whole step reaches no equilibrium; it is made in parts of dt
   // instead, and the result is exactly that of the shorter steps run one by one. (dt 30 was
   // enough to fail until cells that loop at every trial were repaired at once, dt 40 until small
   // cells that the solve's flips leave three-sided vanished in it, dt 60 until stiff steps
   // changed the pressures by the gradient alone, dt 240 until flips came once the network had
-  // settled; dt 90-330 now pass whole, and dt 360-480 only in parts: without them, its target
-  // stages fail too, where this one's do not.)
+  // settled, dt 600 until the shift grew only around the cells that cut a step short; dt 90-330,
+  // 600, 630 and 690 now pass whole, dt 360-480 only in parts, but without them their target
+  // stages fail too, where this one's (and dt 540's) do not.)
   Mesh start = RelaxedFoam(Boundary::Periodic, 100, 1);
   CoarseningOptions o;
   o.gas.model = GasModel::Diffusion;
-  o.dt = 600.0;
+  o.dt = 660.0;
   Mesh whole = start;
   const StepReport r = CoarseningStep(whole, o);
   ASSERT_TRUE(r.equilibrium.converged) << r.equilibrium.ToString();

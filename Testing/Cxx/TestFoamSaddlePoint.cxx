@@ -1643,14 +1643,14 @@ TEST(SaddlePoint, ACellThatLoopsAtEveryTrialIsRepairedAtOnce)
 
 TEST(SaddlePoint, CellsThatLoopInARefusedResidualPatchAreRepaired)
 {
-  // Such a torus (spread 1, seed 4): some of its looping cells are met first by a residual
+  // Such a torus (spread 1, seed 22): some of its looping cells are met first by a residual
   // patch, which is refused at them after a few small factorizations; they are repaired then
   // (EquilibriumReport::patchRepairs), and all four stages reach their targets. (Seed 1 was the
   // case until a patch stopped where a film collapses: its run then needs no such repair; seed
-  // 10 until the generator numbered the cells along a Hilbert curve: 4 of seeds 1-30 are such
-  // cases now.)
+  // 10 until the generator numbered the cells along a Hilbert curve, seed 4 until the shift grew
+  // only around the cells that cut a step short: 1 of seeds 1-30 is such a case now.)
   EquilibriumReport r;
-  EXPECT_EQ(StagesOnTorus(4, 1.0, 200, true, &r), 4);
+  EXPECT_EQ(StagesOnTorus(22, 1.0, 200, true, &r), 4);
   EXPECT_GT(r.patchRepairs, 0) << r.ToString();
 }
 
@@ -2019,5 +2019,61 @@ TEST(SaddlePoint, StartEstimateKeepsMajorArcsAndLeavesWhatItCannotSolve)
     EstimateStartPressures(m, Gamma);
     EXPECT_EQ(CheckSolvable(m, SolveOptions{}), "") << cells;
     EXPECT_TRUE(RelaxNewton(m, foamtest::Newton(50, 0.0)).converged) << cells;
+  }
+}
+
+TEST(SaddlePoint, AFewTanglingCellsGrowTheShiftAroundThemOnly)
+{
+  // Raw 1,000-cell Poisson-Voronoi starts (seed 1, T1 on). Some steps are cut short because a
+  // few cells tangle at their full length: with NewtonOptions::regionalShift (the default) the
+  // shift grows around those cells only, without it fourfold everywhere. Both paths reach an
+  // equilibrium (other local minima: a raw start's path decides its flips): valid, the areas
+  // met, every junction at 120 degrees, every cell's turning identity and every film's
+  // Laplace-Young law to the tolerances. (Measured: raw 10^5-cell starts, free 282.5 -> 235.4 s
+  // and periodic 281.2 -> 264.0 s, one run each, side by side.)
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    const Mesh start = Voronoi(b, 1000, 1);
+    const NewtonOptions o = foamtest::Newton(400, 0.05);
+    ASSERT_TRUE(o.regionalShift);
+    NewtonOptions without = o;
+    without.regionalShift = false;
+    for (const NewtonOptions& options : { o, without })
+    {
+      Mesh m = start;
+      const EquilibriumReport r = RelaxNewton(m, options);
+      ASSERT_TRUE(r.converged) << r.ToString();
+      if (options.regionalShift)
+      {
+        EXPECT_GT(r.regionalSteps, 0) << "no step was cut short by a few cells: another case";
+      }
+      else
+      {
+        EXPECT_EQ(r.regionalSteps, 0);
+      }
+      EXPECT_GT(r.t1Flips, 0);
+      EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+      const EquilibriumReport measured = Measure(m, SolveOptions{});
+      EXPECT_LT(measured.maxAreaError, o.areaTolerance);
+      EXPECT_LT(measured.maxAngleError * Pi / 180.0, o.angleTolerance);
+      double turning = 0.0, laplace = 0.0;
+      for (Index f = 0; f < m.NumberOfFaces(); ++f)
+      {
+        if (!m.IsGhost(f))
+        {
+          turning = std::max(turning, std::abs(TurningResidual(m, f, Gamma)) / (2.0 * Gamma));
+        }
+      }
+      for (Index h = 0; h < 2 * m.NumberOfFilms(); h += 2)
+      {
+        laplace = std::max(laplace, std::abs(LaplaceResidual(m, h, Gamma)));
+      }
+      EXPECT_LT(turning, 1e-8);
+      EXPECT_LT(laplace, 1e-8);
+      std::cout << BoundaryName(b) << (options.regionalShift ? ", regional: " : ", global: ")
+                << r.ToString() << " (" << r.regionalSteps << " regional steps); turning "
+                << turning << " rad, Laplace " << laplace << "\n";
+    }
   }
 }
