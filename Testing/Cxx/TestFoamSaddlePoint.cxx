@@ -630,6 +630,31 @@ SymmetricMatrix GridSaddlePoint(int side, double scale, double shift = 0.0)
   a.setFromTriplets(t.begin(), t.end());
   return a;
 }
+
+/** A right-hand side with no symmetry of the grid's: b_i = sin(0.37 i + phase) + 0.5. */
+Eigen::VectorXd WaveRightHandSide(Eigen::Index n, double phase = 0.0)
+{
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    b[i] = std::sin(0.37 * static_cast<double>(i) + phase) + 0.5;
+  }
+  return b;
+}
+
+/** Solves a x = b with the solver's factorization (of a): the residual's largest entry over
+ *  1 + |x|_inf, or -1 (with a failure) if the solve failed. */
+double SolveResidual(LinearSolver& s, const SymmetricMatrix& a, const Eigen::VectorXd& b)
+{
+  Eigen::VectorXd x = b;
+  if (!s.Solve(x))
+  {
+    ADD_FAILURE() << s.Message();
+    return -1.0;
+  }
+  const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
+  return r.lpNorm<Eigen::Infinity>() / (1.0 + x.lpNorm<Eigen::Infinity>());
+}
 } // namespace
 
 TEST(LinearSolver, MumpsKeepsItsWorkspaceAcrossFactorizationsAndPatterns)
@@ -668,15 +693,9 @@ TEST(LinearSolver, MumpsKeepsItsWorkspaceAcrossFactorizationsAndPatterns)
     const long long routed = MumpsSingleColumnBlasCalls();
     for (int rhs = 0; rhs < 2; ++rhs)
     {
-      Eigen::VectorXd b(a.cols());
-      for (Eigen::Index i = 0; i < b.size(); ++i)
-      {
-        b[i] = std::sin(0.37 * static_cast<double>(i) + rhs) + 0.5;
-      }
-      Eigen::VectorXd x = b;
-      ASSERT_TRUE(s->Solve(x)) << s->Message();
-      const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
-      EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>()));
+      const double residual = SolveResidual(*s, a, WaveRightHandSide(a.cols(), rhs));
+      EXPECT_GE(residual, 0.0);
+      EXPECT_LT(residual, 1e-11);
     }
     EXPECT_GT(MumpsSingleColumnBlasCalls(), routed) << "MUMPS's solves did not reach the routing";
   }
@@ -699,15 +718,9 @@ TEST(LinearSolver, ReleaseFreesTheFactorizationAndAnAnalysisFollows)
       ASSERT_EQ(s->Analyse(a, 0.0, round > 0), LinearStatus::Ok) << s->Message();
       ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
       EXPECT_EQ(s->NegativeEigenvalues(), 40 * 40 / 4);
-      Eigen::VectorXd b(a.cols());
-      for (Eigen::Index i = 0; i < b.size(); ++i)
-      {
-        b[i] = std::cos(0.21 * static_cast<double>(i)) + 0.25;
-      }
-      Eigen::VectorXd x = b;
-      ASSERT_TRUE(s->Solve(x)) << s->Message();
-      const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
-      EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-10 * (1.0 + x.lpNorm<Eigen::Infinity>()));
+      const double residual = SolveResidual(*s, a, WaveRightHandSide(a.cols(), round));
+      EXPECT_GE(residual, 0.0);
+      EXPECT_LT(residual, 1e-10);
       s->Release();
       if (backend == LinearBackend::Mumps || backend == LinearBackend::Petsc)
       {
@@ -739,15 +752,9 @@ TEST(LinearSolver, PetscFactorizesWithMumpsAmfOrdering)
   EXPECT_NE(s->Name().find("(MUMPS, AMF ordering)"), std::string::npos) << s->Name();
   EXPECT_GT(s->PredictedFlops(), 0.0);
   EXPECT_EQ(s->NegativeEigenvalues(), side * side / 4);
-  Eigen::VectorXd b(a.cols());
-  for (Eigen::Index i = 0; i < b.size(); ++i)
-  {
-    b[i] = std::sin(0.37 * static_cast<double>(i)) + 0.5;
-  }
-  Eigen::VectorXd x = b;
-  ASSERT_TRUE(s->Solve(x)) << s->Message();
-  const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
-  EXPECT_LT(r.lpNorm<Eigen::Infinity>(), 1e-11 * (1.0 + x.lpNorm<Eigen::Infinity>()));
+  const double residual = SolveResidual(*s, a, WaveRightHandSide(a.cols()));
+  EXPECT_GE(residual, 0.0);
+  EXPECT_LT(residual, 1e-11);
 }
 
 TEST(LinearSolver, MixedPrecisionSolvesToDoubleAccuracyInHalfTheMemory)
@@ -776,11 +783,7 @@ TEST(LinearSolver, MixedPrecisionSolvesToDoubleAccuracyInHalfTheMemory)
   ASSERT_EQ(mixed->Factorize(a), LinearStatus::Ok) << mixed->Message();
   EXPECT_NE(mixed->Name().find("single precision"), std::string::npos) << mixed->Name();
   EXPECT_EQ(mixed->NegativeEigenvalues(), side * side / 4);
-  Eigen::VectorXd b(a.cols());
-  for (Eigen::Index i = 0; i < b.size(); ++i)
-  {
-    b[i] = std::sin(0.37 * static_cast<double>(i)) + 0.5;
-  }
+  const Eigen::VectorXd b = WaveRightHandSide(a.cols());
   auto backward = [&](const Eigen::VectorXd& x) {
     const Eigen::VectorXd r = b - a.selfadjointView<Eigen::Lower>() * x;
     return r.lpNorm<Eigen::Infinity>() / (1.0 + x.lpNorm<Eigen::Infinity>());
