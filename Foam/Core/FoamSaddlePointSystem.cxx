@@ -444,6 +444,22 @@ private:
    *  them) one step of the global schedule above max(delta, its own). False where that would
    *  pass DeltaMax. */
   bool RaiseRegion(const std::vector<Index>& cells, double delta);
+  /** Calls visit(v) for cell f's junctions and, through the film leaving each, the third
+   *  cell's junction there (its neighbours' junctions next to it; some twice): the junctions
+   *  a local cut of the step or a regional shift reaches around f. */
+  template <class Visit>
+  void VisitNearJunctions(Index f, Visit&& visit) const
+  {
+    const Mesh& m = this->M;
+    const Index start = m.cells[f].halfEdge;
+    Index h = start;
+    do
+    {
+      visit(m.Origin(h));
+      visit(m.Dest(m.NextAround(h)));
+      h = m.Next(h);
+    } while (h != start);
+  }
   LinearTimes Times; ///< with the trace
 };
 
@@ -1021,7 +1037,6 @@ LinearStatus SaddlePointSystem::FactorizeShifted(double delta)
 
 bool SaddlePointSystem::RaiseRegion(const std::vector<Index>& cells, double delta)
 {
-  const Mesh& m = this->M;
   if (this->RegionDelta.empty())
   {
     this->RegionDelta.assign(this->Nv, 0.0);
@@ -1029,14 +1044,7 @@ bool SaddlePointSystem::RaiseRegion(const std::vector<Index>& cells, double delt
   std::vector<Index> junctions;
   for (Index f : cells)
   {
-    const Index start = m.cells[f].halfEdge;
-    Index h = start;
-    do
-    {
-      junctions.push_back(m.Origin(h));
-      junctions.push_back(m.Dest(m.NextAround(h)));
-      h = m.Next(h);
-    } while (h != start);
+    this->VisitNearJunctions(f, [&](Index v) { junctions.push_back(v); });
   }
   std::sort(junctions.begin(), junctions.end());
   junctions.erase(std::unique(junctions.begin(), junctions.end()), junctions.end());
@@ -1287,18 +1295,8 @@ IterationResult SaddlePointSystem::Iterate()
             continue;
           }
           found = true;
-          const Index start = m.cells[f].halfEdge;
-          Index h = start;
-          do
-          {
-            // The cell's junctions, and the third cell at each (its neighbours' junctions next to
-            // it) through the film leaving it.
-            for (Index v : { m.Origin(h), m.Dest(m.NextAround(h)) })
-            {
-              this->Local[v] = std::min(this->Local[v], 0.5);
-            }
-            h = m.Next(h);
-          } while (h != start);
+          this->VisitNearJunctions(
+            f, [&](Index v) { this->Local[v] = std::min(this->Local[v], 0.5); });
         }
         if (!found)
         {
@@ -1328,6 +1326,9 @@ IterationResult SaddlePointSystem::Iterate()
         if (halving == 0)
         {
           firstTangled = tangled.size();
+        }
+        if (halving == 0 && this->O.regionalShift)
+        {
           // ... and those by a film the step turned round: where a regional shift would go.
           std::vector<char> mark(m.NumberOfFaces(), 0);
           for (Index f : tangled)
