@@ -116,6 +116,9 @@ constexpr int LineSearchSteps = 3;
 constexpr double RegionShare = 1e-2;
 /** A regional shift falls by this factor at each accepted step. */
 constexpr double RegionDecay = 0.5;
+/** The shift from which the same cells looping at the last trial of two shifts in a row refuse
+ *  the iteration (see Iterate): below it, larger shifts still untangle them. */
+constexpr double SameCellsShift = 1.0;
 
 /** With the trace: the seconds of the linear solver's calls, printed when a system ends. */
 struct LinearTimes
@@ -1488,11 +1491,16 @@ IterationResult SaddlePointSystem::Iterate()
     // growing the shift through ten more factorizations (measured: a 40,000-cell coarsening
     // step had 8 such refusals of 10 factorizations each). Where halving the step untangles
     // some (a raw start: 59, 40, 18 cells at 1, 1/2, 1/4), the shift grows as before.
-    // Or the same cells as at the last shift's last trial: a shift eight times larger did not
-    // help them either (measured: a raw 10^5-cell start grew the shift from 6.55 to 1.1e8, nine
-    // factorizations, with 2 cells looping at the full step and 1 at its half and quarter).
-    const bool stuck = onlyBroken && !tangled.empty() &&
-      (tangled.size() >= firstTangled || tangled == lastTangled);
+    // Or, from a shift of SameCellsShift on, the same cells as at the last shift's last trial: a
+    // shift eight times larger did not help them either (measured: a raw 10^5-cell start grew
+    // the shift from 6.55 to 1.1e8, nine factorizations, with 2 cells looping at the full step
+    // and 1 at its half and quarter; a raw 10^6-cell one from 41.9 to 2.68e3, with 2 and 1).
+    // Below it, larger shifts do untangle such cells: the first iterations of six raw
+    // 3,000-cell tori were refused at 8e-4 and 6.4e-3, and are taken at 0.05-3.3 (of 30 raw
+    // 3,000-cell tori, 1,075 -> 1,031 factorizations).
+    const bool same = delta >= SameCellsShift && tangled == lastTangled;
+    const bool stuck =
+      onlyBroken && !tangled.empty() && (tangled.size() >= firstTangled || same);
     lastTangled = onlyBroken ? tangled : std::vector<Index>();
     tangledRuns = stuck ? tangledRuns + 1 : 0;
     if (tangledRuns >= 2 && this->O.t1.distance > 0.0)

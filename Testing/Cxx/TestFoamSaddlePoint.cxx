@@ -2080,3 +2080,36 @@ TEST(SaddlePoint, AFewTanglingCellsGrowTheShiftAroundThemOnly)
     }
   }
 }
+
+TEST(SaddlePoint, CellsThatLoopAtSmallShiftsAreLeftToALargerOne)
+{
+  // The first iteration of raw 3,000-cell Poisson-Voronoi tori (seeds 8, 22, 24, 30; T1 on):
+  // every trial of its first three shifts (1e-10 to 8e-4) loops some cells, and fewer at a
+  // quarter of the step than at the full one, the same ones at the last trial of the second and
+  // the third. Below SameCellsShift that does not refuse the iteration (it did until the rule
+  // had that bound): a larger shift untangles them, and the step is taken, valid, with a lower
+  // residual. (At 10^5 cells the rule never fires on the raw starts; on a raw 10^6-cell torus
+  // it refused at shifts of 336 and 2,680, where no small case here reaches it.)
+  for (std::uint64_t seed : { 8, 22, 24, 30 })
+  {
+    SCOPED_TRACE(seed);
+    Mesh m = Voronoi(Boundary::Periodic, 3000, seed);
+    const NewtonOptions o = foamtest::Newton(400, 0.05);
+    std::unique_ptr<LinearSolver> solver = MakeLinearSolver(MatrixKind::Indefinite);
+    ASSERT_TRUE(solver);
+    std::unique_ptr<NewtonSystem> system = MakeSaddlePointSystem(m, o, *solver);
+    IterationResult built;
+    ASSERT_TRUE(system->Rebuild(built)) << built.failure;
+    const double before = system->Residual();
+    const IterationResult step = system->Iterate();
+    ASSERT_TRUE(step.accepted) << "refused at " << step.tangled.size() << " looping cells";
+    EXPECT_TRUE(step.tangled.empty());
+    EXPECT_GT(system->Factorizations, 3) << "no trial looped at the first three shifts: another case";
+    EXPECT_LT(system->Residual(), before);
+    for (Index v = 0; v < m.NumberOfJunctions(); ++v)
+    {
+      m.WrapJunction(v); // into the period, as the Newton loop does after each step
+    }
+    EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  }
+}
