@@ -241,6 +241,7 @@ public:
     , HeavyUnknownsLimit(heavyUnknowns)
     , Heavy(std::move(heavy))
   {
+    this->Active = this->Light.get(); // asked before any analysis (e.g. by a solve that had none)
   }
   std::string Name() const override
   {

@@ -657,6 +657,27 @@ double SolveResidual(LinearSolver& s, const SymmetricMatrix& a, const Eigen::Vec
 }
 } // namespace
 
+TEST(LinearSolver, EveryBackEndAnswersItsPredictionsBeforeAnAnalysis)
+{
+  // A solve that converged at its start never analyses a matrix, and the trace still asks the
+  // solver for its predicted factor (auto crashed there, on a null back-end): nothing predicted.
+  for (LinearBackend backend : BuiltInBackends())
+  {
+    SCOPED_TRACE(LinearBackendName(backend));
+    for (MatrixKind kind : { MatrixKind::Indefinite, MatrixKind::PositiveDefinite })
+    {
+      std::unique_ptr<LinearSolver> s = MakeLinearSolver(kind, backend);
+      if (!s)
+      {
+        continue; // e.g. MUMPS in single precision for positive definite matrices
+      }
+      EXPECT_EQ(s->PredictedBytes(), 0.0) << s->Name();
+      const double flops = s->PredictedFlops();
+      EXPECT_TRUE(flops == 0.0 || flops == -1.0) << s->Name() << ": " << flops; // -1: not known
+    }
+  }
+}
+
 TEST(LinearSolver, MumpsKeepsItsWorkspaceAcrossFactorizationsAndPatterns)
 {
   // MUMPS works in a workspace of ours (WK_USER), kept from one factorization to the next and
