@@ -98,7 +98,10 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "straightened network) instead of estimating pressures and arcs from the cells' turning "
      "where they fit")
     ("no-fallback", "newton: when the saddle point fails, do not solve again with "
-     "levenberg-marquardt (for benchmarks)");
+     "levenberg-marquardt (for benchmarks)")
+    ("inertia-free-steps", "newton: far from the equilibrium, take a step whose factorization "
+     "has a few negative eigenvalues too many where the step curves upwards, instead of growing "
+     "the shift (faster on raw starts of 10^6 cells; not on small networks or in coarsening)");
   if (relax)
   {
     opts.add_options()(
@@ -169,6 +172,7 @@ SolverChoice SolverOptionsFrom(const po::variables_map& vm, SolverUse use)
   }
   o.closedFormJacobian = jacobian == "closed-form";
   o.fallback = vm.count("no-fallback") == 0;
+  o.inertiaFreeSteps = vm.count("inertia-free-steps") > 0;
   o.startEstimate = vm.count("no-start-estimate") == 0;
   const int iterations = vm["max-iterations"].as<int>();
   auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };

@@ -27,6 +27,7 @@ void EquilibriumReport::AddWork(const EquilibriumReport& part)
   this->chordSteps += part.chordSteps;
   this->chordStepsAfterFlips += part.chordStepsAfterFlips;
   this->regionalSteps += part.regionalSteps;
+  this->inertiaFreeSteps += part.inertiaFreeSteps;
   this->patches += part.patches;
   this->patchFactorizations += part.patchFactorizations;
   this->residualPatches += part.residualPatches;
@@ -47,7 +48,7 @@ void EquilibriumReport::AddFlips(const EquilibriumReport& part)
 void EquilibriumReport::ClearWorkAndFlips()
 {
   this->sweeps = this->factorizations = this->analyses = this->patches = this->chordSteps = 0;
-  this->chordStepsAfterFlips = this->regionalSteps = 0;
+  this->chordStepsAfterFlips = this->regionalSteps = this->inertiaFreeSteps = 0;
   this->patchFactorizations = this->residualPatches = this->patchRepairs = 0;
   this->seconds = 0.0;
   this->t1Flips = this->t1Refused = this->t1FlipBacks = this->t1Batches = 0;
@@ -69,6 +70,8 @@ std::string EquilibriumReport::ToString() const
       : std::string(), this->factorizations, " factorizations",
     this->patches > 0 ? Cat(" (and ", this->patchFactorizations, " of ", this->patches, " patches", this->residualPatches > 0 ? Cat(", ", this->residualPatches, " of them residual patches kept") : std::string(),
                         this->patchRepairs > 0 ? Cat(", ", this->patchRepairs, " repairs where one was refused") : std::string(), ")") : std::string(),
+    this->inertiaFreeSteps > 0 ? Cat(" (", this->inertiaFreeSteps, " steps at a wrong inertia)")
+                               : std::string(),
     this->fallback ? " (Levenberg-Marquardt after the saddle point failed)" : "",
     this->stages > 0 ? Cat(" (the targets in ", this->stages, " stages after the saddle point failed)") : std::string(),
     this->startEstimated ? "; start pressures and arcs from the cells' turning" : "",

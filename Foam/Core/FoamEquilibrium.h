@@ -77,6 +77,9 @@ struct EquilibriumReport
   /** Newton: steps cut short by a few tangling cells after which the shift grew around those
    *  cells only (NewtonOptions::regionalShift). */
   int regionalSteps = 0;
+  /** Newton: steps of the whole network taken from a factorization with more negative
+   *  eigenvalues than a stable foam's, its step curving upwards (NewtonOptions::inertiaFreeSteps). */
+  int inertiaFreeSteps = 0;
   /** Newton: patches relaxed with the rest held: the cells around chunks of flips
    *  (FoamT1Policy.h) and where the residual was concentrated (NewtonOptions::residualPatches). */
   int patches = 0;

@@ -364,6 +364,7 @@ EquilibriumReport Solve(Mesh& m, const NewtonOptions& o)
     r.chordSteps = system->ChordSteps;
     r.chordStepsAfterFlips = system->ChordStepsAfterFlips;
     r.regionalSteps = system->RegionalSteps;
+    r.inertiaFreeSteps = system->InertiaFreeSteps;
     r.patches = patches;
     r.patchFactorizations = patchFactorizations;
     r.residualPatches = residualPatches;

@@ -100,6 +100,17 @@ struct NewtonOptions : SolveOptions
    *  (FoamSaddlePointSystem.cxx, RegionDelta); false: the whole shift grows fourfold, as after
    *  any step cut short (the reference). */
   bool regionalShift = true;
+  /** Saddle point: far from an equilibrium (the residual above 1 % of the largest since the
+   *  topology changed), a factorization with more negative eigenvalues than a stable foam's
+   *  still gives the step if that step curves upwards along itself, dy^T (H + delta D) dy >=
+   *  0.01 sum |H_ii| dy_i^2 (Chiang & Zavala's inertia-free test), and the line search decides.
+   *  Not a step that cuts the residual more than tenfold (it nears a stationary point, which
+   *  may be a saddle), no chord step after such a step, and not closer to the equilibrium:
+   *  there the inertia must be right, so that the solve ends at a minimum. False (the default): a wrong inertia always grows the
+   *  shift. Measured (README, "Steps at a wrong inertia"): a raw 10^6-cell torus reached a
+   *  residual of 188 in 2,347 s, against 409 at 2,360 s without; on raw 10^3-10^5-cell starts
+   *  between 5 % faster and 14 % slower, and 1,000-cell coarsening runs 8 % slower. */
+  bool inertiaFreeSteps = false;
   /** Saddle point: after a step that leaves the residual concentrated on a few places (1 % of
    *  the equations carrying 95 % of its square), the cells there are relaxed first with the
    *  rest held (a residual patch, RelaxPatchParts, with two rings around them), and kept if

@@ -83,6 +83,7 @@ public:
   int ChordSteps = 0; ///< steps made with an earlier factorization
   int ChordStepsAfterFlips = 0; ///< ... with one made before flips
   int RegionalSteps = 0; ///< steps after which the shift grew around a few cells only
+  int InertiaFreeSteps = 0; ///< steps taken at a wrong inertia (NewtonOptions::inertiaFreeSteps)
 };
 
 /** The cells whose boundary is one simple counter-clockwise loop now (1), per face. */

@@ -116,6 +116,16 @@ constexpr int LineSearchSteps = 3;
 constexpr double RegionShare = 1e-2;
 /** A regional shift falls by this factor at each accepted step. */
 constexpr double RegionDecay = 0.5;
+/** A factorization with more negative eigenvalues than a stable foam's still serves where the
+ *  step's curvature dy^T (H + delta D) dy is at least this times sum |H_ii| dy_i^2
+ *  (NewtonOptions::inertiaFreeSteps) ... */
+constexpr double InertiaFreeCurvature = 1e-2;
+/** ... while the residual is above this share of the largest since the topology was last
+ *  built: the last steps to an equilibrium keep the inertia test, and so end at a minimum. */
+constexpr double InertiaFreeResidual = 1e-2;
+/** ... and an inertia-free step that lowers the residual below this share of its start is
+ *  not taken (it is near a stationary point, perhaps a saddle). */
+constexpr double InertiaFreeRatio = 0.1;
 /** The shift from which the same cells looping at the last trial of two shifts in a row refuse
  *  the iteration (see Iterate): below it, larger shifts still untangle them. */
 constexpr double SameCellsShift = 1.0;
@@ -422,6 +432,9 @@ private:
   bool AnalysisPending = false; ///< K's pattern changed since the solver's analysis
   bool Stale = false; ///< the factorization is of K's pattern before flips (see Rebuild)
   bool StaleRefused = false; ///< a first chord step across flips was refused in this solve
+  /** The largest residual at an iteration's start since the last Rebuild (the inertia-free
+   *  test's reference). */
+  double LargestResidual = 0.0;
   int StaleTaken = 0; ///< chord steps across the last batch of flips
   double FactorDelta = 0.0; ///< the shift of the solver's factorization
   /** The pattern of the solver's factorization (when Stale; its values are not kept). */
@@ -582,6 +595,7 @@ bool SaddlePointSystem::Rebuild(IterationResult& out)
   const bool reuse = this->ChordReady && this->HaveFactor && this->O.chordSteps &&
     this->O.chordAcrossFlips && !this->IsPatch && !this->StaleRefused && !this->FactorRegional;
   this->Number();
+  this->LargestResidual = 0.0;
   if (this->RegionDelta.size() != static_cast<std::size_t>(this->Nv))
   {
     this->RegionDelta.clear(); // (T1 flips keep the junctions' numbers, T2 do not)
@@ -1175,6 +1189,7 @@ IterationResult SaddlePointSystem::Iterate()
     out.failure = Cat("the equations are not finite: ", this->Worst());
     return out;
   }
+  this->LargestResidual = std::max(this->LargestResidual, residual0);
   const int constraints = this->Constraints();
   this->Saved.Save(m);
   this->MarkSimple();
@@ -1220,7 +1235,16 @@ IterationResult SaddlePointSystem::Iterate()
       std::snprintf(text, sizeof text, " d%.3g:%d", delta, negative - constraints);
       trace += text;
     }
-    if (!(negative == constraints || negative == -1) || !this->SolveStep())
+    // The inertia-free test (Chiang & Zavala 2016, "An inertia-free filter line-search algorithm
+    // for large-scale nonlinear programming"): a few negative eigenvalues too many need not
+    // spoil the step, if it curves upwards along itself; the line search then decides. The
+    // shift grows only where that fails (measured: raw 10^5-cell starts, periodic 107 -> 91
+    // factorizations, free 113 -> 102; see NewtonOptions::inertiaFreeSteps, off by default).
+    const bool inertiaOk = negative == constraints || negative == -1;
+    const bool inertiaFree = !inertiaOk && this->O.inertiaFreeSteps &&
+      status == LinearStatus::Ok && negative > constraints &&
+      residual0 > InertiaFreeResidual * this->LargestResidual;
+    if (!(inertiaOk || inertiaFree) || !this->SolveStep())
     {
       continue;
     }
@@ -1232,6 +1256,26 @@ IterationResult SaddlePointSystem::Iterate()
     this->ConstraintProduct(dy, this->Bdy);
     const double slopeE = energyGradient.dot(dy);
     const double curvature = -gradient0.dot(dy) - w.dot(this->Bdy);
+    if (inertiaFree)
+    {
+      double scale = 0.0;
+      for (int i = 0; i < this->Ny; ++i)
+      {
+        scale += std::abs(this->Diagonal[i]) * dy[i] * dy[i];
+      }
+      if (!(curvature >= InertiaFreeCurvature * scale))
+      {
+        if (TraceNewton())
+        {
+          trace += " c-";
+        }
+        continue;
+      }
+      if (TraceNewton())
+      {
+        trace += " c+";
+      }
+    }
     if (!this->SplitMultipliers(delta, gradient0))
     {
       continue;
@@ -1411,10 +1455,22 @@ IterationResult SaddlePointSystem::Iterate()
           }
         }
       }
+      if ((armijo || lowers) && inertiaFree && !(ratio >= InertiaFreeRatio))
+      {
+        // Near a stationary point, which may be a saddle (a 12-sided flower's perturbed
+        // equilibrium, 9 negative eigenvalues too many, was reached in one such step): made
+        // again with the inertia right.
+        if (TraceNewton())
+        {
+          trace += " r-";
+        }
+        break;
+      }
       if (armijo || lowers)
       {
         out.accepted = true;
         out.step = alpha;
+        this->InertiaFreeSteps += inertiaFree;
         // Little progress: e.g. a film creeping towards collapse in a topology whose stationary
         // point is a saddle (the shift keeps the inertia right and the steps short).
         out.stalled = ratio > StalledRatio;
@@ -1472,8 +1528,9 @@ IterationResult SaddlePointSystem::Iterate()
             static_cast<int>(!this->Local.empty()), ratio, armijo ? "armijo" : "lowers",
             corrected ? " soc" : "", regional);
         }
-        this->ChordReady =
-          this->O.chordSteps && alpha == 1.0 && delta <= ChordShift(this->N) && ratio <= ChordRatio;
+        // (Not a factorization at a wrong inertia: a chord step's GMRES would inherit it.)
+        this->ChordReady = this->O.chordSteps && alpha == 1.0 && delta <= ChordShift(this->N) &&
+          ratio <= ChordRatio && !inertiaFree;
         this->LastRatio = ratio;
         return out;
       }

@@ -413,6 +413,36 @@ TEST(FoamApp, RelaxEstimatesAStraightenedStartUnlessTold)
   }
 }
 
+TEST(FoamApp, RelaxTakesStepsAtAWrongInertiaWhenTold)
+{
+  // --inertia-free-steps (NewtonOptions::inertiaFreeSteps): a raw 1,000-cell torus (seed 6)
+  // takes some steps from factorizations with a few negative eigenvalues too many, and says
+  // so; without the option none. Both write a valid equilibrium.
+  const std::string in = Temp("inertia-in.vtp"), a = Temp("inertia-a.vtp"),
+                    b = Temp("inertia-b.vtp");
+  ASSERT_EQ(Foam("generate -q --cells 1000 --seed 6 --boundary periodic -o '" + in + "'").code, 0);
+  const Result on = Foam("relax '" + in + "' -o '" + a + "' --inertia-free-steps");
+  const Result off = Foam("relax '" + in + "' -o '" + b + "'");
+  ASSERT_EQ(on.code, 0) << on.err;
+  ASSERT_EQ(off.code, 0) << off.err;
+  EXPECT_NE(on.out.find("steps at a wrong inertia)"), std::string::npos) << on.out;
+  EXPECT_EQ(off.out.find("steps at a wrong inertia"), std::string::npos) << off.out;
+  for (const std::string& file : { a, b })
+  {
+    foam::Mesh m;
+    std::string err;
+    ASSERT_TRUE(foam::ReadNetworkFile(file, m, &err)) << err;
+    EXPECT_TRUE(foam::Validate(m).Ok());
+    const foam::EquilibriumReport r = foam::Measure(m, foam::SolveOptions());
+    EXPECT_LT(r.maxAreaError, 1e-9);
+    EXPECT_LT(r.maxAngleError, 1e-6); // degrees
+  }
+  for (const auto& p : { in, a, b })
+  {
+    std::remove(p.c_str());
+  }
+}
+
 TEST(FoamApp, RelaxBadOptions)
 {
   const std::string in = Temp("relax-bad-in.vtp"), out = Temp("relax-bad-out.vtp");

@@ -2134,3 +2134,118 @@ TEST(SaddlePoint, CellsThatLoopAtSmallShiftsAreLeftToALargerOne)
     EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
   }
 }
+
+TEST(SaddlePoint, StepsThatCurveUpwardsAreTakenAtAWrongInertia)
+{
+  // Raw 1,000-cell Poisson-Voronoi starts (seed 6, T1 on). Some of their factorizations have a
+  // few more negative eigenvalues than a stable foam's; with NewtonOptions::inertiaFreeSteps
+  // the step is still taken where it curves upwards along itself, without it (the default) the
+  // shift grows. Both reach an equilibrium (other local minima: a raw start's path decides its
+  // flips), and a minimum: the inertia-free steps are not taken near the end, so the last
+  // steps' inertia test holds. Checked independently of the solver's report: areas, angles,
+  // every cell's turning identity and every film's Laplace-Young law, and, after one more solve
+  // to tight tolerances (a free cluster's rotation is a zero mode only there), a stable foam's
+  // inertia.
+  for (Boundary b : { Boundary::Free, Boundary::Periodic })
+  {
+    SCOPED_TRACE(BoundaryName(b));
+    const Mesh start = Voronoi(b, 1000, 6);
+    NewtonOptions o = foamtest::Newton(400, 0.05);
+    EXPECT_FALSE(o.inertiaFreeSteps);
+    const NewtonOptions without = o;
+    o.inertiaFreeSteps = true;
+    for (const NewtonOptions& options : { o, without })
+    {
+      SCOPED_TRACE(options.inertiaFreeSteps ? "inertia-free steps" : "the inertia always right");
+      Mesh m = start;
+      const EquilibriumReport r = RelaxNewton(m, options);
+      ASSERT_TRUE(r.converged) << r.ToString();
+      if (options.inertiaFreeSteps)
+      {
+        EXPECT_GT(r.inertiaFreeSteps, 0) << "no factorization had a wrong inertia: another case";
+      }
+      else
+      {
+        EXPECT_EQ(r.inertiaFreeSteps, 0);
+      }
+      EXPECT_GT(r.t1Flips, 0);
+      EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+      const EquilibriumReport measured = Measure(m, SolveOptions{});
+      EXPECT_LT(measured.maxAreaError, o.areaTolerance);
+      EXPECT_LT(measured.maxAngleError * Pi / 180.0, o.angleTolerance);
+      double turning = 0.0, laplace = 0.0;
+      for (Index f = 0; f < m.NumberOfFaces(); ++f)
+      {
+        if (!m.IsGhost(f))
+        {
+          turning = std::max(turning, std::abs(TurningResidual(m, f, Gamma)) / (2.0 * Gamma));
+        }
+      }
+      for (Index h = 0; h < 2 * m.NumberOfFilms(); h += 2)
+      {
+        laplace = std::max(laplace, std::abs(LaplaceResidual(m, h, Gamma)));
+      }
+      EXPECT_LT(turning, 1e-8);
+      EXPECT_LT(laplace, 1e-8);
+      NewtonOptions tight = Tight(NewtonMethod::SaddlePoint);
+      tight.t1.distance = 0.05;
+      const double energy = r.energy;
+      const EquilibriumReport again = RelaxNewton(m, tight);
+      ASSERT_TRUE(again.converged) << again.ToString();
+      EXPECT_EQ(again.t1Flips, 0);
+      EXPECT_NEAR(again.energy, energy, 1e-9 * energy);
+      const SaddlePointInertia inertia = InertiaOf(m, Gamma);
+      EXPECT_TRUE(inertia.Stable()) << inertia.negative << " negative eigenvalues for "
+                                    << inertia.constraints << " constraints";
+      std::cout << BoundaryName(b) << (options.inertiaFreeSteps ? ", inertia-free: " : ", always: ")
+                << r.ToString() << " (" << r.inertiaFreeSteps << " inertia-free steps)\n";
+    }
+  }
+}
+
+TEST(SaddlePoint, AStepAtAWrongInertiaDoesNotEndAtASaddle)
+{
+  // The 12-sided flower's equilibrium is a saddle (InertiaTellsAStableFoamFromASaddle). From
+  // its junctions moved by 1e-3 at random (seeds 1-8), one step at its wrong inertia (9
+  // negative eigenvalues too many) lands back near the saddle, and chord steps from that
+  // factorization would end there. Two rules keep NewtonOptions::inertiaFreeSteps from it: such
+  // a step, which cuts the residual more than tenfold, is made again with the inertia right,
+  // and no chord step follows a step at a wrong inertia. Every start ends at the lower minimum,
+  // as without the option. (Without both rules, starts end at the saddle and this test fails;
+  // either rule alone passes it. Measured with the rules, 8, 10, 12 and 14 sides, moves of 1e-5
+  // to 3e-2 and seeds 1-8: no start ended at the saddle, with the option or without; at
+  // default tolerances 6 of 80 either way keep a few near-zero modes below the smallest shift,
+  // at the minimum's energy.)
+  std::string err;
+  Mesh twelve;
+  ASSERT_TRUE(MakeFlower(12, 1.0, twelve, &err)) << err;
+  const EquilibriumReport saddle = RelaxNewton(twelve, Tight(NewtonMethod::LevenbergMarquardt));
+  ASSERT_TRUE(saddle.converged) << saddle.ToString();
+  ASSERT_FALSE(InertiaOf(twelve, Gamma).Stable());
+  int inertiaFree = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed)
+  {
+    SCOPED_TRACE(seed);
+    Mesh m = twelve;
+    std::mt19937_64 random64(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (auto& j : m.junctions)
+    {
+      j.pos.x += 1e-3 * u(random64);
+      j.pos.y += 1e-3 * u(random64);
+    }
+    NewtonOptions o = foamtest::Newton(300, 0.05);
+    o.fallback = false;
+    o.inertiaFreeSteps = true;
+    const EquilibriumReport r = RelaxNewton(m, o);
+    ASSERT_TRUE(r.converged) << r.ToString();
+    inertiaFree += r.inertiaFreeSteps;
+    EXPECT_LT(r.energy, saddle.energy * (1.0 - 1e-6));
+    NewtonOptions tight = Tight(NewtonMethod::SaddlePoint);
+    tight.t1.distance = 0.05;
+    ASSERT_TRUE(RelaxNewton(m, tight).converged);
+    EXPECT_TRUE(InertiaOf(m, Gamma).Stable());
+    EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  }
+  std::cout << inertiaFree << " steps at a wrong inertia in 8 starts\n";
+}
