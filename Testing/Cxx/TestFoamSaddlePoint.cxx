@@ -46,6 +46,18 @@ Mesh Voronoi(Boundary b, long long cells, std::uint64_t seed, int lloyd = 0, dou
   return m;
 }
 
+/** Every junction moved by up to `amount` in x and in y, at random (uniform, the seed's). */
+void MoveJunctionsAtRandom(Mesh& m, double amount, std::uint64_t seed)
+{
+  std::mt19937_64 random64(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& j : m.junctions)
+  {
+    j.pos.x += amount * u(random64);
+    j.pos.y += amount * u(random64);
+  }
+}
+
 /** A relaxed Lloyd-smoothed network (T1 on), then its targets changed by `change` (0: none). */
 Mesh WarmFrame(Boundary b, long long cells, std::uint64_t seed, double change, std::uint64_t changeSeed)
 {
@@ -340,13 +352,7 @@ void ExpectSameEquilibria(LinearBackend backend)
   ASSERT_TRUE(MakeFlower(12, 1.0, twelve, &err)) << err;
   const EquilibriumReport saddle = RelaxNewton(twelve, Tight(NewtonMethod::LevenbergMarquardt));
   ASSERT_TRUE(saddle.converged) << saddle.ToString();
-  std::mt19937_64 random64(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (auto& j : twelve.junctions)
-  {
-    j.pos.x += 1e-3 * u(random64);
-    j.pos.y += 1e-3 * u(random64);
-  }
+  MoveJunctionsAtRandom(twelve, 1e-3, 5);
   NewtonOptions o = foamtest::Newton(300, 0.05);
   o.fallback = false;
   o.linearSolver = backend;
@@ -466,13 +472,7 @@ TEST(SaddlePoint, InertiaTellsAStableFoamFromASaddle)
   std::cout << "12-flower: " << inertia.negative - inertia.constraints
             << " directions downhill at fixed areas\n";
   Mesh escaped = twelve;
-  std::mt19937_64 random64(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (auto& j : escaped.junctions)
-  {
-    j.pos.x += 1e-3 * u(random64);
-    j.pos.y += 1e-3 * u(random64);
-  }
+  MoveJunctionsAtRandom(escaped, 1e-3, 5);
   NewtonOptions o = foamtest::Newton(300, 0.05); // downhill, films may have to flip
   o.fallback = false;                             // the saddle point itself must leave the saddle
   const EquilibriumReport r = RelaxNewton(escaped, o);
@@ -2046,6 +2046,63 @@ TEST(SaddlePoint, StartEstimateKeepsMajorArcsAndLeavesWhatItCannotSolve)
   }
 }
 
+namespace
+{
+/** A relaxed network, checked independently of the solver's report: valid, the areas and angles
+ *  within o's tolerances, every cell's turning identity and every film's Laplace-Young law
+ *  below 1e-8. Returns the largest turning and Laplace-Young residuals. */
+std::pair<double, double> ExpectIdentities(const Mesh& m, const NewtonOptions& o)
+{
+  EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
+  const EquilibriumReport measured = Measure(m, SolveOptions{});
+  EXPECT_LT(measured.maxAreaError, o.areaTolerance);
+  EXPECT_LT(measured.maxAngleError * Pi / 180.0, o.angleTolerance);
+  double turning = 0.0, laplace = 0.0;
+  for (Index f = 0; f < m.NumberOfFaces(); ++f)
+  {
+    if (!m.IsGhost(f))
+    {
+      turning = std::max(turning, std::abs(TurningResidual(m, f, Gamma)) / (2.0 * Gamma));
+    }
+  }
+  for (Index h = 0; h < 2 * m.NumberOfFilms(); h += 2)
+  {
+    laplace = std::max(laplace, std::abs(LaplaceResidual(m, h, Gamma)));
+  }
+  EXPECT_LT(turning, 1e-8);
+  EXPECT_LT(laplace, 1e-8);
+  return { turning, laplace };
+}
+
+/** Relaxes start with o, and with o's option switched the other way: both converge with T1
+ *  flips, and count (the report's steps of that option) is positive only with the option on
+ *  (noCase: why, if not). Then check(m, options, report) on each result. */
+template <typename Check>
+void RelaxWithAndWithout(const Mesh& start, const NewtonOptions& o, bool NewtonOptions::*option,
+  int EquilibriumReport::*count, const char* noCase, Check&& check)
+{
+  NewtonOptions other = o;
+  other.*option = !(o.*option);
+  for (const NewtonOptions& options : { o, other })
+  {
+    SCOPED_TRACE(options.*option ? "the option on" : "the option off");
+    Mesh m = start;
+    const EquilibriumReport r = RelaxNewton(m, options);
+    ASSERT_TRUE(r.converged) << r.ToString();
+    if (options.*option)
+    {
+      EXPECT_GT(r.*count, 0) << noCase;
+    }
+    else
+    {
+      EXPECT_EQ(r.*count, 0);
+    }
+    EXPECT_GT(r.t1Flips, 0);
+    check(m, options, r);
+  }
+}
+} // namespace
+
 TEST(SaddlePoint, AFewTanglingCellsGrowTheShiftAroundThemOnly)
 {
   // Raw 1,000-cell Poisson-Voronoi starts (seed 1, T1 on). Some steps are cut short because a
@@ -2061,44 +2118,14 @@ TEST(SaddlePoint, AFewTanglingCellsGrowTheShiftAroundThemOnly)
     const Mesh start = Voronoi(b, 1000, 1);
     const NewtonOptions o = foamtest::Newton(400, 0.05);
     ASSERT_TRUE(o.regionalShift);
-    NewtonOptions without = o;
-    without.regionalShift = false;
-    for (const NewtonOptions& options : { o, without })
-    {
-      Mesh m = start;
-      const EquilibriumReport r = RelaxNewton(m, options);
-      ASSERT_TRUE(r.converged) << r.ToString();
-      if (options.regionalShift)
-      {
-        EXPECT_GT(r.regionalSteps, 0) << "no step was cut short by a few cells: another case";
-      }
-      else
-      {
-        EXPECT_EQ(r.regionalSteps, 0);
-      }
-      EXPECT_GT(r.t1Flips, 0);
-      EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
-      const EquilibriumReport measured = Measure(m, SolveOptions{});
-      EXPECT_LT(measured.maxAreaError, o.areaTolerance);
-      EXPECT_LT(measured.maxAngleError * Pi / 180.0, o.angleTolerance);
-      double turning = 0.0, laplace = 0.0;
-      for (Index f = 0; f < m.NumberOfFaces(); ++f)
-      {
-        if (!m.IsGhost(f))
-        {
-          turning = std::max(turning, std::abs(TurningResidual(m, f, Gamma)) / (2.0 * Gamma));
-        }
-      }
-      for (Index h = 0; h < 2 * m.NumberOfFilms(); h += 2)
-      {
-        laplace = std::max(laplace, std::abs(LaplaceResidual(m, h, Gamma)));
-      }
-      EXPECT_LT(turning, 1e-8);
-      EXPECT_LT(laplace, 1e-8);
-      std::cout << BoundaryName(b) << (options.regionalShift ? ", regional: " : ", global: ")
-                << r.ToString() << " (" << r.regionalSteps << " regional steps); turning "
-                << turning << " rad, Laplace " << laplace << "\n";
-    }
+    RelaxWithAndWithout(start, o, &NewtonOptions::regionalShift,
+      &EquilibriumReport::regionalSteps, "no step was cut short by a few cells: another case",
+      [&](Mesh& m, const NewtonOptions& options, const EquilibriumReport& r) {
+        const auto [turning, laplace] = ExpectIdentities(m, o);
+        std::cout << BoundaryName(b) << (options.regionalShift ? ", regional: " : ", global: ")
+                  << r.ToString() << " (" << r.regionalSteps << " regional steps); turning "
+                  << turning << " rad, Laplace " << laplace << "\n";
+      });
   }
 }
 
@@ -2152,54 +2179,24 @@ TEST(SaddlePoint, StepsThatCurveUpwardsAreTakenAtAWrongInertia)
     const Mesh start = Voronoi(b, 1000, 6);
     NewtonOptions o = foamtest::Newton(400, 0.05);
     EXPECT_FALSE(o.inertiaFreeSteps);
-    const NewtonOptions without = o;
     o.inertiaFreeSteps = true;
-    for (const NewtonOptions& options : { o, without })
-    {
-      SCOPED_TRACE(options.inertiaFreeSteps ? "inertia-free steps" : "the inertia always right");
-      Mesh m = start;
-      const EquilibriumReport r = RelaxNewton(m, options);
-      ASSERT_TRUE(r.converged) << r.ToString();
-      if (options.inertiaFreeSteps)
-      {
-        EXPECT_GT(r.inertiaFreeSteps, 0) << "no factorization had a wrong inertia: another case";
-      }
-      else
-      {
-        EXPECT_EQ(r.inertiaFreeSteps, 0);
-      }
-      EXPECT_GT(r.t1Flips, 0);
-      EXPECT_TRUE(Validate(m).Ok()) << Problems(Validate(m));
-      const EquilibriumReport measured = Measure(m, SolveOptions{});
-      EXPECT_LT(measured.maxAreaError, o.areaTolerance);
-      EXPECT_LT(measured.maxAngleError * Pi / 180.0, o.angleTolerance);
-      double turning = 0.0, laplace = 0.0;
-      for (Index f = 0; f < m.NumberOfFaces(); ++f)
-      {
-        if (!m.IsGhost(f))
-        {
-          turning = std::max(turning, std::abs(TurningResidual(m, f, Gamma)) / (2.0 * Gamma));
-        }
-      }
-      for (Index h = 0; h < 2 * m.NumberOfFilms(); h += 2)
-      {
-        laplace = std::max(laplace, std::abs(LaplaceResidual(m, h, Gamma)));
-      }
-      EXPECT_LT(turning, 1e-8);
-      EXPECT_LT(laplace, 1e-8);
-      NewtonOptions tight = Tight(NewtonMethod::SaddlePoint);
-      tight.t1.distance = 0.05;
-      const double energy = r.energy;
-      const EquilibriumReport again = RelaxNewton(m, tight);
-      ASSERT_TRUE(again.converged) << again.ToString();
-      EXPECT_EQ(again.t1Flips, 0);
-      EXPECT_NEAR(again.energy, energy, 1e-9 * energy);
-      const SaddlePointInertia inertia = InertiaOf(m, Gamma);
-      EXPECT_TRUE(inertia.Stable()) << inertia.negative << " negative eigenvalues for "
-                                    << inertia.constraints << " constraints";
-      std::cout << BoundaryName(b) << (options.inertiaFreeSteps ? ", inertia-free: " : ", always: ")
-                << r.ToString() << " (" << r.inertiaFreeSteps << " inertia-free steps)\n";
-    }
+    RelaxWithAndWithout(start, o, &NewtonOptions::inertiaFreeSteps,
+      &EquilibriumReport::inertiaFreeSteps, "no factorization had a wrong inertia: another case",
+      [&](Mesh& m, const NewtonOptions& options, const EquilibriumReport& r) {
+        ExpectIdentities(m, o);
+        NewtonOptions tight = Tight(NewtonMethod::SaddlePoint);
+        tight.t1.distance = 0.05;
+        const EquilibriumReport again = RelaxNewton(m, tight);
+        ASSERT_TRUE(again.converged) << again.ToString();
+        EXPECT_EQ(again.t1Flips, 0);
+        EXPECT_NEAR(again.energy, r.energy, 1e-9 * r.energy);
+        const SaddlePointInertia inertia = InertiaOf(m, Gamma);
+        EXPECT_TRUE(inertia.Stable()) << inertia.negative << " negative eigenvalues for "
+                                      << inertia.constraints << " constraints";
+        std::cout << BoundaryName(b)
+                  << (options.inertiaFreeSteps ? ", inertia-free: " : ", always: ") << r.ToString()
+                  << " (" << r.inertiaFreeSteps << " inertia-free steps)\n";
+      });
   }
 }
 
@@ -2227,13 +2224,7 @@ TEST(SaddlePoint, AStepAtAWrongInertiaDoesNotEndAtASaddle)
   {
     SCOPED_TRACE(seed);
     Mesh m = twelve;
-    std::mt19937_64 random64(seed);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (auto& j : m.junctions)
-    {
-      j.pos.x += 1e-3 * u(random64);
-      j.pos.y += 1e-3 * u(random64);
-    }
+    MoveJunctionsAtRandom(m, 1e-3, seed);
     NewtonOptions o = foamtest::Newton(300, 0.05);
     o.fallback = false;
     o.inertiaFreeSteps = true;
