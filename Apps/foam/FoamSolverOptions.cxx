@@ -88,7 +88,10 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "cholmod | eigen | petsc (PETSc's solvers: by default its Cholesky with MUMPS; any KSP and "
      "PC through PETSC_OPTIONS with the prefix foam_, e.g. \"-foam_ksp_type gmres -foam_pc_type "
      "asm\") | mumps-mixed (MUMPS's factor in single precision: half its memory, faster; the "
-     "solves refined in double; a negative curvature below 1e-6 of the diagonal goes unseen)")
+     "solves refined in double; a negative curvature below 1e-6 of the diagonal goes unseen) | "
+     "iterative (PETSc's GMRES with additive Schwarz, blocks of about 16,000 unknowns factorized "
+     "by MUMPS, to Eisenstat-Walker's tolerance; no inertia: steps must curve upwards; far "
+     "slower than a factorization where one fits)")
     ("jacobian", po::value<std::string>()->default_value("closed-form")->value_name("J"),
      "levenberg-marquardt's Jacobian: closed-form | differences (central differences, for "
      "comparison)")
@@ -152,7 +155,7 @@ SolverChoice SolverOptionsFrom(const po::variables_map& vm, SolverUse use)
   if (!ParseLinearBackend(vm["linear-solver"].as<std::string>(), o.linearSolver))
   {
     throw UsageError{ "unknown --linear-solver '" + vm["linear-solver"].as<std::string>() +
-      "' (auto, mumps, cholmod, eigen, petsc or mumps-mixed)" };
+      "' (auto, mumps, cholmod, eigen, petsc, mumps-mixed or iterative)" };
   }
   if (!LinearBackendAvailable(o.linearSolver))
   {
@@ -294,10 +297,11 @@ void DistributeSolver(SolverChoice& solver, const std::string& command)
   {
     solver.newton.linearSolver = LinearBackend::Petsc;
   }
-  if (solver.newton.linearSolver != LinearBackend::Petsc || !PetscBuilt())
+  if ((solver.newton.linearSolver != LinearBackend::Petsc &&
+        solver.newton.linearSolver != LinearBackend::Iterative) || !PetscBuilt())
   {
     throw UsageError{ "foam " + command + " on " + ranks +
-      ": the system is divided between the ranks by PETSc (--linear-solver petsc" +
+      ": the system is divided between the ranks by PETSc (--linear-solver petsc or iterative" +
       (PetscBuilt() ? ")" : ", not built into this foam)") };
   }
   if (solver.newton.maxSeconds > 0.0)

@@ -31,6 +31,8 @@ const char* LinearBackendName(LinearBackend b)
       return "petsc";
     case LinearBackend::MumpsMixed:
       return "mumps-mixed";
+    case LinearBackend::Iterative:
+      return "iterative";
   }
   return "?";
 }
@@ -38,7 +40,8 @@ const char* LinearBackendName(LinearBackend b)
 bool ParseLinearBackend(const std::string& text, LinearBackend& out)
 {
   for (LinearBackend b : { LinearBackend::Auto, LinearBackend::Mumps, LinearBackend::Cholmod,
-         LinearBackend::Eigen, LinearBackend::Petsc, LinearBackend::MumpsMixed })
+         LinearBackend::Eigen, LinearBackend::Petsc, LinearBackend::MumpsMixed,
+         LinearBackend::Iterative })
   {
     if (text == LinearBackendName(b))
     {
@@ -60,6 +63,7 @@ bool LinearBackendAvailable(LinearBackend b)
     case LinearBackend::Cholmod:
       return MakeCholmodSolver(MatrixKind::PositiveDefinite) != nullptr;
     case LinearBackend::Petsc:
+    case LinearBackend::Iterative:
       return PetscBuilt();
     default:
       return true;
@@ -599,6 +603,9 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(
       break;
     case LinearBackend::Petsc:
       s = MakePetscSolver(kind);
+      break;
+    case LinearBackend::Iterative:
+      s = MakePetscSolver(kind, true);
       break;
   }
   if (!s && why)

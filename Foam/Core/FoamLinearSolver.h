@@ -70,11 +70,15 @@ enum class LinearBackend
   Cholmod,
   Eigen,
   Petsc, ///< PETSc's KSP and PC (its options database)
-  MumpsMixed ///< MUMPS's factor in single precision, its solves refined in double
+  MumpsMixed, ///< MUMPS's factor in single precision, its solves refined in double
+  /** PETSc's GMRES preconditioned by additive Schwarz (overlapping blocks of the network, each
+   *  factorized by MUMPS), solved to a relative residual the Newton sets (Eisenstat-Walker) */
+  Iterative
 };
 
 const char* LinearBackendName(LinearBackend b);
-/** Parses "auto", "mumps", "cholmod", "eigen", "petsc", "mumps-mixed"; false otherwise. */
+/** Parses "auto", "mumps", "cholmod", "eigen", "petsc", "mumps-mixed", "iterative"; false
+ *  otherwise. */
 bool ParseLinearBackend(const std::string& text, LinearBackend& out);
 /** Whether the back-end was built in (Auto and Eigen always are). */
 bool LinearBackendAvailable(LinearBackend b);
@@ -112,6 +116,14 @@ public:
    *  (Solve unless a back-end has a cheaper one: mumps-mixed's single-precision solve without
    *  its refinement). */
   virtual bool Precondition(Eigen::VectorXd& x) { return this->Solve(x); }
+  /** Whether Solve is iterative: it solves only to the relative residual SetSolveTolerance
+   *  last set, and NegativeEigenvalues cannot tell (-1). */
+  virtual bool Iterative() const { return false; }
+  /** An iterative back-end's solves stop at this relative residual |b - A x| / |b| (the
+   *  Newton's forcing term); direct ones ignore it. */
+  virtual void SetSolveTolerance(double relative) { (void)relative; }
+  /** An iterative back-end's Krylov iterations over all its solves so far (0: direct). */
+  virtual long long KrylovIterations() const { return 0; }
   /** Frees the factorization, the analysis and the working memory kept for them (e.g. before
    *  the analysis of a new pattern, which then need not share the memory with the old factor);
    *  the next call must be Analyse. An ordering kept for `reuseOrdering` stays. Back-ends that
@@ -151,10 +163,19 @@ std::unique_ptr<LinearSolver> MakeMixedMumpsSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeSingleMumpsSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeCholmodSolver(MatrixKind kind);
 std::unique_ptr<LinearSolver> MakeEigenSolver(MatrixKind kind);
-std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind);
+/** PETSc's KSP (`iterative`: LinearBackend::Iterative's GMRES and additive Schwarz, else its
+ *  Cholesky with MUMPS; either as PETSc's options database says). */
+std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind, bool iterative = false);
 /** MUMPS's single-column dgemm and dtrsm calls routed to dgemv and dtrsv so far (see
  *  FoamMumpsBlas.cxx); -1 when MUMPS is not built in. */
 long long MumpsSingleColumnBlasCalls();
+/** LinearBackend::Iterative's additive-Schwarz blocks: about this many unknowns each, before
+ *  their overlap. Measured on the warm free 10,000-cell frame (79,993 unknowns): 80, 20 and 5
+ *  blocks took 139, 46 and 23 s (5,240, 1,831 and 773 Krylov iterations), the factorization
+ *  0.45 s: larger blocks are faster, smaller ones lighter. */
+constexpr int IterativeBlockUnknowns = 16000;
+/** Sets that size (tests: fewer, so that small networks have several blocks). */
+void SetIterativeBlockUnknowns(int unknowns);
 /** Whether the PETSc back-end was built in (without starting PETSc). */
 bool PetscBuilt();
 

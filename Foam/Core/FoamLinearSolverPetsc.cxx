@@ -6,8 +6,11 @@
 #include <petscksp.h>
 #endif
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace foam
@@ -17,6 +20,7 @@ namespace foam
 namespace
 {
 bool distributedSolves = false;
+int iterativeBlockUnknowns = IterativeBlockUnknowns; // see SetIterativeBlockUnknowns
 
 /** Starts PETSc once per process (it reads PETSC_OPTIONS; MPI as a singleton if no launcher
  *  started it); errors come back as codes, never printed or fatal. */
@@ -46,11 +50,30 @@ std::string Reason(KSPConvergedReason r)
   return KSPConvergedReasons[r];
 }
 
+/** LinearBackend::Iterative: the rings of the matrix's graph added to each block ... */
+constexpr int BlockOverlap = 1;
+/** ... GMRES's restart and its most iterations in one solve. */
+constexpr int GmresRestart = 200;
+constexpr int GmresIterations = 1000;
+/** ... and the relative residual it must reach in them where it misses the Newton's
+ *  tolerance. */
+constexpr double IterativeAccept = 0.1;
+
+/** Puts name = value in PETSc's options database unless it is there; true if it was put (to
+ *  be cleared once read, so that the user's options alone persist). */
+bool DefaultOption(const char* name, const char* value)
+{
+  PetscBool given = PETSC_FALSE;
+  PetscOptionsHasName(nullptr, nullptr, name, &given);
+  return !given && PetscOptionsSetValue(nullptr, name, value) == 0;
+}
+
 class PetscSolver final : public LinearSolver
 {
 public:
-  explicit PetscSolver(MatrixKind kind)
+  PetscSolver(MatrixKind kind, bool iterative)
     : Kind(kind)
+    , IsIterative(iterative)
   {
   }
   ~PetscSolver() override { this->Free(); }
@@ -80,6 +103,13 @@ public:
     KSPGetPC(this->Ksp, &pc);
     PCGetType(pc, &p);
     std::string name = std::string("PETSc KSP ") + (k ? k : "?") + " with PC " + (p ? p : "?");
+    PetscInt blocks = 0;
+    PetscBool schwarz = PETSC_FALSE;
+    PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCASM, &schwarz);
+    if (schwarz && PCASMGetLocalSubdomains(pc, &blocks, nullptr, nullptr) == 0 && blocks > 0)
+    {
+      name += " (" + std::to_string(blocks) + (this->Ranks > 1 ? " blocks per rank)" : " blocks)");
+    }
     // After a factorization by MUMPS: the ordering its analysis used (INFOG(7)).
     PetscInt ordering = -1;
     Mat f = this->MumpsFactor();
@@ -168,17 +198,66 @@ public:
     }
     const PetscInt nnz = this->RowStart[n];
     // Every rank holds the whole system (the Newton iteration runs on each, the same); each gives
-    // PETSc its block of rows, [First, Last).
-    this->First = static_cast<PetscInt>(static_cast<long long>(n) * this->Rank / this->Ranks);
-    this->Last = static_cast<PetscInt>(static_cast<long long>(n) * (this->Rank + 1) / this->Ranks);
+    // PETSc its block of rows, [First, Last) in PETSc's numbering of the unknowns (Order: ours of
+    // each). Our own numbering, except for additive Schwarz: there its blocks, one after the
+    // other, so that each rank owns the rows of its blocks.
+    PetscBool schwarz = PETSC_FALSE;
+    PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCASM, &schwarz);
+    this->Order.resize(n);
+    std::vector<PetscInt> starts; // Schwarz: where each block starts in PETSc's numbering
+    int firstBlock = 0, lastBlock = 0; // ... this rank's blocks
+    if (schwarz && this->IsIterative && !cholesky)
+    {
+      const std::vector<int> block = this->BlockOf(a);
+      const int blocks = block.empty() ? 0 : 1 + *std::max_element(block.begin(), block.end());
+      starts.assign(blocks + 1, 0);
+      for (int b : block)
+      {
+        ++starts[b + 1];
+      }
+      for (int b = 0; b < blocks; ++b)
+      {
+        starts[b + 1] += starts[b];
+      }
+      std::vector<PetscInt> fill(starts.begin(), starts.end() - 1);
+      for (int i = 0; i < n; ++i)
+      {
+        this->Order[fill[block[i]]++] = i;
+      }
+      firstBlock = static_cast<int>(static_cast<long long>(blocks) * this->Rank / this->Ranks);
+      lastBlock = static_cast<int>(static_cast<long long>(blocks) * (this->Rank + 1) / this->Ranks);
+      this->First = starts[firstBlock];
+      this->Last = starts[lastBlock];
+    }
+    else
+    {
+      for (int i = 0; i < n; ++i)
+      {
+        this->Order[i] = i;
+      }
+      this->First = static_cast<PetscInt>(static_cast<long long>(n) * this->Rank / this->Ranks);
+      this->Last =
+        static_cast<PetscInt>(static_cast<long long>(n) * (this->Rank + 1) / this->Ranks);
+    }
+    std::vector<PetscInt> position(n); // PETSc's index of each of our unknowns
+    for (int k = 0; k < n; ++k)
+    {
+      position[this->Order[k]] = k;
+    }
+    this->Column.resize(nnz);
+    for (PetscInt p = 0; p < nnz; ++p)
+    {
+      this->Column[p] = position[this->ColumnIndex[p]];
+    }
     const PetscInt local = this->Last - this->First;
     std::vector<PetscInt> diagonal(local, 0), offDiagonal(local, 0);
-    for (PetscInt r = this->First; r < this->Last; ++r)
+    for (PetscInt k = this->First; k < this->Last; ++k)
     {
+      const PetscInt r = this->Order[k];
       for (PetscInt p = this->RowStart[r]; p < this->RowStart[r + 1]; ++p)
       {
-        const PetscInt c = this->ColumnIndex[p];
-        ++(c >= this->First && c < this->Last ? diagonal : offDiagonal)[r - this->First];
+        const PetscInt c = this->Column[p];
+        ++(c >= this->First && c < this->Last ? diagonal : offDiagonal)[k - this->First];
       }
     }
     if (MatCreate(this->Comm, &this->A) != 0 ||
@@ -198,6 +277,32 @@ public:
       MatSetOption(this->A, MAT_IGNORE_LOWER_TRIANGULAR, PETSC_TRUE);
     }
     this->Cholesky = cholesky;
+    if (!starts.empty())
+    {
+      // This rank's blocks, before their overlap.
+      std::vector<IS> sets;
+      bool ok = true;
+      for (int b = firstBlock; b < lastBlock && ok; ++b)
+      {
+        IS is = nullptr;
+        ok = ISCreateStride(PETSC_COMM_SELF, starts[b + 1] - starts[b], starts[b], 1, &is) == 0;
+        if (ok)
+        {
+          sets.push_back(is);
+        }
+      }
+      ok = ok && PCASMSetLocalSubdomains(
+                   pc, static_cast<PetscInt>(sets.size()), sets.data(), nullptr) == 0;
+      for (IS& is : sets)
+      {
+        ISDestroy(&is);
+      }
+      if (!ok)
+      {
+        this->Why = "PETSc could not make the additive Schwarz blocks";
+        return LinearStatus::Failed;
+      }
+    }
     // Known before the preconditioner is built: the matrix (once or twice the lower triangle) and a
     // Krylov basis of 40 vectors. A factor's memory is not predicted (MUMPS through PETSc
     // analyses at the first factorization): --max-memory bounds only this.
@@ -239,10 +344,11 @@ public:
       }
     }
     const double* values = this->Cholesky ? v : this->Values.data();
-    for (PetscInt r = this->First; r < this->Last; ++r)
+    for (PetscInt k = this->First; k < this->Last; ++k)
     {
+      const PetscInt r = this->Order[k];
       const PetscInt p = this->RowStart[r];
-      if (MatSetValues(this->A, 1, &r, this->RowStart[r + 1] - p, this->ColumnIndex.data() + p,
+      if (MatSetValues(this->A, 1, &k, this->RowStart[r + 1] - p, this->Column.data() + p,
             values + p, INSERT_VALUES) != 0)
       {
         this->Why = "PETSc did not take the matrix";
@@ -285,10 +391,27 @@ public:
       }
       this->Tuned = true;
     }
-    const PetscErrorCode setUp = KSPSetUp(this->Ksp);
+    // Iterative: each block factorized by MUMPS (LU: a block of the saddle point is indefinite,
+    // and PETSc's own LU does not pivot), unless the options say otherwise.
+    const bool subType = this->IsIterative && DefaultOption("-foam_sub_pc_type", "lu");
+    const bool subSolver =
+      this->IsIterative && DefaultOption("-foam_sub_pc_factor_mat_solver_type", "mumps");
+    PetscErrorCode setUp = KSPSetUp(this->Ksp);
+    if (setUp == 0 && this->IsIterative)
+    {
+      setUp = KSPSetUpOnBlocks(this->Ksp); // the blocks' factorizations, here and not in a solve
+    }
     if (ordered)
     {
       PetscOptionsClearValue(nullptr, "-foam_mat_mumps_icntl_7");
+    }
+    if (subType)
+    {
+      PetscOptionsClearValue(nullptr, "-foam_sub_pc_type");
+    }
+    if (subSolver)
+    {
+      PetscOptionsClearValue(nullptr, "-foam_sub_pc_factor_mat_solver_type");
     }
     this->Factored = setUp == 0;
     if (setUp != 0)
@@ -314,6 +437,22 @@ public:
     return LinearStatus::Ok;
   }
 
+  bool Iterative() const override
+  {
+    KSPType k = nullptr;
+    return !this->Ksp || KSPGetType(this->Ksp, &k) != 0 || !k || std::string(k) != KSPPREONLY;
+  }
+
+  void SetSolveTolerance(double relative) override
+  {
+    if (this->Ksp && this->Iterative())
+    {
+      KSPSetTolerances(this->Ksp, relative, 1e-50, PETSC_DEFAULT, PETSC_DEFAULT);
+    }
+  }
+
+  long long KrylovIterations() const override { return this->Krylov; }
+
   int NegativeEigenvalues() const override
   {
     // Only a factorization knows the inertia: PC cholesky (e.g. with MUMPS) tells it.
@@ -336,9 +475,9 @@ public:
     }
     PetscScalar* rhs = nullptr;
     VecGetArray(this->B, &rhs);
-    for (PetscInt i = this->First; i < this->Last; ++i)
+    for (PetscInt k = this->First; k < this->Last; ++k)
     {
-      rhs[i - this->First] = x[i];
+      rhs[k - this->First] = x[this->Order[k]];
     }
     VecRestoreArray(this->B, &rhs);
     if (KSPSolve(this->Ksp, this->B, this->X) != 0)
@@ -350,6 +489,19 @@ public:
     KSPGetConvergedReason(this->Ksp, &reason);
     PetscInt iterations = 0;
     KSPGetIterationNumber(this->Ksp, &iterations);
+    this->Krylov += iterations;
+    if (reason == KSP_DIVERGED_ITS && this->IsIterative)
+    {
+      // Short of its tolerance, a solve that has still cut the residual tenfold serves as an
+      // inexact Newton step (right preconditioning: the norm is the true residual's).
+      PetscReal norm = 0.0, b = 0.0;
+      KSPGetResidualNorm(this->Ksp, &norm);
+      VecNorm(this->B, NORM_2, &b);
+      if (norm <= IterativeAccept * b)
+      {
+        reason = KSP_CONVERGED_ITS;
+      }
+    }
     if (reason < 0)
     {
       this->Why = "PETSc's Krylov solve did not converge (" + Reason(reason) + " after " +
@@ -365,9 +517,9 @@ public:
     }
     const PetscScalar* y = nullptr;
     VecGetArrayRead(this->Whole, &y);
-    for (int i = 0; i < this->N; ++i)
+    for (int k = 0; k < this->N; ++k)
     {
-      x[i] = y[i];
+      x[this->Order[k]] = y[k];
     }
     VecRestoreArrayRead(this->Whole, &y);
     return true;
@@ -380,6 +532,8 @@ public:
     this->Free();
     std::vector<PetscInt>().swap(this->RowStart);
     std::vector<PetscInt>().swap(this->ColumnIndex);
+    std::vector<PetscInt>().swap(this->Column);
+    std::vector<PetscInt>().swap(this->Order);
     std::vector<PetscScalar>().swap(this->Values);
     std::vector<int>().swap(this->Lower);
     std::vector<int>().swap(this->Upper);
@@ -394,10 +548,23 @@ private:
     PC pc = nullptr;
     KSPGetPC(this->Ksp, &pc);
     KSPSetOptionsPrefix(this->Ksp, "foam_");
-    KSPSetTolerances(this->Ksp, 1e-10, 1e-50, PETSC_DEFAULT, 2000);
-    KSPSetType(this->Ksp, KSPPREONLY);
-    PCSetType(pc, PCCHOLESKY);
-    PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
+    if (this->IsIterative)
+    {
+      // GMRES preconditioned on the right, so that its tolerance is the true residual's.
+      KSPSetTolerances(this->Ksp, 1e-10, 1e-50, PETSC_DEFAULT, GmresIterations);
+      KSPSetType(this->Ksp, KSPGMRES);
+      KSPGMRESSetRestart(this->Ksp, GmresRestart);
+      KSPSetPCSide(this->Ksp, PC_RIGHT);
+      PCSetType(pc, PCASM);
+      PCASMSetOverlap(pc, BlockOverlap);
+    }
+    else
+    {
+      KSPSetTolerances(this->Ksp, 1e-10, 1e-50, PETSC_DEFAULT, 2000);
+      KSPSetType(this->Ksp, KSPPREONLY);
+      PCSetType(pc, PCCHOLESKY);
+      PCFactorSetMatSolverType(pc, MATSOLVERMUMPS);
+    }
     KSPSetFromOptions(this->Ksp);
     // A field split asked for in the options gets the saddle point's two blocks (on one rank).
     PetscBool split = PETSC_FALSE;
@@ -412,6 +579,64 @@ private:
       ISDestroy(&primal);
       ISDestroy(&multipliers);
     }
+  }
+
+  /**
+   * Iterative: the additive-Schwarz block of each unknown (before the blocks' overlap), of
+   * SetIterativeBlockUnknowns's size (at least one per rank; or -foam_pc_asm_blocks of them).
+   * Consecutive primal unknowns (junctions and films follow the cells, which the generator
+   * numbers along a Hilbert curve: see `foam generate --renumber` for other networks), and
+   * each multiplier (a cell's area) in the block of most of its junctions.
+   */
+  std::vector<int> BlockOf(const SymmetricMatrix& a) const
+  {
+    const int n = static_cast<int>(a.cols());
+    const int primal = this->Primal > 0 && this->Primal < n ? this->Primal : n;
+    // The options' -foam_pc_asm_blocks (all ranks' blocks) wins over our block size.
+    PetscInt given = 0;
+    PetscBool set = PETSC_FALSE;
+    PetscOptionsGetInt(nullptr, "foam_", "-pc_asm_blocks", &given, &set);
+    const int blocks = std::min(primal, std::max(this->Ranks, set && given > 0
+        ? static_cast<int>(given)
+        : static_cast<int>(std::ceil(static_cast<double>(n) / iterativeBlockUnknowns))));
+    std::vector<int> block(n, 0);
+    for (int c = 0; c < primal; ++c)
+    {
+      block[c] = static_cast<int>(static_cast<long long>(c) * blocks / primal);
+    }
+    // The votes of a multiplier's primal columns (its row in their lower-triangle columns).
+    std::vector<std::vector<std::pair<int, int>>> votes(n - primal);
+    const int* outer = a.outerIndexPtr();
+    const int* inner = a.innerIndexPtr();
+    for (int c = 0; c < primal; ++c)
+    {
+      for (int p = outer[c]; p < outer[c + 1]; ++p)
+      {
+        if (inner[p] >= primal)
+        {
+          auto& v = votes[inner[p] - primal];
+          auto it = std::find_if(
+            v.begin(), v.end(), [&](const auto& e) { return e.first == block[c]; });
+          if (it == v.end())
+          {
+            v.emplace_back(block[c], 1);
+          }
+          else
+          {
+            ++it->second;
+          }
+        }
+      }
+    }
+    for (int r = primal; r < n; ++r)
+    {
+      const auto& v = votes[r - primal];
+      const auto best = std::max_element(v.begin(), v.end(),
+        [](const auto& x, const auto& y) { return x.second < y.second; });
+      // A multiplier with no primal entry (a held cell's) goes with its neighbour in numbering.
+      block[r] = best != v.end() ? best->first : (r > primal ? block[r - 1] : 0);
+    }
+    return block;
   }
 
   /** The factor matrix of the last set-up when the preconditioner is PC cholesky (else null). */
@@ -473,6 +698,8 @@ private:
   }
 
   MatrixKind Kind;
+  bool IsIterative = false; ///< LinearBackend::Iterative's defaults (the options may change them)
+  long long Krylov = 0; ///< KSP iterations of all solves
   int Primal = -1;
   int N = 0;
   double Bytes = 0.0;
@@ -486,14 +713,16 @@ private:
   bool Factored = false; ///< KSPSetUp has made the preconditioner (a factorization's analysis is known)
   KSP Ksp = nullptr;
   std::vector<PetscInt> RowStart, ColumnIndex;
+  std::vector<PetscInt> Column; ///< ColumnIndex in PETSc's numbering
+  std::vector<PetscInt> Order;  ///< our unknown at each of PETSc's indices
   std::vector<PetscScalar> Values;
   std::vector<int> Lower, Upper; ///< AIJ: the slots of each lower-triangle entry (-1: none above)
 };
 } // namespace
 
-std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind)
+std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind, bool iterative)
 {
-  auto s = std::make_unique<PetscSolver>(kind);
+  auto s = std::make_unique<PetscSolver>(kind, iterative);
   if (!s->Start())
   {
     return nullptr;
@@ -511,6 +740,11 @@ void SetPetscDistributed(bool distributed)
   distributedSolves = distributed;
 }
 
+void SetIterativeBlockUnknowns(int unknowns)
+{
+  iterativeBlockUnknowns = std::max(1, unknowns);
+}
+
 void StopPetsc()
 {
   PetscBool started = PETSC_FALSE, stopped = PETSC_FALSE;
@@ -522,7 +756,7 @@ void StopPetsc()
   }
 }
 #else
-std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind)
+std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind, bool)
 {
   return nullptr;
 }
@@ -533,6 +767,8 @@ bool PetscBuilt()
 }
 
 void SetPetscDistributed(bool) {}
+
+void SetIterativeBlockUnknowns(int) {}
 
 void StopPetsc() {}
 #endif

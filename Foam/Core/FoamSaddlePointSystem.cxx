@@ -61,6 +61,12 @@ constexpr double ChordRatio = 0.1;
  *  iterations without reaching it (the rotation showed: a Ritz value of 0.037). */
 constexpr double ChordForcing = 1e-3;
 constexpr double ChordForcingMin = 1e-4;
+/** An iterative back-end (LinearSolver::Iterative) solves each Newton system to a relative
+ *  residual between these (Eisenstat-Walker). Measured on the raw 1,000-cell free start of seed
+ *  3: at most 1e-1, 1e-2, 1e-4 took 25, 18, 19 iterations and 2.5, 2.3, 3.7 s; a floor of 1e-10
+ *  left the warm 10,000-cell frame stalled where GMRES could not reach it at small shifts. */
+constexpr double IterativeForcing = 1e-2;
+constexpr double IterativeForcingMin = 1e-6;
 constexpr int ChordKrylov = 8;
 /** Chord steps across flips (NewtonOptions::chordAcrossFlips): a flip keeps every unknown's
  *  index, so a factorization made before a batch of flips (after a step a chord step could
@@ -120,6 +126,11 @@ constexpr double RegionDecay = 0.5;
  *  step's curvature dy^T (H + delta D) dy is at least this times sum |H_ii| dy_i^2
  *  (NewtonOptions::inertiaFreeSteps) ... */
 constexpr double InertiaFreeCurvature = 1e-2;
+/** Where the back-end cannot tell the inertia (an iterative one), the step is taken where its
+ *  curvature is at least this times the same sum: positive beyond rounding. 1e-2 there cost
+ *  the warm 1,000-cell frame 78 iterations instead of 4 (the steps along its soft modes curve
+ *  upwards only slightly); 1e-4 and 1e-8 took the same 4. */
+constexpr double UnknownInertiaCurvature = 1e-8;
 /** ... while the residual is above this share of the largest since the topology was last
  *  built: the last steps to an equilibrium keep the inertia test, and so end at a minimum. */
 constexpr double InertiaFreeResidual = 1e-2;
@@ -191,10 +202,13 @@ public:
       // predicted operations and bytes), solves.
       std::fprintf(stderr,
         "newton %s n=%d: %d analyses %.3f s, %d factorizations %.3f s (%.3g flops, %.3g bytes), "
-        "%d solves %.3f s\n",
+        "%d solves %.3f s%s\n",
         this->IsPatch ? "patch" : "whole", this->N, this->Analyses, this->Times.analyse,
         this->Factorizations, this->Times.factorize, this->Solver.PredictedFlops(),
-        this->Solver.PredictedBytes(), this->Times.solves, this->Times.solve);
+        this->Solver.PredictedBytes(), this->Times.solves, this->Times.solve,
+        this->Solver.Iterative()
+          ? Cat(" (", this->Solver.KrylovIterations(), " Krylov iterations)").c_str()
+          : "");
     }
   }
   SaddlePointSystem(const SaddlePointSystem&) = delete;
@@ -446,6 +460,8 @@ private:
   std::unique_ptr<LinearSolver> ChangedSolver; ///< factorization of ChangedBlock
   bool ChangedAnalysed = false;
   double LastRatio = 1.0;  ///< the residual the last accepted step left, over the one before
+  double PreviousResidual = 0.0; ///< residual0 of the last Iterate (0: none yet)
+  double Forcing = IterativeForcing; ///< an iterative back-end's last relative tolerance
   double StartMeanPressure = 0.0;
   int LastN = 0; ///< the size of the last analysed system
   StateCopy Saved;
@@ -1190,6 +1206,22 @@ IterationResult SaddlePointSystem::Iterate()
     return out;
   }
   this->LargestResidual = std::max(this->LargestResidual, residual0);
+  if (this->Solver.Iterative())
+  {
+    // Eisenstat and Walker's second forcing term for an iterative back-end (as for the chord
+    // steps): 0.9 times the square of the residual's last ratio, and not below 0.9 times the
+    // square of the last forcing where that is above 0.1 (their safeguard), within
+    // [IterativeForcingMin, IterativeForcing]; a rise of the residual (flips) asks the least.
+    const double ratio = this->PreviousResidual > 0.0 ? residual0 / this->PreviousResidual : 1.0;
+    double eta = 0.9 * ratio * ratio;
+    if (0.9 * this->Forcing * this->Forcing > 0.1)
+    {
+      eta = std::max(eta, 0.9 * this->Forcing * this->Forcing);
+    }
+    this->Forcing = std::clamp(eta, IterativeForcingMin, IterativeForcing);
+    this->Solver.SetSolveTolerance(this->Forcing);
+  }
+  this->PreviousResidual = residual0;
   const int constraints = this->Constraints();
   this->Saved.Save(m);
   this->MarkSimple();
@@ -1240,12 +1272,22 @@ IterationResult SaddlePointSystem::Iterate()
     // spoil the step, if it curves upwards along itself; the line search then decides. The
     // shift grows only where that fails (measured: raw 10^5-cell starts, periodic 107 -> 91
     // factorizations, free 113 -> 102; see NewtonOptions::inertiaFreeSteps, off by default).
-    const bool inertiaOk = negative == constraints || negative == -1;
-    const bool inertiaFree = !inertiaOk && this->O.inertiaFreeSteps &&
+    // A back-end that does not know the inertia (an iterative one, -1) always takes the test.
+    const bool inertiaUnknown = status == LinearStatus::Ok && negative == -1;
+    const bool inertiaOk = negative == constraints;
+    const bool inertiaFree = inertiaUnknown || (!inertiaOk && this->O.inertiaFreeSteps &&
       status == LinearStatus::Ok && negative > constraints &&
-      residual0 > InertiaFreeResidual * this->LargestResidual;
-    if (!(inertiaOk || inertiaFree) || !this->SolveStep())
+      residual0 > InertiaFreeResidual * this->LargestResidual);
+    if (!(inertiaOk || inertiaFree))
     {
+      continue;
+    }
+    if (!this->SolveStep())
+    {
+      if (TraceNewton())
+      {
+        trace += Cat(" solve failed (", this->Solver.Message(), ")");
+      }
       continue;
     }
     // The merit E / gamma + nu |c|_1 and its slope along the step (the slope of |c|_1 from B dy,
@@ -1255,7 +1297,12 @@ IterationResult SaddlePointSystem::Iterate()
     const Eigen::VectorXd w = this->Step.tail(this->N - this->Ny);
     this->ConstraintProduct(dy, this->Bdy);
     const double slopeE = energyGradient.dot(dy);
-    const double curvature = -gradient0.dot(dy) - w.dot(this->Bdy);
+    // (An iterative solve satisfies that row only to its tolerance: there, from K itself, whose
+    // first block row gives (H + delta D) dy + B^T w.)
+    const double curvature = inertiaUnknown
+      ? dy.dot((this->K.selfadjointView<Eigen::Lower>() * this->Step).head(this->Ny)) -
+        w.dot(this->Bdy)
+      : -gradient0.dot(dy) - w.dot(this->Bdy);
     if (inertiaFree)
     {
       double scale = 0.0;
@@ -1263,7 +1310,8 @@ IterationResult SaddlePointSystem::Iterate()
       {
         scale += std::abs(this->Diagonal[i]) * dy[i] * dy[i];
       }
-      if (!(curvature >= InertiaFreeCurvature * scale))
+      const double least = inertiaUnknown ? UnknownInertiaCurvature : InertiaFreeCurvature;
+      if (!(curvature >= least * scale))
       {
         if (TraceNewton())
         {
@@ -1455,7 +1503,7 @@ IterationResult SaddlePointSystem::Iterate()
           }
         }
       }
-      if ((armijo || lowers) && inertiaFree && !(ratio >= InertiaFreeRatio))
+      if ((armijo || lowers) && inertiaFree && !inertiaUnknown && !(ratio >= InertiaFreeRatio))
       {
         // Near a stationary point, which may be a saddle (a 12-sided flower's perturbed
         // equilibrium, 9 negative eigenvalues too many, was reached in one such step): made
@@ -1470,7 +1518,7 @@ IterationResult SaddlePointSystem::Iterate()
       {
         out.accepted = true;
         out.step = alpha;
-        this->InertiaFreeSteps += inertiaFree;
+        this->InertiaFreeSteps += inertiaFree && !inertiaUnknown;
         // Little progress: e.g. a film creeping towards collapse in a topology whose stationary
         // point is a saddle (the shift keeps the inertia right and the steps short).
         out.stalled = ratio > StalledRatio;
@@ -1912,7 +1960,8 @@ PatchResult RelaxPatch(Mesh& m, const NewtonOptions& o, const std::vector<char>&
   // The patch is small: the sequential direct solver, on every rank alike (auto: in double at a
   // patch's size, below MixedBytes).
   const LinearBackend backend =
-    o.linearSolver == LinearBackend::Petsc || o.linearSolver == LinearBackend::MumpsMixed
+    o.linearSolver == LinearBackend::Petsc || o.linearSolver == LinearBackend::MumpsMixed ||
+      o.linearSolver == LinearBackend::Iterative
     ? LinearBackend::Auto
     : o.linearSolver;
   std::unique_ptr<LinearSolver> solver = MakeLinearSolver(MatrixKind::Indefinite, backend);

@@ -863,6 +863,45 @@ TEST(FoamApp, RelaxAndSimulateOverTwoRanksMatchOneRank)
 #endif
 }
 
+TEST(FoamApp, RelaxIterativeReachesTheDirectEquilibriumOnOneAndTwoRanks)
+{
+  // Issue 15: --linear-solver iterative (GMRES with additive Schwarz) on a warm frame (a relaxed
+  // network, its targets changed by 1 %): the direct back-end's equilibrium on one rank (four
+  // blocks, from PETSc's options) and on two (a block each), within the tolerance.
+  if (!foam::LinearBackendAvailable(foam::LinearBackend::Iterative))
+  {
+    GTEST_SKIP() << "built without PETSc";
+  }
+  const std::string dir = Temp("iterative");
+  ASSERT_EQ(std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str()), 0);
+  const std::string raw = dir + "/raw.vtp", relaxed = dir + "/relaxed.vtp", warm = dir + "/warm.vtp";
+  ASSERT_EQ(Foam(foam::Cat("generate -q --cells ", foamtest::Scaled(1000, 200), " --seed 3 -o '", raw,
+    "'")).code, 0);
+  ASSERT_EQ(Foam("relax -q '" + raw + "' -o '" + relaxed + "'").code, 0);
+  ASSERT_EQ(Foam("generate -q --from '" + relaxed + "' --polydispersity 0.01 -o '" + warm + "'").code, 0);
+  ASSERT_EQ(Foam("relax -q '" + warm + "' -o '" + dir + "/direct.vtp'").code, 0);
+  const std::string exe = std::string("'") + FOAM_EXECUTABLE + "' relax '" + warm + "' --linear-solver iterative -o ";
+  std::vector<std::string> runs = { "PETSC_OPTIONS='-foam_pc_asm_blocks 4' " + exe + "'" + dir +
+    "/one.vtp'" };
+#ifdef FOAM_MPIEXEC
+  runs.push_back(MpiRun() + " -n 2 " + exe + "'" + dir + "/two.vtp'");
+#endif
+  const foam::Mesh direct = FrameMesh(dir + "/direct.vtp");
+  for (std::size_t k = 0; k < runs.size(); ++k)
+  {
+    SCOPED_TRACE(runs[k]);
+    const std::string log = dir + "/log.txt";
+    ASSERT_EQ(std::system((runs[k] + " > '" + log + "' 2>&1").c_str()), 0) << Slurp(log);
+    EXPECT_NE(Slurp(log).find("converged"), std::string::npos) << Slurp(log);
+    const foam::Mesh m = FrameMesh(dir + (k == 0 ? "/one.vtp" : "/two.vtp"));
+    ASSERT_EQ(m.NumberOfJunctions(), direct.NumberOfJunctions());
+    const foam::SolveOptions o;
+    EXPECT_NEAR(foam::Measure(m, o).energy / foam::Measure(direct, o).energy, 1.0, 1e-10);
+    EXPECT_LT(foamtest::JunctionDistanceModuloRigidMotion(m, direct), 1e-8);
+  }
+  EXPECT_EQ(std::system(("rm -rf '" + dir + "'").c_str()), 0);
+}
+
 TEST(FoamApp, EnsembleFromSeparateProcessesAndItsRefusals)
 {
   // The same folders and one manifest when each seed is its own process, as from a job array

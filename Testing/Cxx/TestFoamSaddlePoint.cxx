@@ -373,6 +373,22 @@ TEST(SaddlePoint, PetscBackEndReachesTheSameEquilibria)
   ExpectSameEquilibria(LinearBackend::Petsc);
 }
 
+TEST(SaddlePoint, IterativeBackEndReachesTheSameEquilibria)
+{
+  // Issue 15: GMRES with additive Schwarz, which cannot tell the inertia: its steps are taken
+  // where they curve upwards. Blocks of 300 unknowns, so that these networks have several.
+  if (!LinearBackendAvailable(LinearBackend::Iterative))
+  {
+    GTEST_SKIP() << "built without PETSc";
+  }
+  struct Blocks
+  {
+    Blocks() { SetIterativeBlockUnknowns(300); }
+    ~Blocks() { SetIterativeBlockUnknowns(IterativeBlockUnknowns); }
+  } blocks;
+  ExpectSameEquilibria(LinearBackend::Iterative);
+}
+
 TEST(SaddlePoint, MixedPrecisionBackEndReachesTheSameEquilibria)
 {
   // mumps-mixed: a single-precision factor (its inertia from the floored diagonal), solves
@@ -751,6 +767,52 @@ TEST(LinearSolver, ReleaseFreesTheFactorizationAndAnAnalysisFollows)
       }
     }
   }
+}
+
+TEST(LinearSolver, IterativeSolvesToTheToleranceItIsGivenWithoutTheInertia)
+{
+  // Issue 15: LinearBackend::Iterative (GMRES, additive Schwarz over blocks of the unknowns):
+  // several blocks, solves to the relative residual asked for (a tight one takes more Krylov
+  // iterations than a loose one), and no inertia; a direct back-end is not iterative.
+  if (!LinearBackendAvailable(LinearBackend::Iterative))
+  {
+    GTEST_SKIP() << "PETSc is not built in";
+  }
+  struct Blocks
+  {
+    Blocks() { SetIterativeBlockUnknowns(1000); }
+    ~Blocks() { SetIterativeBlockUnknowns(IterativeBlockUnknowns); }
+  } blocks;
+  const int side = 60;
+  const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
+  std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Iterative);
+  ASSERT_TRUE(s);
+  s->SetSaddlePointBlocks(side * side);
+  ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+  ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+  EXPECT_TRUE(s->Iterative());
+  EXPECT_EQ(s->NegativeEigenvalues(), -1);
+  EXPECT_NE(s->Name().find("(5 blocks)"), std::string::npos) << s->Name(); // 4,500 unknowns
+  const Eigen::VectorXd b = WaveRightHandSide(a.cols());
+  long long before = s->KrylovIterations();
+  std::vector<long long> iterations;
+  for (double tolerance : { 1e-3, 1e-10 })
+  {
+    SCOPED_TRACE(tolerance);
+    s->SetSolveTolerance(tolerance);
+    Eigen::VectorXd x = b;
+    ASSERT_TRUE(s->Solve(x)) << s->Message();
+    const double relative = (b - a.selfadjointView<Eigen::Lower>() * x).norm() / b.norm();
+    EXPECT_LE(relative, tolerance);
+    iterations.push_back(s->KrylovIterations() - before);
+    before = s->KrylovIterations();
+    EXPECT_GT(iterations.back(), 1);
+  }
+  EXPECT_LT(iterations[0], iterations[1]);
+  std::unique_ptr<LinearSolver> direct = MakeLinearSolver(MatrixKind::Indefinite);
+  ASSERT_TRUE(direct);
+  EXPECT_FALSE(direct->Iterative());
+  EXPECT_EQ(direct->KrylovIterations(), 0);
 }
 
 TEST(LinearSolver, PetscFactorizesWithMumpsAmfOrdering)
