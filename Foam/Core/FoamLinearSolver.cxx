@@ -249,6 +249,10 @@ public:
   }
   std::string Name() const override
   {
+    if (this->IterativeChosen)
+    {
+      return "auto: " + this->Iter->Name() + " (a factor above the memory limit)";
+    }
     return "auto: " + this->Light->Name() + " for light factors, else " + this->Heavy->Name();
   }
   void SetSaddlePointBlocks(int primal) override
@@ -257,6 +261,73 @@ public:
     this->Heavy->SetSaddlePointBlocks(primal);
   }
   LinearStatus Analyse(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering) override
+  {
+    const LinearStatus status = this->AnalyseDirect(a, maxBytes, reuseOrdering);
+    this->IterativeChosen = false;
+    if (status != LinearStatus::TooLarge || !PetscBuilt())
+    {
+      return status;
+    }
+    // A factor above the memory limit: the iterative back-end, whose blocks are small.
+    if (!this->Iter)
+    {
+      this->Iter = MakePetscSolver(MatrixKind::Indefinite, true);
+    }
+    if (!this->Iter)
+    {
+      return status;
+    }
+    this->Heavy->Release();
+    this->Light = std::make_unique<EigenSolver>(MatrixKind::Indefinite);
+    this->Iter->SetSaddlePointBlocks(this->Primal);
+    this->Active = this->Iter.get();
+    const LinearStatus iterative = this->Forward(this->Iter->Analyse(a, maxBytes, false));
+    this->IterativeChosen = iterative == LinearStatus::Ok;
+    return iterative;
+  }
+  bool Iterative() const override { return this->IterativeChosen; }
+  void SetSolveTolerance(double relative) override
+  {
+    if (this->IterativeChosen)
+    {
+      this->Iter->SetSolveTolerance(relative);
+    }
+  }
+  long long KrylovIterations() const override
+  {
+    return this->Iter ? this->Iter->KrylovIterations() : 0;
+  }
+  double PredictedBytes() const override { return this->Active->PredictedBytes(); }
+  double PredictedFlops() const override { return this->Active->PredictedFlops(); }
+  LinearStatus Factorize(const SymmetricMatrix& a) override
+  {
+    if (this->IterativeChosen)
+    {
+      return this->Forward(this->Iter->Factorize(a));
+    }
+    return this->FactorizeDirect(a);
+  }
+  void Release() override
+  {
+    if (this->Iter)
+    {
+      this->Iter->Release();
+    }
+    this->IterativeChosen = false;
+    this->ReleaseDirect();
+  }
+  int NegativeEigenvalues() const override { return this->Active->NegativeEigenvalues(); }
+  bool Solve(Eigen::VectorXd& x) override
+  {
+    if (this->IterativeChosen)
+    {
+      return this->Forward(this->Iter->Solve(x));
+    }
+    return this->SolveDirect(x);
+  }
+
+private:
+  LinearStatus AnalyseDirect(const SymmetricMatrix& a, double maxBytes, bool reuseOrdering)
   {
     const double n = static_cast<double>(a.cols());
     const bool similar = std::abs(n - this->LastUnknowns) <= 0.1 * n;
@@ -291,9 +362,7 @@ public:
     this->HeavyReady = true;
     return this->Forward(this->Heavy->Analyse(a, maxBytes, reuseOrdering));
   }
-  double PredictedBytes() const override { return this->Active->PredictedBytes(); }
-  double PredictedFlops() const override { return this->Active->PredictedFlops(); }
-  LinearStatus Factorize(const SymmetricMatrix& a) override
+  LinearStatus FactorizeDirect(const SymmetricMatrix& a)
   {
     if (this->HeavyChosen)
     {
@@ -312,7 +381,7 @@ public:
     }
     return this->FactorizeHeavy(a);
   }
-  void Release() override
+  void ReleaseDirect()
   {
     this->Light = std::make_unique<EigenSolver>(MatrixKind::Indefinite);
     this->Active = this->Light.get();
@@ -320,8 +389,7 @@ public:
     this->HeavyReady = false;
     this->Copy = SymmetricMatrix();
   }
-  int NegativeEigenvalues() const override { return this->Active->NegativeEigenvalues(); }
-  bool Solve(Eigen::VectorXd& x) override
+  bool SolveDirect(Eigen::VectorXd& x)
   {
     if (this->Active != this->Light.get())
     {
@@ -348,6 +416,10 @@ public:
   /** The heavy back-end's (mumps-mixed: its unrefined single solve), else Solve. */
   bool Precondition(Eigen::VectorXd& x) override
   {
+    if (this->IterativeChosen)
+    {
+      return this->Solve(x);
+    }
     if (this->Active != this->Light.get())
     {
       return this->Forward(this->Heavy->Precondition(x));
@@ -355,7 +427,6 @@ public:
     return this->Solve(x);
   }
 
-private:
   /** Operations per unknown below which Eigen's factor counts as light. */
   static constexpr double LightFlopsPerUnknown = 5000.0;
   static constexpr int FreshChoices = 16;
@@ -450,6 +521,8 @@ private:
   double CopyNorm = 0.0;
   double MaxBytes = 0.0;
   int Primal = -1;
+  std::unique_ptr<LinearSolver> Iter; ///< LinearBackend::Iterative, once a factor was too large
+  bool IterativeChosen = false; ///< for this analysis: Iter
   bool HeavyChosen = false; ///< for this analysis: the pivoting back-end alone
   bool HeavyReady = false;  ///< the pivoting back-end has analysed this pattern
   int Since = 0;

@@ -55,6 +55,7 @@ constexpr int BlockOverlap = 1;
 /** ... GMRES's restart and its most iterations in one solve. */
 constexpr int GmresRestart = 200;
 constexpr int GmresIterations = 1000;
+constexpr double KrylovBytes = 1073741824.0;
 /** ... and the relative residual it must reach in them where it misses the Newton's
  *  tolerance. */
 constexpr double IterativeAccept = 0.1;
@@ -138,7 +139,7 @@ public:
       this->Why = "PETSc could not make the solver";
       return LinearStatus::Failed;
     }
-    this->Configure();
+    this->Configure(maxBytes);
     PC pc = nullptr;
     KSPGetPC(this->Ksp, &pc);
     PetscBool cholesky = PETSC_FALSE;
@@ -304,15 +305,23 @@ public:
       }
     }
     // Known before the preconditioner is built: the matrix (once or twice the lower triangle) and a
-    // Krylov basis of 40 vectors. A factor's memory is not predicted (MUMPS through PETSc
-    // analyses at the first factorization): --max-memory bounds only this.
-    const double bytes = 12.0 * static_cast<double>(nnz) + 8.0 * n * 40.0;
+    // Krylov basis (40 vectors; GMRES's restart for the iterative back-end). A factor's memory
+    // is not predicted (MUMPS through PETSc analyses at the first factorization), nor are the
+    // blocks' factors: --max-memory bounds only this.
+    PetscInt restart = 40;
+    PetscBool gmres = PETSC_FALSE;
+    PetscObjectTypeCompare(reinterpret_cast<PetscObject>(this->Ksp), KSPGMRES, &gmres);
+    if (gmres)
+    {
+      KSPGMRESGetRestart(this->Ksp, &restart);
+    }
+    const double bytes = 12.0 * static_cast<double>(nnz) + 8.0 * n * (restart + 2.0);
+    this->Bytes = bytes;
     if (maxBytes > 0.0 && bytes > maxBytes)
     {
       this->Why = "PETSc's matrix and Krylov basis would exceed the memory limit";
       return LinearStatus::TooLarge;
     }
-    this->Bytes = bytes;
     return LinearStatus::Ok;
   }
 
@@ -543,7 +552,7 @@ public:
 private:
   /** The defaults (see FoamLinearSolver.h), then PETSc's options database (prefix foam_: e.g.
    *  PETSC_OPTIONS="-foam_ksp_type gmres -foam_pc_type ..."), which wins. */
-  void Configure()
+  void Configure(double maxBytes)
   {
     PC pc = nullptr;
     KSPGetPC(this->Ksp, &pc);
@@ -553,7 +562,11 @@ private:
       // GMRES preconditioned on the right, so that its tolerance is the true residual's.
       KSPSetTolerances(this->Ksp, 1e-10, 1e-50, PETSC_DEFAULT, GmresIterations);
       KSPSetType(this->Ksp, KSPGMRES);
-      KSPGMRESSetRestart(this->Ksp, GmresRestart);
+      // Its basis within KrylovBytes and half the memory limit, with at least 30 vectors (8
+      // million unknowns: 1.9 GB).
+      const double basis = maxBytes > 0.0 ? std::min(KrylovBytes, 0.5 * maxBytes) : KrylovBytes;
+      KSPGMRESSetRestart(this->Ksp,
+        std::clamp(static_cast<int>(basis / (8.0 * this->N)), 30, GmresRestart));
       KSPSetPCSide(this->Ksp, PC_RIGHT);
       PCSetType(pc, PCASM);
       PCASMSetOverlap(pc, BlockOverlap);

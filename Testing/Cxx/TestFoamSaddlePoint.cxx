@@ -815,6 +815,47 @@ TEST(LinearSolver, IterativeSolvesToTheToleranceItIsGivenWithoutTheInertia)
   EXPECT_EQ(direct->KrylovIterations(), 0);
 }
 
+TEST(LinearSolver, AutoSolvesIterativelyWhereTheFactorWouldExceedTheMemoryLimit)
+{
+  // Issue 15: auto chooses by the predicted factor: within the limit a factorization; above it
+  // the iterative back-end (its matrix and a Krylov basis shrunk to the limit), which solves;
+  // the next analysis without the limit factorizes again.
+  if (!LinearBackendAvailable(LinearBackend::Iterative))
+  {
+    GTEST_SKIP() << "PETSc is not built in";
+  }
+  const int side = 200;
+  const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
+  const Eigen::VectorXd b = WaveRightHandSide(a.cols());
+  std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Auto);
+  ASSERT_TRUE(s);
+  s->SetSaddlePointBlocks(side * side);
+  ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+  EXPECT_FALSE(s->Iterative());
+  std::unique_ptr<LinearSolver> mumps = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Mumps);
+  ASSERT_TRUE(mumps);
+  ASSERT_EQ(mumps->Analyse(a, 0.0), LinearStatus::Ok) << mumps->Message();
+  // Just below either factor (Eigen's, MUMPS's; at this size the matrix and the smallest
+  // Krylov basis take about 0.9 of the factor).
+  const double limit = 0.9 * std::min(s->PredictedBytes(), mumps->PredictedBytes());
+  EXPECT_EQ(mumps->Analyse(a, limit), LinearStatus::TooLarge);
+  ASSERT_EQ(s->Analyse(a, limit), LinearStatus::Ok) << s->Message() << " at " << limit;
+  EXPECT_TRUE(s->Iterative());
+  EXPECT_LE(s->PredictedBytes(), limit);
+  EXPECT_NE(s->Name().find("memory limit"), std::string::npos) << s->Name();
+  ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+  EXPECT_EQ(s->NegativeEigenvalues(), -1);
+  s->SetSolveTolerance(1e-8);
+  Eigen::VectorXd x = b;
+  ASSERT_TRUE(s->Solve(x)) << s->Message();
+  EXPECT_LE((b - a.selfadjointView<Eigen::Lower>() * x).norm(), 1e-8 * b.norm());
+  EXPECT_GT(s->KrylovIterations(), 1);
+  ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+  EXPECT_FALSE(s->Iterative());
+  ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+  EXPECT_EQ(s->NegativeEigenvalues(), side * side / 4);
+}
+
 TEST(LinearSolver, PetscFactorizesWithMumpsAmfOrdering)
 {
   // PETSc's MUMPS, the PETSc back-end's default, orders by AMF as our own MUMPS does (PETSc
