@@ -84,6 +84,7 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
     ("linear-solver", po::value<std::string>()->default_value("auto")->value_name("L"),
      "Newton's factorization: auto (newton: Eigen's LDL^T for light factors, MUMPS for heavy ones "
      "and wherever pivoting is needed, as mumps-mixed where Eigen predicts a factor above 100 MB; "
+     "iterative where the factor would exceed --max-memory; "
      "CHOLMOD for levenberg-marquardt) | mumps | "
      "cholmod | eigen | petsc (PETSc's solvers: by default its Cholesky with MUMPS; any KSP and "
      "PC through PETSC_OPTIONS with the prefix foam_, e.g. \"-foam_ksp_type gmres -foam_pc_type "
@@ -96,7 +97,8 @@ void AddSolverOptions(po::options_description& opts, SolverUse use)
      "levenberg-marquardt's Jacobian: closed-form | differences (central differences, for "
      "comparison)")
     ("max-memory", po::value<double>()->default_value(0.0)->value_name("MIB"),
-     "Newton: refuse systems whose factorization would need more (0: 80% of the memory)")
+     "Newton: refuse systems whose factorization would need more (0: 80% of the memory); auto "
+     "solves them iteratively instead where PETSc is built in")
     ("no-start-estimate", "newton: keep a start's equal pressures and its films (e.g. a "
      "straightened network) instead of estimating pressures and arcs from the cells' turning "
      "where they fit")

@@ -264,6 +264,7 @@ public:
   {
     const LinearStatus status = this->AnalyseDirect(a, maxBytes, reuseOrdering);
     this->IterativeChosen = false;
+    this->RefusedBytes = -1.0;
     if (status != LinearStatus::TooLarge || !PetscBuilt())
     {
       return status;
@@ -277,12 +278,17 @@ public:
     {
       return status;
     }
+    const double factor = this->Active->PredictedBytes();
     this->Heavy->Release();
     this->Light = std::make_unique<EigenSolver>(MatrixKind::Indefinite);
     this->Iter->SetSaddlePointBlocks(this->Primal);
     this->Active = this->Iter.get();
     const LinearStatus iterative = this->Forward(this->Iter->Analyse(a, maxBytes, false));
     this->IterativeChosen = iterative == LinearStatus::Ok;
+    if (iterative == LinearStatus::TooLarge)
+    {
+      this->RefusedBytes = factor; // the factor's, as the refusal says
+    }
     return iterative;
   }
   bool Iterative() const override { return this->IterativeChosen; }
@@ -297,7 +303,10 @@ public:
   {
     return this->Iter ? this->Iter->KrylovIterations() : 0;
   }
-  double PredictedBytes() const override { return this->Active->PredictedBytes(); }
+  double PredictedBytes() const override
+  {
+    return this->RefusedBytes >= 0.0 ? this->RefusedBytes : this->Active->PredictedBytes();
+  }
   double PredictedFlops() const override { return this->Active->PredictedFlops(); }
   LinearStatus Factorize(const SymmetricMatrix& a) override
   {
@@ -523,6 +532,7 @@ private:
   int Primal = -1;
   std::unique_ptr<LinearSolver> Iter; ///< LinearBackend::Iterative, once a factor was too large
   bool IterativeChosen = false; ///< for this analysis: Iter
+  double RefusedBytes = -1.0; ///< the factor refused, where Iter did not fit either
   bool HeavyChosen = false; ///< for this analysis: the pivoting back-end alone
   bool HeavyReady = false;  ///< the pivoting back-end has analysed this pattern
   int Since = 0;

@@ -56,6 +56,12 @@ constexpr int BlockOverlap = 1;
 constexpr int GmresRestart = 200;
 constexpr int GmresIterations = 1000;
 constexpr double KrylovBytes = 1073741824.0;
+/** Where blocks in a breadth-first order of the unknowns cut fewer than this share of the
+ *  couplings that blocks of consecutive unknowns cut, the numbering is not local and the
+ *  blocks follow that order instead (measured: a warm 10^5-cell frame whose tiles were
+ *  numbered at random inside had not finished its first Newton iteration after 16 minutes, its
+ *  blocks each spread over the whole network). */
+constexpr double ScatteredRatio = 0.5;
 /** ... and the relative residual it must reach in them where it misses the Newton's
  *  tolerance. */
 constexpr double IterativeAccept = 0.1;
@@ -617,10 +623,36 @@ private:
     {
       block[c] = static_cast<int>(static_cast<long long>(c) * blocks / primal);
     }
-    // The votes of a multiplier's primal columns (its row in their lower-triangle columns).
-    std::vector<std::vector<std::pair<int, int>>> votes(n - primal);
     const int* outer = a.outerIndexPtr();
     const int* inner = a.innerIndexPtr();
+    auto cut = [&](const std::vector<int>& b) { // the primal couplings between two blocks
+      long long between = 0;
+      for (int c = 0; c < primal; ++c)
+      {
+        for (int p = outer[c]; p < outer[c + 1]; ++p)
+        {
+          between += inner[p] < primal && b[inner[p]] != b[c];
+        }
+      }
+      return static_cast<double>(between);
+    };
+    if (blocks > 1)
+    {
+      // Where the numbering is not local (e.g. a network numbered at random), the blocks follow
+      // a breadth-first order of the primal unknowns' graph instead (bands of the foam).
+      std::vector<int> bands(block);
+      const std::vector<int> order = BreadthFirst(a, primal);
+      for (int k = 0; k < primal; ++k)
+      {
+        bands[order[k]] = static_cast<int>(static_cast<long long>(k) * blocks / primal);
+      }
+      if (cut(bands) < ScatteredRatio * cut(block))
+      {
+        block.swap(bands);
+      }
+    }
+    // The votes of a multiplier's primal columns (its row in their lower-triangle columns).
+    std::vector<std::vector<std::pair<int, int>>> votes(n - primal);
     for (int c = 0; c < primal; ++c)
     {
       for (int p = outer[c]; p < outer[c + 1]; ++p)
@@ -650,6 +682,73 @@ private:
       block[r] = best != v.end() ? best->first : (r > primal ? block[r - 1] : 0);
     }
     return block;
+  }
+
+  /** The first `primal` unknowns in breadth-first order of the matrix's graph among them, from
+   *  the far end of a first search (each further component after the last). */
+  static std::vector<int> BreadthFirst(const SymmetricMatrix& a, int primal)
+  {
+    const int* outer = a.outerIndexPtr();
+    const int* inner = a.innerIndexPtr();
+    std::vector<int> start(primal + 1, 0);
+    for (int c = 0; c < primal; ++c)
+    {
+      for (int p = outer[c]; p < outer[c + 1]; ++p)
+      {
+        if (inner[p] != c && inner[p] < primal)
+        {
+          ++start[c + 1];
+          ++start[inner[p] + 1];
+        }
+      }
+    }
+    for (int c = 0; c < primal; ++c)
+    {
+      start[c + 1] += start[c];
+    }
+    std::vector<int> next(start.begin(), start.end() - 1), neighbours(start[primal]);
+    for (int c = 0; c < primal; ++c)
+    {
+      for (int p = outer[c]; p < outer[c + 1]; ++p)
+      {
+        if (inner[p] != c && inner[p] < primal)
+        {
+          neighbours[next[c]++] = inner[p];
+          neighbours[next[inner[p]]++] = c;
+        }
+      }
+    }
+    std::vector<int> order, seen(primal, -1);
+    order.reserve(primal);
+    auto search = [&](int from, int mark) {
+      const std::size_t first = order.size();
+      order.push_back(from);
+      seen[from] = mark;
+      for (std::size_t k = first; k < order.size(); ++k)
+      {
+        for (int q = start[order[k]]; q < start[order[k] + 1]; ++q)
+        {
+          if (seen[neighbours[q]] != mark)
+          {
+            seen[neighbours[q]] = mark;
+            order.push_back(neighbours[q]);
+          }
+        }
+      }
+      return first;
+    };
+    for (int v = 0; v < primal; ++v)
+    {
+      if (seen[v] < 0)
+      {
+        // A first search finds the far end; the order is the second one's, from there.
+        const std::size_t first = search(v, 0);
+        const int far = order.back();
+        order.resize(first);
+        search(far, 1);
+      }
+    }
+    return order;
   }
 
   /** The factor matrix of the last set-up when the preconditioner is PC cholesky (else null). */

@@ -23,6 +23,7 @@
 #include <random>
 #include <string>
 #include <utility>
+#include <vector>
 
 using namespace foam;
 using foamtest::JunctionDistanceModuloRigidMotion;
@@ -318,7 +319,10 @@ namespace
  *  and periodic, to the same energy; and the 12-flower's saddle (Levenberg-Marquardt's
  *  equilibrium, perturbed by 1e-3) left downhill, its negative curvature seen by the back-end's
  *  inertia. */
-void ExpectSameEquilibria(LinearBackend backend)
+/** The reference cases, random networks (raw starts with their T1 flips, or, with `warm`, warm
+ *  frames: a path that differs in rounding may flip other films on a raw start) and the
+ *  perturbed 12-sided flower: the back-end reaches the default one's equilibria. */
+void ExpectSameEquilibria(LinearBackend backend, bool warm = false)
 {
   for (const auto& [name, start] : ReferenceCases())
   {
@@ -336,6 +340,26 @@ void ExpectSameEquilibria(LinearBackend backend)
   for (Boundary boundary : { Boundary::Free, Boundary::Periodic })
   {
     SCOPED_TRACE(BoundaryName(boundary));
+    for (double change : warm ? std::vector<double>{ 0.01, 0.05 } : std::vector<double>{})
+    {
+      SCOPED_TRACE(change);
+      // (0.05: seeds whose films flip after the first convergence.)
+      Mesh a = WarmFrame(boundary, 600, 3, change, boundary == Boundary::Free ? 1 : 3), b = a;
+      NewtonOptions o = foamtest::Newton(300, 0.05);
+      o.fallback = false;
+      const EquilibriumReport ra = RelaxNewton(a, o);
+      o.linearSolver = backend;
+      const EquilibriumReport rb = RelaxNewton(b, o);
+      ASSERT_TRUE(ra.converged) << ra.ToString();
+      ASSERT_TRUE(rb.converged) << rb.ToString();
+      EXPECT_EQ(ra.t1Flips, rb.t1Flips);
+      EXPECT_TRUE(change < 0.05 || rb.t1Flips > 0) << rb.ToString();
+      ExpectSameEquilibrium(a, b);
+    }
+    if (warm)
+    {
+      continue;
+    }
     Mesh a = Voronoi(boundary, 150, 4), b = a;
     NewtonOptions o = foamtest::Newton(300, 0.05);
     o.fallback = false;
@@ -376,7 +400,10 @@ TEST(SaddlePoint, PetscBackEndReachesTheSameEquilibria)
 TEST(SaddlePoint, IterativeBackEndReachesTheSameEquilibria)
 {
   // Issue 15: GMRES with additive Schwarz, which cannot tell the inertia: its steps are taken
-  // where they curve upwards. Blocks of 300 unknowns, so that these networks have several.
+  // where they curve upwards. Blocks of 300 unknowns, so that these networks have several. On
+  // warm frames (with flips, too): raw starts flip other films with these blocks than with the
+  // direct solves, and so end at other local minima (the periodic 150-cell start: 7 against 10
+  // flips, energy 2e-3 apart).
   if (!LinearBackendAvailable(LinearBackend::Iterative))
   {
     GTEST_SKIP() << "built without PETSc";
@@ -386,7 +413,7 @@ TEST(SaddlePoint, IterativeBackEndReachesTheSameEquilibria)
     Blocks() { SetIterativeBlockUnknowns(300); }
     ~Blocks() { SetIterativeBlockUnknowns(IterativeBlockUnknowns); }
   } blocks;
-  ExpectSameEquilibria(LinearBackend::Iterative);
+  ExpectSameEquilibria(LinearBackend::Iterative, true);
 }
 
 TEST(SaddlePoint, MixedPrecisionBackEndReachesTheSameEquilibria)
@@ -813,6 +840,55 @@ TEST(LinearSolver, IterativeSolvesToTheToleranceItIsGivenWithoutTheInertia)
   ASSERT_TRUE(direct);
   EXPECT_FALSE(direct->Iterative());
   EXPECT_EQ(direct->KrylovIterations(), 0);
+}
+
+TEST(LinearSolver, IterativeBlocksStayLocalWhateverTheNumbering)
+{
+  // The blocks are runs of consecutive unknowns where the numbering is local (the generator's);
+  // numbered at random, they follow a breadth-first order instead: a grid saddle point with its
+  // primal unknowns shuffled solves in less than three times the Krylov iterations of grid
+  // order.
+  if (!LinearBackendAvailable(LinearBackend::Iterative))
+  {
+    GTEST_SKIP() << "PETSc is not built in";
+  }
+  struct Blocks
+  {
+    Blocks() { SetIterativeBlockUnknowns(1000); }
+    ~Blocks() { SetIterativeBlockUnknowns(IterativeBlockUnknowns); }
+  } blocks;
+  const int side = 60, primal = side * side;
+  const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
+  std::vector<int> shuffled(a.cols());
+  for (int i = 0; i < static_cast<int>(a.cols()); ++i)
+  {
+    shuffled[i] = i;
+  }
+  std::mt19937 random(7);
+  std::shuffle(shuffled.begin(), shuffled.begin() + primal, random);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic> p(
+    Eigen::Map<Eigen::VectorXi>(shuffled.data(), a.cols()));
+  SymmetricMatrix full = a.selfadjointView<Eigen::Lower>();
+  full = full.twistedBy(p);
+  const SymmetricMatrix b = full.triangularView<Eigen::Lower>();
+  std::vector<long long> iterations;
+  for (const SymmetricMatrix* m : { &a, &b })
+  {
+    std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Iterative);
+    ASSERT_TRUE(s);
+    s->SetSaddlePointBlocks(primal);
+    ASSERT_EQ(s->Analyse(*m, 0.0), LinearStatus::Ok) << s->Message();
+    ASSERT_EQ(s->Factorize(*m), LinearStatus::Ok) << s->Message();
+    s->SetSolveTolerance(1e-8);
+    const Eigen::VectorXd rhs = WaveRightHandSide(m->cols());
+    Eigen::VectorXd x = rhs;
+    ASSERT_TRUE(s->Solve(x)) << s->Message();
+    EXPECT_LE((rhs - m->selfadjointView<Eigen::Lower>() * x).norm(), 1e-8 * rhs.norm());
+    iterations.push_back(s->KrylovIterations());
+  }
+  // Measured: 9 in grid order (strips of rows), 22 shuffled (diagonal bands), 59 shuffled with
+  // blocks of consecutive unknowns.
+  EXPECT_LT(iterations[1], 3 * iterations[0]) << iterations[0] << " in grid order";
 }
 
 TEST(LinearSolver, AutoSolvesIterativelyWhereTheFactorWouldExceedTheMemoryLimit)
