@@ -58,9 +58,8 @@ constexpr int GmresIterations = 1000;
 constexpr double KrylovBytes = 1073741824.0;
 /** Where blocks in a breadth-first order of the unknowns cut fewer than this share of the
  *  couplings that blocks of consecutive unknowns cut, the numbering is not local and the
- *  blocks follow that order instead (measured: a warm 10^5-cell frame whose tiles were
- *  numbered at random inside had not finished its first Newton iteration after 16 minutes, its
- *  blocks each spread over the whole network). */
+ *  blocks follow that order instead (measured on a grid saddle point with its unknowns
+ *  shuffled: 22 Krylov iterations, 59 with blocks of consecutive unknowns, 9 in grid order). */
 constexpr double ScatteredRatio = 0.5;
 /** ... and the relative residual it must reach in them where it misses the Newton's
  *  tolerance. */
