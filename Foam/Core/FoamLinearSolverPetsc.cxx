@@ -55,15 +55,15 @@ constexpr int BlockOverlap = 1;
 /** ... GMRES's restart and its most iterations in one solve. */
 constexpr int GmresRestart = 200;
 constexpr int GmresIterations = 1000;
+/** ... the relative residual it must reach in them where it misses the Newton's tolerance ... */
+constexpr double IterativeAccept = 0.1;
+/** ... and the bytes its basis may take (fewer vectors than GmresRestart beyond them). */
 constexpr double KrylovBytes = 1073741824.0;
 /** Where blocks in a breadth-first order of the unknowns cut fewer than this share of the
  *  couplings that blocks of consecutive unknowns cut, the numbering is not local and the
  *  blocks follow that order instead (measured on a grid saddle point with its unknowns
  *  shuffled: 22 Krylov iterations, 59 with blocks of consecutive unknowns, 9 in grid order). */
 constexpr double ScatteredRatio = 0.5;
-/** ... and the relative residual it must reach in them where it misses the Newton's
- *  tolerance. */
-constexpr double IterativeAccept = 0.1;
 
 /** Puts name = value in PETSc's options database unless it is there; true if it was put (to
  *  be cleared once read, so that the user's options alone persist). */

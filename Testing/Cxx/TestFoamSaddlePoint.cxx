@@ -59,6 +59,15 @@ void MoveJunctionsAtRandom(Mesh& m, double amount, std::uint64_t seed)
   }
 }
 
+/** The iterative back-end's blocks of this many unknowns while it lives (then the default). */
+struct IterativeBlocks
+{
+  explicit IterativeBlocks(int unknowns) { SetIterativeBlockUnknowns(unknowns); }
+  ~IterativeBlocks() { SetIterativeBlockUnknowns(IterativeBlockUnknowns); }
+  IterativeBlocks(const IterativeBlocks&) = delete;
+  IterativeBlocks& operator=(const IterativeBlocks&) = delete;
+};
+
 /** A relaxed Lloyd-smoothed network (T1 on), then its targets changed by `change` (0: none). */
 Mesh WarmFrame(Boundary b, long long cells, std::uint64_t seed, double change, std::uint64_t changeSeed)
 {
@@ -408,11 +417,7 @@ TEST(SaddlePoint, IterativeBackEndReachesTheSameEquilibria)
   {
     GTEST_SKIP() << "built without PETSc";
   }
-  struct Blocks
-  {
-    Blocks() { SetIterativeBlockUnknowns(300); }
-    ~Blocks() { SetIterativeBlockUnknowns(IterativeBlockUnknowns); }
-  } blocks;
+  const IterativeBlocks blocks(300);
   ExpectSameEquilibria(LinearBackend::Iterative, true);
 }
 
@@ -805,11 +810,7 @@ TEST(LinearSolver, IterativeSolvesToTheToleranceItIsGivenWithoutTheInertia)
   {
     GTEST_SKIP() << "PETSc is not built in";
   }
-  struct Blocks
-  {
-    Blocks() { SetIterativeBlockUnknowns(1000); }
-    ~Blocks() { SetIterativeBlockUnknowns(IterativeBlockUnknowns); }
-  } blocks;
+  const IterativeBlocks blocks(1000);
   const int side = 60;
   const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
   std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Iterative);
@@ -852,11 +853,7 @@ TEST(LinearSolver, IterativeBlocksStayLocalWhateverTheNumbering)
   {
     GTEST_SKIP() << "PETSc is not built in";
   }
-  struct Blocks
-  {
-    Blocks() { SetIterativeBlockUnknowns(1000); }
-    ~Blocks() { SetIterativeBlockUnknowns(IterativeBlockUnknowns); }
-  } blocks;
+  const IterativeBlocks blocks(1000);
   const int side = 60, primal = side * side;
   const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
   std::vector<int> shuffled(a.cols());
