@@ -346,6 +346,17 @@ void ExpectSameEquilibria(LinearBackend backend, bool warm = false)
     EXPECT_FALSE(rb.fallback);
     ExpectSameEquilibrium(a, b);
   }
+  // Relaxes a with the default back-end and b with this one (T1 on).
+  auto relaxBoth = [&](Mesh& a, Mesh& b) {
+    NewtonOptions o = foamtest::Newton(300, 0.05);
+    o.fallback = false;
+    const EquilibriumReport ra = RelaxNewton(a, o);
+    o.linearSolver = backend;
+    const EquilibriumReport rb = RelaxNewton(b, o);
+    EXPECT_TRUE(ra.converged) << ra.ToString();
+    EXPECT_TRUE(rb.converged) << rb.ToString();
+    return std::make_pair(ra, rb);
+  };
   for (Boundary boundary : { Boundary::Free, Boundary::Periodic })
   {
     SCOPED_TRACE(BoundaryName(boundary));
@@ -354,13 +365,8 @@ void ExpectSameEquilibria(LinearBackend backend, bool warm = false)
       SCOPED_TRACE(change);
       // (0.05: seeds whose films flip after the first convergence.)
       Mesh a = WarmFrame(boundary, 600, 3, change, boundary == Boundary::Free ? 1 : 3), b = a;
-      NewtonOptions o = foamtest::Newton(300, 0.05);
-      o.fallback = false;
-      const EquilibriumReport ra = RelaxNewton(a, o);
-      o.linearSolver = backend;
-      const EquilibriumReport rb = RelaxNewton(b, o);
-      ASSERT_TRUE(ra.converged) << ra.ToString();
-      ASSERT_TRUE(rb.converged) << rb.ToString();
+      const auto [ra, rb] = relaxBoth(a, b);
+      ASSERT_TRUE(ra.converged && rb.converged);
       EXPECT_EQ(ra.t1Flips, rb.t1Flips);
       EXPECT_TRUE(change < 0.05 || rb.t1Flips > 0) << rb.ToString();
       ExpectSameEquilibrium(a, b);
@@ -370,13 +376,8 @@ void ExpectSameEquilibria(LinearBackend backend, bool warm = false)
       continue;
     }
     Mesh a = Voronoi(boundary, 150, 4), b = a;
-    NewtonOptions o = foamtest::Newton(300, 0.05);
-    o.fallback = false;
-    const EquilibriumReport ra = RelaxNewton(a, o);
-    o.linearSolver = backend;
-    const EquilibriumReport rb = RelaxNewton(b, o);
-    ASSERT_TRUE(ra.converged) << ra.ToString();
-    ASSERT_TRUE(rb.converged) << rb.ToString();
+    const auto [ra, rb] = relaxBoth(a, b);
+    ASSERT_TRUE(ra.converged && rb.converged);
     EXPECT_GT(rb.t1Flips, 0);
     EXPECT_NEAR(ra.energy / rb.energy, 1.0, 1e-10) << ra.t1Flips << " against " << rb.t1Flips << " flips";
   }
