@@ -128,8 +128,8 @@ constexpr double RegionDecay = 0.5;
 constexpr double InertiaFreeCurvature = 1e-2;
 /** Where the back-end cannot tell the inertia (an iterative one), the step is taken where its
  *  curvature is at least this times the same sum: positive beyond rounding. 1e-2 there cost
- *  the warm 1,000-cell frame 78 iterations instead of 4 (the steps along its soft modes curve
- *  upwards only slightly); 1e-4 and 1e-8 took the same 4. */
+ *  the warm 1,000-cell frame 75-135 iterations instead of 4 (the steps along its soft modes
+ *  curve upwards only slightly); 1e-4 and 1e-8 took the same 4. */
 constexpr double UnknownInertiaCurvature = 1e-8;
 /** ... while the residual is above this share of the largest since the topology was last
  *  built: the last steps to an equilibrium keep the inertia test, and so end at a minimum. */
