@@ -395,9 +395,7 @@ public:
         // PETSc's MUMPS reads its options (-mat_mumps_...) with the factor's prefix: ours, as
         // the KSP's (PETSc 3.18 leaves it empty).
         MatSetOptionsPrefix(f, "foam_");
-        PetscBool given = PETSC_FALSE;
-        PetscOptionsHasName(nullptr, "foam_", "-mat_mumps_icntl_7", &given);
-        ordered = !given && PetscOptionsSetValue(nullptr, "-foam_mat_mumps_icntl_7", "2") == 0;
+        ordered = DefaultOption("-foam_mat_mumps_icntl_7", "2");
         if (this->Ranks > 1)
         {
           MatMumpsSetIcntl(f, 13, 1);
@@ -453,8 +451,13 @@ public:
 
   bool Iterative() const override
   {
+    // Before an analysis: as configured (the options may make either preonly or a Krylov one).
     KSPType k = nullptr;
-    return !this->Ksp || KSPGetType(this->Ksp, &k) != 0 || !k || std::string(k) != KSPPREONLY;
+    if (!this->Ksp || KSPGetType(this->Ksp, &k) != 0 || !k)
+    {
+      return this->IsIterative;
+    }
+    return std::string(k) != KSPPREONLY;
   }
 
   void SetSolveTolerance(double relative) override
