@@ -21,6 +21,7 @@ namespace
 {
 bool distributedSolves = false;
 int iterativeBlockUnknowns = IterativeBlockUnknowns; // see SetIterativeBlockUnknowns
+int iterativeOverlap = IterativeOverlap;             // see SetIterativeOverlap
 
 /** Starts PETSc once per process (it reads PETSC_OPTIONS; MPI as a singleton if no launcher
  *  started it); errors come back as codes, never printed or fatal. */
@@ -50,9 +51,7 @@ std::string Reason(KSPConvergedReason r)
   return KSPConvergedReasons[r];
 }
 
-/** LinearBackend::Iterative: the rings of the matrix's graph added to each block ... */
-constexpr int BlockOverlap = 1;
-/** ... GMRES's restart and its most iterations in one solve. */
+/** LinearBackend::Iterative: GMRES's restart and its most iterations in one solve. */
 constexpr int GmresRestart = 200;
 constexpr int GmresIterations = 1000;
 /** ... the relative residual it must reach in them where it misses the Newton's tolerance ... */
@@ -297,8 +296,10 @@ public:
           sets.push_back(is);
         }
       }
+      // Given as the blocks without overlap (is_local), so that PCASM adds the overlap: blocks
+      // given as its overlapping ones (is) it keeps as they are, whatever the overlap set.
       ok = ok && PCASMSetLocalSubdomains(
-                   pc, static_cast<PetscInt>(sets.size()), sets.data(), nullptr) == 0;
+                   pc, static_cast<PetscInt>(sets.size()), nullptr, sets.data()) == 0;
       for (IS& is : sets)
       {
         ISDestroy(&is);
@@ -577,7 +578,7 @@ private:
         std::clamp(static_cast<int>(basis / (8.0 * this->N)), 30, GmresRestart));
       KSPSetPCSide(this->Ksp, PC_RIGHT);
       PCSetType(pc, PCASM);
-      PCASMSetOverlap(pc, BlockOverlap);
+      PCASMSetOverlap(pc, iterativeOverlap);
     }
     else
     {
@@ -854,6 +855,11 @@ void SetPetscDistributed(bool distributed)
   distributedSolves = distributed;
 }
 
+void SetIterativeOverlap(int rings)
+{
+  iterativeOverlap = std::max(rings, 0);
+}
+
 void SetIterativeBlockUnknowns(int unknowns)
 {
   iterativeBlockUnknowns = std::max(1, unknowns);
@@ -883,6 +889,8 @@ bool PetscBuilt()
 void SetPetscDistributed(bool) {}
 
 void SetIterativeBlockUnknowns(int) {}
+
+void SetIterativeOverlap(int) {}
 
 void StopPetsc() {}
 #endif

@@ -68,6 +68,15 @@ struct IterativeBlocks
   IterativeBlocks& operator=(const IterativeBlocks&) = delete;
 };
 
+/** ... and their overlap. */
+struct IterativeRings
+{
+  explicit IterativeRings(int rings) { SetIterativeOverlap(rings); }
+  ~IterativeRings() { SetIterativeOverlap(IterativeOverlap); }
+  IterativeRings(const IterativeRings&) = delete;
+  IterativeRings& operator=(const IterativeRings&) = delete;
+};
+
 /** A relaxed Lloyd-smoothed network (T1 on), then its targets changed by `change` (0: none). */
 Mesh WarmFrame(Boundary b, long long cells, std::uint64_t seed, double change, std::uint64_t changeSeed)
 {
@@ -812,6 +821,7 @@ TEST(LinearSolver, IterativeSolvesToTheToleranceItIsGivenWithoutTheInertia)
     GTEST_SKIP() << "PETSc is not built in";
   }
   const IterativeBlocks blocks(1000);
+  const IterativeRings overlap(0); // (with the default overlap, 1e-3 takes one iteration)
   const int side = 60;
   const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
   std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Iterative);
@@ -855,6 +865,7 @@ TEST(LinearSolver, IterativeBlocksStayLocalWhateverTheNumbering)
     GTEST_SKIP() << "PETSc is not built in";
   }
   const IterativeBlocks blocks(1000);
+  const IterativeRings overlap(0); // (wide overlaps would hide scattered blocks)
   const int side = 60, primal = side * side;
   const SymmetricMatrix a = GridSaddlePoint(side, 1.0, 1e-10);
   std::vector<int> shuffled(a.cols());
@@ -887,6 +898,39 @@ TEST(LinearSolver, IterativeBlocksStayLocalWhateverTheNumbering)
   // Measured: 9 in grid order (strips of rows), 22 shuffled (diagonal bands), 59 shuffled with
   // blocks of consecutive unknowns.
   EXPECT_LT(iterations[1], 3 * iterations[0]) << iterations[0] << " in grid order";
+}
+
+TEST(LinearSolver, IterativeBlocksOverlapByTheRingsTheyAreGiven)
+{
+  // Each additive-Schwarz block takes SetIterativeOverlap's rings of the matrix's graph beyond
+  // itself: with them a grid saddle point solves in less than half the Krylov iterations of
+  // blocks without overlap. (Until a later session PETSc was given the blocks as overlapping
+  // ones, and kept them as they were: the same iterations with any overlap.)
+  if (!LinearBackendAvailable(LinearBackend::Iterative))
+  {
+    GTEST_SKIP() << "PETSc is not built in";
+  }
+  const IterativeBlocks blocks(1000);
+  const int side = 60;
+  const SymmetricMatrix a = GridSaddlePoint(side, 100.0, 1e-10);
+  const Eigen::VectorXd rhs = WaveRightHandSide(a.cols());
+  std::vector<long long> iterations;
+  for (int rings : { 0, IterativeOverlap })
+  {
+    const IterativeRings overlap(rings);
+    std::unique_ptr<LinearSolver> s = MakeLinearSolver(MatrixKind::Indefinite, LinearBackend::Iterative);
+    ASSERT_TRUE(s);
+    s->SetSaddlePointBlocks(side * side);
+    ASSERT_EQ(s->Analyse(a, 0.0), LinearStatus::Ok) << s->Message();
+    ASSERT_EQ(s->Factorize(a), LinearStatus::Ok) << s->Message();
+    s->SetSolveTolerance(1e-8);
+    Eigen::VectorXd x = rhs;
+    ASSERT_TRUE(s->Solve(x)) << s->Message();
+    EXPECT_LE((rhs - a.selfadjointView<Eigen::Lower>() * x).norm(), 1e-8 * rhs.norm());
+    iterations.push_back(s->KrylovIterations());
+  }
+  // Measured: 14 without overlap, 3 with it.
+  EXPECT_LT(2 * iterations[1], iterations[0]) << iterations[1] << " with overlap";
 }
 
 TEST(LinearSolver, AutoSolvesIterativelyWhereTheFactorWouldExceedTheMemoryLimit)
