@@ -178,7 +178,7 @@ constexpr int IterativeBlockUnknowns = 16000;
 void SetIterativeBlockUnknowns(int unknowns);
 /** ... and the rings of the matrix's graph that each block takes beyond itself (its overlap;
  *  -foam_pc_asm_overlap in PETSc's options wins). Measured on the same frame (5 blocks): none,
- *  4, 8 and 16 rings took 896, 483, 198 and 125 Krylov iterations (24.3, 21.5, 13.7 and 14.6
+ *  4, 8 and 16 rings took 896, 483, 198 and 125 Krylov iterations (27.5, 20.8, 13.0 and 13.9
  *  s); one ring did not converge in 15 minutes. A ring of a saddle point's graph is less than a
  *  cell. */
 constexpr int IterativeOverlap = 8;
