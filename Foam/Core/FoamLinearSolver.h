@@ -170,9 +170,9 @@ std::unique_ptr<LinearSolver> MakePetscSolver(MatrixKind kind, bool iterative = 
  *  FoamMumpsBlas.cxx); -1 when MUMPS is not built in. */
 long long MumpsSingleColumnBlasCalls();
 /** LinearBackend::Iterative's additive-Schwarz blocks: about this many unknowns each, before
- *  their overlap. Measured on the warm free 10,000-cell frame (79,993 unknowns): 80, 20 and 5
- *  blocks took 139, 46 and 23 s (5,240, 1,831 and 773 Krylov iterations), the factorization
- *  0.45 s: larger blocks are faster, smaller ones lighter. */
+ *  their overlap. Measured on the warm free 10,000-cell frame (79,993 unknowns; blocks without
+ *  overlap then): 80, 20 and 5 blocks took 139, 46 and 23 s (5,240, 1,831 and 773 Krylov
+ *  iterations), the factorization 0.45 s: larger blocks are faster, smaller ones lighter. */
 constexpr int IterativeBlockUnknowns = 16000;
 /** Sets that size (tests: fewer, so that small networks have several blocks). */
 void SetIterativeBlockUnknowns(int unknowns);
